@@ -1,0 +1,37 @@
+cmake_minimum_required(VERSION 3.20)
+project(rh8d_smc_drive VERSION 0.1.0 LANGUAGES C)
+
+# Which implementation of hal/include/hal.h this build links.
+set(MC_PORT "host" CACHE STRING "HAL port: host")
+set_property(CACHE MC_PORT PROPERTY STRINGS host)
+option(MC_SANITIZE "Build host code with AddressSanitizer and UBSan" OFF)
+
+set(CMAKE_C_STANDARD 99)
+set(CMAKE_C_STANDARD_REQUIRED ON)
+set(CMAKE_C_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+# Strict warnings for everything we write; the firmware adds more below.
+set(MC_WARNINGS -Wall -Wextra -Werror -Wconversion -Wdouble-promotion -Wshadow
+    -Wstrict-prototypes -Wmissing-prototypes -Wcast-qual -Wundef)
+# Firmware: also sign conversions, float equality, every enum case.
+set(MC_FW_WARNINGS ${MC_WARNINGS} -Wsign-conversion -Wfloat-equal -Wswitch-enum)
+
+if(MC_SANITIZE)
+    add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all
+                        -fno-omit-frame-pointer)
+    add_link_options(-fsanitize=address,undefined)
+endif()
+
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+
+add_subdirectory(firmware)
+add_subdirectory(hal)
+
+if(MC_PORT STREQUAL "host")
+    add_subdirectory(host_sim)
+    include(CTest)
+    if(BUILD_TESTING)
+        add_subdirectory(tests)
+    endif()
+endif()

@@ -1,0 +1,105 @@
+#include "mc_config.h"
+
+#include <math.h>
+#include <stddef.h>
+
+const char *mc_status_name(mc_status_t st)
+{
+    switch (st) {
+    case MC_OK:
+        return "ok";
+    case MC_ERR_NULL:
+        return "null pointer";
+    case MC_ERR_RANGE:
+        return "out of range";
+    case MC_ERR_NONFINITE:
+        return "not finite";
+    case MC_ERR_STATE:
+        return "wrong state";
+    default:
+        return "unknown status";
+    }
+}
+
+void mc_config_default(mc_config_t *cfg)
+{
+    if (cfg == NULL) {
+        return;
+    }
+    cfg->design_j_kg_m2 = MC_RH8D_J_KG_M2;
+    cfg->k_nm_per_v = MC_RH8D_K_NM_PER_V;
+    cfg->v_nm_s = MC_RH8D_V_NM_S;
+    cfg->gear_ratio = MC_RH8D_GEAR_RATIO;
+
+    /* lambda: sliding-mode time constant 33 ms, well inside the 1 s move and
+     * far from the sampling limit (lambda*T = 0.03). */
+    cfg->lambda_rad_s = 30.0f;
+    /* rho: about 4x the Coulomb friction seen at the amplifier input
+     * (xi/k = 0.57 V) so the reaching condition holds with margin. */
+    cfg->rho_v = 2.5f;
+    /* gamma: at standstill u_n must beat stiction (0.57 V); this gamma does
+     * so for |e| > 2.8 counts, the resolution the paper's "null steady-state
+     * error" needs. */
+    cfg->gamma_rad_s = 0.02f;
+
+    /* 2 ms low-pass: cuts the 0.07 rad/s quantisation steps of the raw 1 ms
+     * difference by ~3x while adding ~2 ms of lag, far below 1/lambda. */
+    cfg->vel_tau_s = 0.002f;
+
+    cfg->traj_kind = MC_TRAJ_MOVE;
+    cfg->traj_amplitude_rad = 1.0f;
+    cfg->traj_duration_s = 1.0f;
+
+    cfg->enc_counts_per_rev = MC_ENC_COUNTS_PER_REV_DEFAULT;
+    cfg->u_limit_v = MC_U_MAX_V;
+    cfg->ctrl_mode = MC_CTRL_PAPER;
+}
+
+static int is_pos_finite(float x)
+{
+    return isfinite(x) && (x > 0.0f);
+}
+
+mc_status_t mc_config_validate(const mc_config_t *cfg)
+{
+    if (cfg == NULL) {
+        return MC_ERR_NULL;
+    }
+    const float all[] = {cfg->design_j_kg_m2, cfg->k_nm_per_v, cfg->v_nm_s,
+                         cfg->gear_ratio, cfg->lambda_rad_s, cfg->rho_v,
+                         cfg->gamma_rad_s, cfg->vel_tau_s,
+                         cfg->traj_amplitude_rad, cfg->traj_duration_s,
+                         cfg->u_limit_v};
+    for (size_t i = 0; i < sizeof all / sizeof all[0]; ++i) {
+        if (!isfinite(all[i])) {
+            return MC_ERR_NONFINITE;
+        }
+    }
+    if (!is_pos_finite(cfg->design_j_kg_m2) || !is_pos_finite(cfg->k_nm_per_v) ||
+        !is_pos_finite(cfg->v_nm_s) || !is_pos_finite(cfg->gear_ratio) ||
+        !is_pos_finite(cfg->lambda_rad_s) || !is_pos_finite(cfg->rho_v) ||
+        !is_pos_finite(cfg->gamma_rad_s)) {
+        return MC_ERR_RANGE;
+    }
+    if (cfg->vel_tau_s < 0.0f || cfg->vel_tau_s > 1.0f) {
+        return MC_ERR_RANGE;
+    }
+    if (cfg->traj_duration_s < MC_TICK_S || cfg->traj_duration_s > 3600.0f ||
+        fabsf(cfg->traj_amplitude_rad) > 1000.0f) {
+        return MC_ERR_RANGE;
+    }
+    if (cfg->enc_counts_per_rev < 4u || cfg->enc_counts_per_rev > 100000000u) {
+        return MC_ERR_RANGE;
+    }
+    if (!(cfg->u_limit_v > 0.0f) || cfg->u_limit_v > MC_U_MAX_V) {
+        return MC_ERR_RANGE;
+    }
+    if (cfg->ctrl_mode != MC_CTRL_PAPER) {
+        return MC_ERR_RANGE;
+    }
+    if (cfg->traj_kind != MC_TRAJ_MOVE && cfg->traj_kind != MC_TRAJ_SINE &&
+        cfg->traj_kind != MC_TRAJ_HOLD) {
+        return MC_ERR_RANGE;
+    }
+    return MC_OK;
+}

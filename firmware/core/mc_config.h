@@ -1,0 +1,83 @@
+/*
+ * mc_config.h - the one configuration record of the drive.
+ *
+ * Everything the control pipeline is derived from lives here: the design
+ * model of the motor (paper Sec. 5), the sliding-mode tuning (eqs. 6-11),
+ * the velocity estimator, the reference trajectory and the output stage.
+ * mc_config_default() returns the values documented in README.md
+ * ("Parameters and why"); mc_config_validate() rejects anything the
+ * pipeline could not run safely with.
+ */
+#ifndef MC_CONFIG_H
+#define MC_CONFIG_H
+
+#include <stdint.h>
+#include "mc_status.h"
+
+/* Control period: the 1 ms timer tick (paper Sec. 5: T = 1e-3 s). */
+#define MC_TICK_US 1000u
+#define MC_TICK_S 1.0e-3f
+
+/* Nominal RH-8D-6006 parameters (paper Sec. 5), load side of the gear. */
+#define MC_RH8D_GEAR_RATIO 50.0f          /* n */
+#define MC_RH8D_K_NM_PER_V 0.21f          /* k, electromechanical constant */
+#define MC_RH8D_J_KG_M2 6.87e-5f          /* J, nominal inertia */
+#define MC_RH8D_V_NM_S 1.041e-3f          /* v, viscous friction */
+#define MC_RH8D_XI_NM 0.119f              /* xi, Coulomb friction */
+
+/* Encoder default: 90,000 counts per output revolution = 6.98e-5 rad,
+ * the paper's 7e-5 rad precision. */
+#define MC_ENC_COUNTS_PER_REV_DEFAULT 90000u
+
+/* Servo-amplifier input range (paper Sec. 5: [-10, 10] V). */
+#define MC_U_MAX_V 10.0f
+
+#define MC_PI_F 3.14159265358979f
+#define MC_TWO_PI_F 6.28318530717959f
+
+typedef enum {
+    MC_CTRL_PAPER = 0 /* eqs. (10)-(11), literal reading (README) */
+} mc_ctrl_mode_t;
+
+typedef enum {
+    MC_TRAJ_MOVE = 0, /* quintic rest-to-rest move, then hold */
+    MC_TRAJ_SINE = 1, /* theta* = theta0 + A (1 - cos(2 pi f t)) / 2 */
+    MC_TRAJ_HOLD = 2  /* constant reference */
+} mc_traj_kind_t;
+
+typedef struct {
+    /* Design model used to build A and B of eq. (2). */
+    float design_j_kg_m2;       /* J_a: the inertia the controller assumes */
+    float k_nm_per_v;           /* k */
+    float v_nm_s;               /* v */
+    float gear_ratio;           /* n */
+
+    /* Sliding-mode tuning. */
+    float lambda_rad_s;         /* sliding pole: s = 0 gives e' = -lambda e */
+    float rho_v;                /* switching gain of eq. (11) */
+    float gamma_rad_s;          /* boundary term of eq. (11), units of s */
+
+    /* Velocity estimator: backward difference + first-order low-pass. */
+    float vel_tau_s;            /* low-pass time constant, 0 = raw difference */
+
+    /* Reference trajectory generated in the firmware at 1 ms. */
+    mc_traj_kind_t traj_kind;
+    float traj_amplitude_rad;   /* Theta */
+    float traj_duration_s;      /* move duration, or sine period */
+
+    /* Encoder and output stage. */
+    uint32_t enc_counts_per_rev;
+    float u_limit_v;            /* |u| clamp before the DAC, <= MC_U_MAX_V */
+
+    mc_ctrl_mode_t ctrl_mode;
+} mc_config_t;
+
+/* Defaults: design at J_a = J, tuning of README "Parameters and why". */
+void mc_config_default(mc_config_t *cfg);
+
+/* MC_OK, or the first violated rule: NULL, non-finite, or out of range
+ * (J_a, k, v, n, lambda, rho, gamma > 0; tau >= 0; duration >= 1 tick;
+ * counts per rev >= 4; 0 < u_limit <= 10 V; known enum values). */
+mc_status_t mc_config_validate(const mc_config_t *cfg);
+
+#endif /* MC_CONFIG_H */

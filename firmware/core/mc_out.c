@@ -1,0 +1,39 @@
+#include "mc_out.h"
+
+#include <math.h>
+
+float mc_out_clamp_v(float u_v, float limit_v)
+{
+    if (isnan(u_v)) {
+        return 0.0f;
+    }
+    if (u_v > limit_v) {
+        return limit_v;
+    }
+    if (u_v < -limit_v) {
+        return -limit_v;
+    }
+    return u_v;
+}
+
+uint16_t mc_out_dac_code(float u_v)
+{
+    if (isnan(u_v)) {
+        return (uint16_t)MC_DAC_CODE_ZERO;
+    }
+    /* (u + 10) * 65536 / 20 = u * 3276.8 + 32768; clamp before converting
+     * so the float-to-int conversion is always in range. */
+    const float c = u_v * (65536.0f / 20.0f) + 32768.0f;
+    if (c <= 0.0f) {
+        return 0u;
+    }
+    if (c >= 65535.0f) {
+        return 65535u;
+    }
+    return (uint16_t)lroundf(c);
+}
+
+float mc_out_dac_volts(uint16_t code)
+{
+    return ((float)code - 32768.0f) * MC_DAC_LSB_V;
+}

@@ -1,0 +1,113 @@
+#include "mc_traj.h"
+
+#include <math.h>
+#include <stddef.h>
+
+mc_status_t mc_traj_start(mc_traj_t *tr, mc_traj_kind_t kind, float theta0_rad,
+                          float amplitude_rad, float duration_s)
+{
+    if (tr == NULL) {
+        return MC_ERR_NULL;
+    }
+    if (!isfinite(theta0_rad) || !isfinite(amplitude_rad) || !isfinite(duration_s)) {
+        return MC_ERR_NONFINITE;
+    }
+    if (duration_s < MC_TICK_S || duration_s > 3600.0f) {
+        return MC_ERR_RANGE;
+    }
+    if (kind != MC_TRAJ_MOVE && kind != MC_TRAJ_SINE && kind != MC_TRAJ_HOLD) {
+        return MC_ERR_RANGE;
+    }
+    tr->kind = kind;
+    tr->theta0_rad = theta0_rad;
+    tr->amplitude_rad = amplitude_rad;
+    tr->duration_ticks = (uint32_t)lroundf(duration_s / MC_TICK_S);
+    tr->inv_duration_s = 1.0f / ((float)tr->duration_ticks * MC_TICK_S);
+    tr->tick = 0u;
+    return MC_OK;
+}
+
+mc_status_t mc_traj_init(mc_traj_t *tr, const mc_config_t *cfg, float theta0_rad)
+{
+    const mc_status_t st = mc_config_validate(cfg);
+    if (st != MC_OK) {
+        return st;
+    }
+    return mc_traj_start(tr, cfg->traj_kind, theta0_rad, cfg->traj_amplitude_rad,
+                         cfg->traj_duration_s);
+}
+
+void mc_traj_reset(mc_traj_t *tr)
+{
+    tr->tick = 0u;
+}
+
+static mc_ref_t quintic(const mc_traj_t *tr)
+{
+    mc_ref_t r;
+    if (tr->tick >= tr->duration_ticks) {
+        r.theta_rad = tr->theta0_rad + tr->amplitude_rad;
+        r.omega_rad_s = 0.0f;
+        r.alpha_rad_s2 = 0.0f;
+        return r;
+    }
+    const float x = (float)tr->tick / (float)tr->duration_ticks;
+    const float x2 = x * x;
+    const float x3 = x2 * x;
+    const float inv_d = tr->inv_duration_s;
+    /* Horner forms of p, p', p'' with p = 10x^3 - 15x^4 + 6x^5. */
+    const float p = x3 * (10.0f + x * (-15.0f + 6.0f * x));
+    const float dp = x2 * (30.0f + x * (-60.0f + 30.0f * x));
+    const float ddp = x * (60.0f + x * (-180.0f + 120.0f * x));
+    r.theta_rad = tr->theta0_rad + tr->amplitude_rad * p;
+    r.omega_rad_s = tr->amplitude_rad * dp * inv_d;
+    r.alpha_rad_s2 = tr->amplitude_rad * ddp * inv_d * inv_d;
+    return r;
+}
+
+static mc_ref_t raised_cosine(const mc_traj_t *tr)
+{
+    mc_ref_t r;
+    const uint32_t k = tr->tick % tr->duration_ticks;
+    const float w_rad_s = MC_TWO_PI_F * tr->inv_duration_s;
+    const float ph = MC_TWO_PI_F * ((float)k / (float)tr->duration_ticks);
+    const float half_a = 0.5f * tr->amplitude_rad;
+    r.theta_rad = tr->theta0_rad + half_a * (1.0f - cosf(ph));
+    r.omega_rad_s = half_a * w_rad_s * sinf(ph);
+    r.alpha_rad_s2 = half_a * w_rad_s * w_rad_s * cosf(ph);
+    return r;
+}
+
+mc_ref_t mc_traj_step(mc_traj_t *tr)
+{
+    mc_ref_t r;
+    switch (tr->kind) {
+    case MC_TRAJ_MOVE:
+        r = quintic(tr);
+        break;
+    case MC_TRAJ_SINE:
+        r = raised_cosine(tr);
+        break;
+    case MC_TRAJ_HOLD:
+    default:
+        r.theta_rad = tr->theta0_rad;
+        r.omega_rad_s = 0.0f;
+        r.alpha_rad_s2 = 0.0f;
+        break;
+    }
+    if (tr->tick < UINT32_MAX) {
+        tr->tick++;
+    }
+    return r;
+}
+
+int mc_traj_done(const mc_traj_t *tr)
+{
+    if (tr->kind == MC_TRAJ_HOLD) {
+        return 1;
+    }
+    if (tr->kind == MC_TRAJ_MOVE) {
+        return tr->tick >= tr->duration_ticks ? 1 : 0;
+    }
+    return 0;
+}

@@ -1,0 +1,48 @@
+/*
+ * mc_traj.h - reference trajectory generated in the firmware at 1 ms.
+ *
+ * MOVE: quintic rest-to-rest move from theta0 to theta0 + A in D seconds,
+ *       theta* = theta0 + A (10 r^3 - 15 r^4 + 6 r^5), r = t/D, then holds.
+ *       Position, velocity and acceleration are continuous (zero velocity
+ *       and acceleration at both ends); peak velocity 1.875 A/D, peak
+ *       acceleration 5.774 A/D^2.
+ * SINE: theta* = theta0 + A (1 - cos(2 pi t / D)) / 2: a sinusoid of
+ *       period D between theta0 and theta0 + A that starts at rest.
+ * HOLD: theta* = theta0.
+ * Time is an integer tick count, so a long run does not accumulate
+ * rounding; the sine phase is reduced modulo its period in ticks.
+ */
+#ifndef MC_TRAJ_H
+#define MC_TRAJ_H
+
+#include <stdint.h>
+#include "mc_config.h"
+
+typedef struct {
+    float theta_rad;
+    float omega_rad_s;
+    float alpha_rad_s2;
+} mc_ref_t;
+
+typedef struct {
+    mc_traj_kind_t kind;
+    float theta0_rad;
+    float amplitude_rad;
+    uint32_t duration_ticks;
+    float inv_duration_s;   /* 1/D */
+    uint32_t tick;          /* ticks since start, saturates */
+} mc_traj_t;
+
+/* Configure from cfg (kind, amplitude, duration) starting at theta0_rad. */
+mc_status_t mc_traj_init(mc_traj_t *tr, const mc_config_t *cfg, float theta0_rad);
+/* Start a new segment of the given kind at theta0 (used by commands and
+ * multi-segment moves); duration_s as in mc_config_t. */
+mc_status_t mc_traj_start(mc_traj_t *tr, mc_traj_kind_t kind, float theta0_rad,
+                          float amplitude_rad, float duration_s);
+void mc_traj_reset(mc_traj_t *tr);
+/* Reference at the current tick, then advance one tick. Cannot fail. */
+mc_ref_t mc_traj_step(mc_traj_t *tr);
+/* 1 once a MOVE has reached its end (always 0 for SINE, 1 for HOLD). */
+int mc_traj_done(const mc_traj_t *tr);
+
+#endif /* MC_TRAJ_H */

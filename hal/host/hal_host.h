@@ -1,0 +1,37 @@
+/*
+ * hal_host.h - host port of hal.h, driven by the plant simulator.
+ *
+ * The simulator plays the hardware: before each tick it sets the encoder
+ * count its plant produces, fires the tick (which calls the very function
+ * a timer ISR would), then reads back the DAC code and amplifier enable to
+ * drive its plant over the next period. Time advances only when the
+ * simulator says so, so a run is deterministic and as fast as the CPU.
+ *
+ * The port is a singleton, like the hardware it stands for: one simulated
+ * drive per process.
+ */
+#ifndef HAL_HOST_H
+#define HAL_HOST_H
+
+#include <stdbool.h>
+#include <stdint.h>
+#include "hal.h"
+
+/* Return the port to its reset state (DAC 0 V, amp off, no tick, t = 0). */
+void hal_host_reset(void);
+
+void hal_host_set_encoder_counts(int32_t counts);
+void hal_host_set_amp_fault(bool fault);
+
+/* Run the registered tick once, as the timer interrupt would; returns
+ * false if no tick is registered. */
+bool hal_host_fire_tick(void);
+
+/* Advance the time base; the simulator calls it once per period. */
+void hal_host_advance_us(uint32_t dt_us);
+
+uint16_t hal_host_dac_code(void);
+bool hal_host_amp_enabled(void);
+uint32_t hal_host_tick_period_us(void);
+
+#endif /* HAL_HOST_H */

@@ -1,0 +1,54 @@
+/*
+ * hal.h - the one hardware interface of the drive.
+ *
+ * The portable control core never includes this header; the application
+ * (firmware/app) does, and exactly one port implements it, chosen by CMake
+ * (MC_PORT): hal/host on the plant simulator, and MCU ports beside it.
+ *
+ * Contract common to all ports:
+ *  - Every function here may be called from the tick ISR; none blocks.
+ *  - hal_dac_write_code() takes a 16-bit offset-binary code for a bipolar
+ *    +/-10 V DAC (0x8000 = 0 V, see firmware/core/mc_out.h for the coding).
+ *  - At reset, and whenever the amplifier is disabled, the port drives the
+ *    DAC to 0 V.
+ */
+#ifndef HAL_H
+#define HAL_H
+
+#include <stdbool.h>
+#include <stdint.h>
+
+typedef enum {
+    HAL_OK = 0,
+    HAL_ERR_PARAM = -1,     /* argument out of range */
+    HAL_ERR_BUSY = -2,      /* resource already in use */
+    HAL_ERR_HW = -3         /* the peripheral did not respond */
+} hal_status_t;
+
+typedef void (*hal_tick_fn_t)(void *ctx);
+
+/* Board bring-up: clocks, pins, peripherals; DAC at 0 V, amplifier off. */
+hal_status_t hal_init(void);
+
+/* Multi-turn encoder position in counts, overflow-safe (wraps modulo 2^32
+ * only after 2^31 counts, ~23,800 output turns at 90,000 counts/rev). */
+int32_t hal_enc_read_counts(void);
+
+/* Latch a DAC code onto the servo-amplifier input. */
+void hal_dac_write_code(uint16_t code);
+
+/* Amplifier enable output; disabling also drives the DAC to 0 V. */
+void hal_amp_enable(bool on);
+
+/* True while the amplifier reports a fault on its fault line. */
+bool hal_amp_fault(void);
+
+/* Call fn(ctx) every period_us from the control-tick interrupt. Only one
+ * tick may be registered: a second start returns HAL_ERR_BUSY. */
+hal_status_t hal_tick_start(uint32_t period_us, hal_tick_fn_t fn, void *ctx);
+void hal_tick_stop(void);
+
+/* Free-running time base in microseconds, wrapping modulo 2^32. */
+uint32_t hal_time_us(void);
+
+#endif /* HAL_H */

@@ -1,0 +1,16 @@
+# The RH-8D plant model (double precision) and the host_sim program.
+add_library(rh8d_plant STATIC plant/rh8d_plant.c plant/encoder.c)
+target_include_directories(rh8d_plant PUBLIC plant)
+target_compile_options(rh8d_plant PRIVATE ${MC_WARNINGS})
+target_link_libraries(rh8d_plant PUBLIC m)
+
+# Closed-loop harness, shared by host_sim and the tests.
+add_library(sim STATIC src/sim.c src/sweep.c src/cli.c src/plant_csv.c)
+target_include_directories(sim PUBLIC src)
+target_compile_options(sim PRIVATE ${MC_WARNINGS})
+target_compile_definitions(sim PUBLIC _POSIX_C_SOURCE=200809L)
+target_link_libraries(sim PUBLIC mc_app hal_port rh8d_plant)
+
+add_executable(host_sim src/main.c)
+target_compile_options(host_sim PRIVATE ${MC_WARNINGS})
+target_link_libraries(host_sim PRIVATE sim)

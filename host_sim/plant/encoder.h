@@ -1,0 +1,33 @@
+/*
+ * encoder.h - incremental encoder model: quantisation and seeded noise.
+ *
+ * counts = floor(theta / q + n), q = 2 pi / counts_per_rev, n ~ N(0, sigma)
+ * in counts, drawn from a seeded generator so any run replays exactly.
+ * With sigma = 0 the reading is the pure quantisation of theta.
+ */
+#ifndef ENCODER_H
+#define ENCODER_H
+
+#include <stdint.h>
+
+typedef struct {
+    uint32_t counts_per_rev;
+    double rad_per_count;
+    double noise_rms_counts;
+    uint64_t rng;
+} encoder_t;
+
+/* 0 on success, -1 on counts_per_rev < 4 or a negative/non-finite sigma. */
+int encoder_init(encoder_t *enc, uint32_t counts_per_rev, double noise_rms_counts,
+                 uint64_t seed);
+
+int32_t encoder_read(encoder_t *enc, double theta_rad);
+
+/* Standard normal deviate from the encoder's generator (exposed for tests
+ * and for other seeded draws in the harness). */
+double encoder_gauss(uint64_t *state);
+
+/* Uniform in [0, 1) from a splitmix64 state. */
+double sim_uniform(uint64_t *state);
+
+#endif /* ENCODER_H */
