@@ -2,8 +2,17 @@
 
 #include <stddef.h>
 
+typedef struct {
+    hal_can_frame_t buf[HAL_HOST_CAN_QUEUE];
+    uint32_t head;  /* next to pop */
+    uint32_t count;
+} can_queue_t;
+
 /* The simulated hardware: one instance, as on a board. */
 static struct {
+    can_queue_t can_rx;     /* bus -> drive */
+    can_queue_t can_tx;     /* drive -> bus */
+    uint32_t overruns;
     int32_t enc_counts;
     uint16_t dac_code;
     bool amp_on;
@@ -16,6 +25,11 @@ static struct {
 
 static void reset_state(void)
 {
+    hw.can_rx.head = 0u;
+    hw.can_rx.count = 0u;
+    hw.can_tx.head = 0u;
+    hw.can_tx.count = 0u;
+    hw.overruns = 0u;
     hw.enc_counts = 0;
     hw.dac_code = 0x8000u;
     hw.amp_on = false;
@@ -123,4 +137,58 @@ bool hal_host_amp_enabled(void)
 uint32_t hal_host_tick_period_us(void)
 {
     return hw.tick_period_us;
+}
+
+uint32_t hal_tick_overruns(void)
+{
+    return hw.overruns;
+}
+
+void hal_host_note_overrun(void)
+{
+    hw.overruns++;
+}
+
+static bool queue_push(can_queue_t *q, const hal_can_frame_t *f)
+{
+    if (q->count >= HAL_HOST_CAN_QUEUE) {
+        return false;
+    }
+    q->buf[(q->head + q->count) % HAL_HOST_CAN_QUEUE] = *f;
+    q->count++;
+    return true;
+}
+
+static bool queue_pop(can_queue_t *q, hal_can_frame_t *f)
+{
+    if (q->count == 0u) {
+        return false;
+    }
+    *f = q->buf[q->head];
+    q->head = (q->head + 1u) % HAL_HOST_CAN_QUEUE;
+    q->count--;
+    return true;
+}
+
+hal_status_t hal_can_send(const hal_can_frame_t *frame)
+{
+    if (frame == NULL || frame->id > 0x7FFu || frame->dlc > 8u) {
+        return HAL_ERR_PARAM;
+    }
+    return queue_push(&hw.can_tx, frame) ? HAL_OK : HAL_ERR_BUSY;
+}
+
+bool hal_can_recv(hal_can_frame_t *frame)
+{
+    return (frame != NULL) && queue_pop(&hw.can_rx, frame);
+}
+
+bool hal_host_can_inject(const hal_can_frame_t *frame)
+{
+    return (frame != NULL) && queue_push(&hw.can_rx, frame);
+}
+
+bool hal_host_can_take(hal_can_frame_t *frame)
+{
+    return (frame != NULL) && queue_pop(&hw.can_tx, frame);
 }

@@ -30,6 +30,16 @@ bool hal_host_fire_tick(void);
 /* Advance the time base; the simulator calls it once per period. */
 void hal_host_advance_us(uint32_t dt_us);
 
+/* Count a tick overrun, as a port's timer ISR would. */
+void hal_host_note_overrun(void);
+
+/* CAN: frames the simulated bus delivers to the drive, and frames the
+ * drive sent. Queues hold HAL_HOST_CAN_QUEUE frames; inject returns false
+ * when full, take returns false when empty. */
+#define HAL_HOST_CAN_QUEUE 64u
+bool hal_host_can_inject(const hal_can_frame_t *frame);
+bool hal_host_can_take(hal_can_frame_t *frame);
+
 uint16_t hal_host_dac_code(void);
 bool hal_host_amp_enabled(void);
 uint32_t hal_host_tick_period_us(void);

@@ -48,7 +48,24 @@ bool hal_amp_fault(void);
 hal_status_t hal_tick_start(uint32_t period_us, hal_tick_fn_t fn, void *ctx);
 void hal_tick_stop(void);
 
+/* Ticks that were due while the previous tick was still running. */
+uint32_t hal_tick_overruns(void);
+
 /* Free-running time base in microseconds, wrapping modulo 2^32. */
 uint32_t hal_time_us(void);
+
+/* Classic CAN frame, 11-bit identifier, 0..8 data bytes. */
+typedef struct {
+    uint32_t id;
+    uint8_t dlc;
+    uint8_t data[8];
+} hal_can_frame_t;
+
+/* Queue a frame for transmission; HAL_ERR_BUSY when the transmit queue is
+ * full, HAL_ERR_PARAM for an id above 0x7FF or a dlc above 8. */
+hal_status_t hal_can_send(const hal_can_frame_t *frame);
+
+/* Pop the oldest received frame into *frame; false when none is waiting. */
+bool hal_can_recv(hal_can_frame_t *frame);
 
 #endif /* HAL_H */
