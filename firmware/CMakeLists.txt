@@ -18,3 +18,35 @@ add_library(mc_app STATIC app/mc_app.c)
 target_include_directories(mc_app PUBLIC app)
 target_link_libraries(mc_app PUBLIC mc_core hal_api)
 target_compile_options(mc_app PRIVATE ${MC_FW_WARNINGS})
+
+# Fixed-point path (mcq_*): integer only, for MCUs without an FPU
+# (docs/fixed_point.md). The host builds both paths; an MCU image links the
+# one MC_ARITH names through the mc_drive target.
+add_library(mcq_core STATIC
+    core/mcq_math.c
+    core/mcq_config.c
+    core/mcq_vel.c
+    core/mcq_traj.c
+    core/mcq_smc.c
+    core/mcq_out.c
+)
+target_include_directories(mcq_core PUBLIC core)
+target_compile_options(mcq_core PRIVATE ${MC_FW_WARNINGS})
+
+add_library(mcq_app STATIC app/mcq_app.c)
+target_include_directories(mcq_app PUBLIC app)
+target_link_libraries(mcq_app PUBLIC mcq_core hal_api)
+target_compile_options(mcq_app PRIVATE ${MC_FW_WARNINGS})
+
+set(MC_ARITH "float" CACHE STRING "Controller arithmetic of the MCU image: float|fixed")
+set_property(CACHE MC_ARITH PROPERTY STRINGS float fixed)
+add_library(mc_drive INTERFACE)
+if(MC_ARITH STREQUAL "float")
+    target_link_libraries(mc_drive INTERFACE mc_app)
+    target_compile_definitions(mc_drive INTERFACE MC_ARITH_FIXED=0)
+elseif(MC_ARITH STREQUAL "fixed")
+    target_link_libraries(mc_drive INTERFACE mcq_app)
+    target_compile_definitions(mc_drive INTERFACE MC_ARITH_FIXED=1)
+else()
+    message(FATAL_ERROR "MC_ARITH must be float or fixed, not '${MC_ARITH}'")
+endif()

@@ -5,11 +5,11 @@ target_compile_options(rh8d_plant PRIVATE ${MC_WARNINGS})
 target_link_libraries(rh8d_plant PUBLIC m)
 
 # Closed-loop harness, shared by host_sim and the tests.
-add_library(sim STATIC src/sim.c src/sweep.c src/cli.c src/plant_csv.c)
+add_library(sim STATIC src/sim.c src/sweep.c src/cli.c src/plant_csv.c src/equiv.c)
 target_include_directories(sim PUBLIC src)
 target_compile_options(sim PRIVATE ${MC_WARNINGS})
 target_compile_definitions(sim PUBLIC _POSIX_C_SOURCE=200809L)
-target_link_libraries(sim PUBLIC mc_app hal_port rh8d_plant)
+target_link_libraries(sim PUBLIC mc_app mcq_app hal_port rh8d_plant)
 
 add_executable(host_sim src/main.c)
 target_compile_options(host_sim PRIVATE ${MC_WARNINGS})

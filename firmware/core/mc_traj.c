@@ -1,6 +1,7 @@
 #include "mc_traj.h"
 
 #include <math.h>
+#include <stdbool.h>
 #include <stddef.h>
 
 mc_status_t mc_traj_start(mc_traj_t *tr, mc_traj_kind_t kind, float theta0_rad,
@@ -51,14 +52,23 @@ static mc_ref_t quintic(const mc_traj_t *tr)
         r.alpha_rad_s2 = 0.0f;
         return r;
     }
-    const float x = (float)tr->tick / (float)tr->duration_ticks;
+    const float x_in = (float)tr->tick / (float)tr->duration_ticks;
+    /* p(x) = 1 - p(1 - x), p'(x) = p'(1 - x), p''(x) = -p''(1 - x): in the
+     * second half evaluate at y = 1 - x (exact in float), where the Horner
+     * sums do not cancel. Near x = 1 the direct form loses ~15 ulp in p
+     * and ~60 ulp in p', which the steep boundary layer of eq. (11) turns
+     * into ~10 DAC LSB (docs/fixed_point.md). */
+    const bool mirror = x_in > 0.5f;
+    const float x = mirror ? 1.0f - x_in : x_in;
     const float x2 = x * x;
     const float x3 = x2 * x;
     const float inv_d = tr->inv_duration_s;
     /* Horner forms of p, p', p'' with p = 10x^3 - 15x^4 + 6x^5. */
-    const float p = x3 * (10.0f + x * (-15.0f + 6.0f * x));
+    const float p_x = x3 * (10.0f + x * (-15.0f + 6.0f * x));
     const float dp = x2 * (30.0f + x * (-60.0f + 30.0f * x));
-    const float ddp = x * (60.0f + x * (-180.0f + 120.0f * x));
+    const float ddp_x = x * (60.0f + x * (-180.0f + 120.0f * x));
+    const float p = mirror ? 1.0f - p_x : p_x;
+    const float ddp = mirror ? -ddp_x : ddp_x;
     r.theta_rad = tr->theta0_rad + tr->amplitude_rad * p;
     r.omega_rad_s = tr->amplitude_rad * dp * inv_d;
     r.alpha_rad_s2 = tr->amplitude_rad * ddp * inv_d * inv_d;

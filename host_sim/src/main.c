@@ -16,6 +16,7 @@
 #include "plant_csv.h"
 #include "sim.h"
 #include "sweep.h"
+#include "equiv.h"
 
 static void usage(FILE *f)
 {
@@ -31,6 +32,8 @@ static void usage(FILE *f)
         "  sweep    the 13 rows of the paper's Tables 1 and 2\n"
         "  plant    open-loop plant: voltage profile in, true state out\n"
         "  bench    simulation speed: simulated seconds per wall second\n"
+        "  equiv    fixed vs float over the 13 rows: closed-loop metrics and a\n"
+        "           lockstep per-tick |u_fixed - u_float| (exit 1 if a limit fails)\n"
         "  help     this text\n"
         "\n"
         "run options:\n"
@@ -39,6 +42,8 @@ static void usage(FILE *f)
         "                       paper's experiment, default); payload: J_a = J and the\n"
         "                       real inertia is J/delta\n"
         "  --controller paper   control law (paper: eqs. 10-11 of the paper)\n"
+        "  --arith float|fixed  controller arithmetic: float32 path (mc_*) or the\n"
+        "                       integer path (mcq_*, docs/fixed_point.md) (float)\n"
         "  --trajectory move|sine  move: quintic 0 -> amplitude in --move-time s,\n"
         "                       then hold; sine: amplitude*(1-cos(2 pi t/P))/2 with\n"
         "                       period P = --move-time (move)\n"
@@ -53,7 +58,7 @@ static void usage(FILE *f)
         "                       theta_meas_rad,omega_est_rad_s,u_v,s\n"
         "  --json               print the result as one JSON object on stdout\n"
         "\n"
-        "sweep options: --vary, --controller, --noise-counts, --noise-seed,\n"
+        "sweep options: --vary, --controller, --arith, --noise-counts, --noise-seed,\n"
         "  --duration as for run, and\n"
         "  --json FILE          write {\"runs\": [...]} with every row\n"
         "  --csv-dir DIR        write one time-series CSV per row into DIR\n"
@@ -64,6 +69,11 @@ static void usage(FILE *f)
         "  --output OUT.csv     header t_s,theta_rad,omega_rad_s: true state at each\n"
         "                       input row's time\n"
         "  --payload-ratio R    real inertia = R * J (1)\n"
+        "\n"
+        "equiv options: --vary design|payload|both (both), --duration, --noise-counts,\n"
+        "  --noise-seed as for run. Limits per row: same stable outcome, |dE%| <= 0.05,\n"
+        "  |d final| <= 1 count, |du| <= 2 DAC LSB on >= 99.9 % of ticks (both ways:\n"
+        "  float driving the plant with fixed in lockstep, and fixed driving).\n"
         "\n"
         "bench options:\n"
         "  --duration S         simulated seconds of the long run (2000)\n"
@@ -102,6 +112,20 @@ static int parse_controller(const char *v, int *out)
     return -1;
 }
 
+static int parse_arith(const char *v, sim_arith_t *out)
+{
+    if (v != NULL && strcmp(v, "float") == 0) {
+        *out = SIM_ARITH_FLOAT;
+        return 0;
+    }
+    if (v != NULL && strcmp(v, "fixed") == 0) {
+        *out = SIM_ARITH_FIXED;
+        return 0;
+    }
+    cli_error("--arith takes float or fixed, not '%s'", v ? v : "(nothing)");
+    return -1;
+}
+
 static int parse_traj(const char *v, sim_traj_t *out)
 {
     if (v != NULL && strcmp(v, "move") == 0) {
@@ -127,6 +151,8 @@ static int parse_common(int argc, char **argv, int *i, sim_opts_t *o, bool *move
         rc = parse_vary(val, &o->vary);
     } else if (strcmp(a, "--controller") == 0) {
         rc = parse_controller(val, &o->controller);
+    } else if (strcmp(a, "--arith") == 0) {
+        rc = parse_arith(val, &o->arith);
     } else if (strcmp(a, "--noise-counts") == 0) {
         rc = cli_parse_double(a, val, &o->noise_counts);
         if (rc == 0 && o->noise_counts < 0.0) {
@@ -252,8 +278,9 @@ static int cmd_run(int argc, char **argv)
         sim_print_json(stdout, &o, &r, NULL);
         fputc('\n', stdout);
     } else {
-        printf("controller %s, arith float, delta %.6g (vary %s), trajectory %s\n",
-               sim_controller_name(o.controller), o.delta, sim_vary_name(o.vary),
+        printf("controller %s, arith %s, delta %.6g (vary %s), trajectory %s\n",
+               sim_controller_name(o.controller), sim_arith_name(o.arith), o.delta,
+               sim_vary_name(o.vary),
                sim_traj_name(o.trajectory));
         printf("  max tracking error  E%% = %.3f %%\n", r.max_error_pct);
         printf("  final error         %.2f counts\n", r.final_error_counts);
@@ -284,9 +311,10 @@ static int ensure_dir(const char *dir)
 static void print_table(int table, const sim_opts_t *base, const sweep_row_t *rows,
                         const sim_result_t *res)
 {
-    printf("\nTable %d (%s): controller %s, arith float, vary %s%s\n", table,
+    printf("\nTable %d (%s): controller %s, arith %s, vary %s%s\n", table,
            table == 1 ? "1 <= delta <= 20" : "1/20 <= delta <= 1",
-           sim_controller_name(base->controller), sim_vary_name(base->vary),
+           sim_controller_name(base->controller), sim_arith_name(base->arith),
+           sim_vary_name(base->vary),
            base->noise_counts > 0.0 ? ", with encoder noise" : "");
     printf("  %-6s %9s %9s %9s %13s %7s\n", "delta", "J/J_a %", "paper E%", "our E%",
            "final [cnt]", "stable");
@@ -356,8 +384,9 @@ static int cmd_sweep(int argc, char **argv)
         FILE *csv = NULL;
         csv_names[k][0] = '\0';
         if (csv_dir != NULL) {
-            (void)snprintf(csv_names[k], sizeof csv_names[k], "%s/%s_%s_row%02d.csv", csv_dir,
-                           sim_controller_name(o.controller), sim_vary_name(o.vary), k + 1);
+            (void)snprintf(csv_names[k], sizeof csv_names[k], "%s/%s_%s_%s_row%02d.csv",
+                           csv_dir, sim_controller_name(o.controller), sim_arith_name(o.arith),
+                           sim_vary_name(o.vary), k + 1);
             if ((csv = open_out(csv_names[k])) == NULL) {
                 if (jf != NULL) {
                     fclose(jf);
@@ -544,6 +573,9 @@ int main(int argc, char **argv)
     if (strcmp(cmd, "bench") == 0) {
         return cmd_bench(argc - 2, argv + 2);
     }
-    cli_error("unknown command '%s' (commands: run, sweep, plant, bench, help)", cmd);
+    if (strcmp(cmd, "equiv") == 0) {
+        return equiv_main(argc - 2, argv + 2);
+    }
+    cli_error("unknown command '%s' (commands: run, sweep, plant, bench, equiv, help)", cmd);
     return 2;
 }

@@ -8,9 +8,13 @@
 #include "hal_host.h"
 #include "mc_app.h"
 #include "mc_out.h"
+#include "mcq_app.h"
+#include "mcq_out.h"
 #include "rh8d_plant.h"
 
 #define SIM_TICK_S 1.0e-3
+#define SIM_PI 3.14159265358979323846
+#define SIM_DAC_LSB_V (20.0 / 65536.0)
 #define SIM_CHATTER_HALF 10     /* 21-sample centred window */
 #define SIM_FINAL_TICKS 100     /* last 100 ms */
 
@@ -27,6 +31,8 @@ void sim_opts_default(sim_opts_t *o)
     o->noise_seed = 1u;
     o->counts_per_rev = MC_ENC_COUNTS_PER_REV_DEFAULT;
     o->plant_substeps = 1u;
+    o->arith = SIM_ARITH_FLOAT;
+    o->plant_j_scale = 1.0;
 }
 
 const char *sim_vary_name(sim_vary_t v)
@@ -42,6 +48,172 @@ const char *sim_traj_name(sim_traj_t t)
 const char *sim_controller_name(int controller)
 {
     return (controller == (int)MC_CTRL_PAPER) ? "paper" : "unknown";
+}
+
+const char *sim_arith_name(sim_arith_t a)
+{
+    return (a == SIM_ARITH_FIXED) ? "fixed" : "float";
+}
+
+/* round(x * scale) into [lo, hi]; -1 if not finite or outside. */
+static int to_u32(double x, double scale, uint32_t lo, uint32_t hi, uint32_t *out)
+{
+    const double v = x * scale;
+    if (!isfinite(v) || v < (double)lo - 0.5 || v > (double)hi + 0.5) {
+        return -1;
+    }
+    *out = (uint32_t)llround(v);
+    return 0;
+}
+
+int sim_config_to_fixed(const mc_config_t *f, mcq_config_t *q)
+{
+    mcq_config_default(q);
+    int rc = 0;
+    rc |= to_u32((double)f->design_j_kg_m2, 1e9, 1u, 100000000u, &q->design_j_nkgm2);
+    rc |= to_u32((double)f->k_nm_per_v, 1e6, 1u, 100000000u, &q->k_unm_per_v);
+    rc |= to_u32((double)f->v_nm_s, 1e9, 1u, 1000000000u, &q->v_nnms);
+    rc |= to_u32((double)f->gear_ratio, 1e3, 1000u, 1000000u, &q->gear_ratio_milli);
+    rc |= to_u32((double)f->lambda_rad_s, 1e3, 1u, 2000000u, &q->lambda_mrad_s);
+    rc |= to_u32((double)f->rho_v, 1e3, 1u, 100000u, &q->rho_mv);
+    rc |= to_u32((double)f->gamma_rad_s, 1e6, 1u, 10000000u, &q->gamma_urad_s);
+    rc |= to_u32((double)f->vel_tau_s, 1e6, 0u, 1000000u, &q->vel_tau_us);
+    rc |= to_u32((double)f->traj_duration_s, 1e3, 1u, 3600000u, &q->traj_duration_ms);
+    rc |= to_u32((double)f->u_limit_v, 1e3, 1u, 10000u, &q->u_limit_mv);
+    const double a = (double)f->traj_amplitude_rad * 1e6;
+    if (!isfinite(a) || fabs(a) > 1e9) {
+        rc = -1;
+    } else {
+        q->traj_amplitude_urad = (int32_t)llround(a);
+    }
+    q->traj_kind = f->traj_kind;
+    q->enc_counts_per_rev = f->enc_counts_per_rev;
+    q->ctrl_mode = f->ctrl_mode;
+    return (rc != 0 || mcq_config_validate(q) != MC_OK) ? -1 : 0;
+}
+
+/* The application under test, either arithmetic, behind one small
+ * interface so the harness below does not care which it runs. */
+typedef struct {
+    sim_arith_t arith;
+    double rad_per_count;
+    mc_app_t f;
+    mcq_app_t q;
+} sim_drive_t;
+
+/* What a tick did, in SI units and doubles. */
+typedef struct {
+    int32_t enc_counts;
+    double theta_ref_rad;
+    double theta_meas_rad;
+    double omega_est_rad_s;
+    double u_v;             /* clamped, before DAC coding */
+    double s_rad_s;
+    uint16_t dac_code;
+} sim_tel_t;
+
+static mc_status_t drive_init(sim_drive_t *d, sim_arith_t arith, const mc_config_t *cfg,
+                              const mcq_config_t *qcfg)
+{
+    d->arith = arith;
+    d->rad_per_count = 2.0 * SIM_PI / (double)cfg->enc_counts_per_rev;
+    return (arith == SIM_ARITH_FIXED) ? mcq_app_init(&d->q, qcfg) : mc_app_init(&d->f, cfg);
+}
+
+static mc_status_t drive_start(sim_drive_t *d)
+{
+    return (d->arith == SIM_ARITH_FIXED) ? mcq_app_start(&d->q) : mc_app_start(&d->f);
+}
+
+static hal_tick_fn_t drive_tick_fn(const sim_drive_t *d)
+{
+    return (d->arith == SIM_ARITH_FIXED) ? mcq_app_tick : mc_app_tick;
+}
+
+static void *drive_ctx(sim_drive_t *d)
+{
+    return (d->arith == SIM_ARITH_FIXED) ? (void *)&d->q : (void *)&d->f;
+}
+
+static void drive_tel(const sim_drive_t *d, sim_tel_t *t)
+{
+    if (d->arith == SIM_ARITH_FIXED) {
+        const mcq_app_telemetry_t *q = &d->q.tel;
+        t->enc_counts = q->enc_counts;
+        t->theta_ref_rad = (double)q->theta_ref_q16 / 65536.0 * d->rad_per_count;
+        t->theta_meas_rad = (double)q->enc_counts * d->rad_per_count;
+        t->omega_est_rad_s = (double)q->omega_est_q8 / 256.0 * d->rad_per_count;
+        t->u_v = (double)q->u_q24 / 16777216.0;
+        t->s_rad_s = (double)q->s_q16 / 65536.0 * d->rad_per_count;
+        t->dac_code = q->dac_code;
+    } else {
+        const mc_app_telemetry_t *f = &d->f.tel;
+        t->enc_counts = f->enc_counts;
+        t->theta_ref_rad = (double)f->theta_ref_rad;
+        t->theta_meas_rad = (double)f->theta_meas_rad;
+        t->omega_est_rad_s = (double)f->omega_est_rad_s;
+        t->u_v = (double)f->u_v;
+        t->s_rad_s = (double)f->s_rad_s;
+        t->dac_code = f->dac_code;
+    }
+}
+
+/* Double-precision evaluation of the same pipeline (mc_vel, mc_traj,
+ * mc_smc, clamp) from the configured physical values, for the lockstep
+ * comparison: the reference both arithmetics are measured against. */
+typedef struct {
+    double rpc, alpha, omega, lambda, k_eq, rho, gamma, u_lim;
+    double theta0, amp, dur_s;
+    uint32_t n, tick;
+    int32_t prev;
+    bool primed;
+    mc_traj_kind_t kind;
+} sim_dref_t;
+
+static void dref_init(sim_dref_t *r, const mcq_config_t *q, int32_t counts0)
+{
+    const double j = (double)q->design_j_nkgm2 * 1e-9;
+    const double k = (double)q->k_unm_per_v * 1e-6;
+    const double v = (double)q->v_nnms * 1e-9;
+    const double n = (double)q->gear_ratio_milli * 1e-3;
+    memset(r, 0, sizeof *r);
+    r->rpc = 2.0 * SIM_PI / (double)q->enc_counts_per_rev;
+    r->alpha = 1e-3 / ((double)q->vel_tau_us * 1e-6 + 1e-3);
+    r->lambda = (double)q->lambda_mrad_s * 1e-3;
+    r->k_eq = n * (v - r->lambda * j) / k;
+    r->rho = (double)q->rho_mv * 1e-3;
+    r->gamma = (double)q->gamma_urad_s * 1e-6;
+    r->u_lim = (double)q->u_limit_mv * 1e-3;
+    r->kind = q->traj_kind;
+    r->theta0 = (double)counts0 * r->rpc;
+    r->amp = (double)q->traj_amplitude_urad * 1e-6;
+    r->n = q->traj_duration_ms;
+    r->dur_s = (double)r->n * 1e-3;
+}
+
+static void dref_tick(sim_dref_t *r, int32_t counts, double *u_v)
+{
+    if (!r->primed) {
+        r->primed = true;
+    } else {
+        const int32_t dc = (int32_t)((uint32_t)counts - (uint32_t)r->prev);
+        r->omega += r->alpha * ((double)dc * r->rpc * 1e3 - r->omega);
+    }
+    r->prev = counts;
+    double th = r->theta0, w = 0.0;
+    if (r->kind == MC_TRAJ_MOVE) {
+        const double x = r->tick >= r->n ? 1.0 : (double)r->tick / (double)r->n;
+        th += r->amp * x * x * x * (10.0 + x * (-15.0 + 6.0 * x));
+        w = r->amp * x * x * (30.0 + x * (-60.0 + 30.0 * x)) / r->dur_s;
+    } else if (r->kind == MC_TRAJ_SINE) {
+        const double ph = 2.0 * SIM_PI * (double)(r->tick % r->n) / (double)r->n;
+        th += 0.5 * r->amp * (1.0 - cos(ph));
+        w = 0.5 * r->amp * (2.0 * SIM_PI / r->dur_s) * sin(ph);
+    }
+    r->tick++;
+    const double s = r->lambda * ((double)counts * r->rpc - th) + (r->omega - w);
+    const double u = r->k_eq * r->omega - r->rho * s / (fabs(s) + r->gamma);
+    *u_v = u > r->u_lim ? r->u_lim : (u < -r->u_lim ? -r->u_lim : u);
 }
 
 static void set_err(char *err, size_t errlen, const char *msg)
@@ -74,7 +246,9 @@ static double chatter_rms(const double *u, uint32_t n)
     return sqrt(acc / (double)cnt);
 }
 
-int sim_run(const sim_opts_t *o, sim_result_t *r, FILE *csv, char *err, size_t errlen)
+/* Validate the options and build the configuration of both paths. */
+static int make_config(const sim_opts_t *o, bool need_fixed, mc_config_t *cfg,
+                       mcq_config_t *qcfg, plant_params_t *pp, char *err, size_t errlen)
 {
     if (!(isfinite(o->delta) && o->delta > 0.0)) {
         set_err(err, errlen, "delta must be a finite number > 0");
@@ -89,28 +263,64 @@ int sim_run(const sim_opts_t *o, sim_result_t *r, FILE *csv, char *err, size_t e
         return -1;
     }
 
-    mc_config_t cfg;
-    mc_config_default(&cfg);
-    plant_params_t pp;
-    plant_params_default(&pp);
-    pp.substeps = o->plant_substeps;
+    mc_config_default(cfg);
+    plant_params_default(pp);
+    const double j_nom = pp->j_kg_m2;
+    pp->substeps = o->plant_substeps;
     if (o->vary == SIM_VARY_DESIGN) {
-        cfg.design_j_kg_m2 = (float)(o->delta * pp.j_kg_m2);
+        cfg->design_j_kg_m2 = (float)(o->delta * pp->j_kg_m2);
     } else {
-        pp.j_kg_m2 = pp.j_kg_m2 / o->delta;
+        pp->j_kg_m2 = pp->j_kg_m2 / o->delta;
     }
-    cfg.ctrl_mode = (mc_ctrl_mode_t)o->controller;
-    cfg.traj_kind = (o->trajectory == SIM_TRAJ_SINE) ? MC_TRAJ_SINE : MC_TRAJ_MOVE;
-    cfg.traj_amplitude_rad = (float)o->amplitude_rad;
-    cfg.traj_duration_s = (float)o->move_s;
-    cfg.enc_counts_per_rev = o->counts_per_rev;
+    if (!(isfinite(o->plant_j_scale) && o->plant_j_scale > 0.5 && o->plant_j_scale < 2.0)) {
+        set_err(err, errlen, "plant inertia scale must be within (0.5, 2)");
+        return -1;
+    }
+    pp->j_kg_m2 *= o->plant_j_scale;
+    cfg->ctrl_mode = (mc_ctrl_mode_t)o->controller;
+    cfg->traj_kind = (o->trajectory == SIM_TRAJ_SINE) ? MC_TRAJ_SINE : MC_TRAJ_MOVE;
+    cfg->traj_amplitude_rad = (float)o->amplitude_rad;
+    cfg->traj_duration_s = (float)o->move_s;
+    cfg->enc_counts_per_rev = o->counts_per_rev;
 
-    mc_status_t st = mc_config_validate(&cfg);
+    mc_status_t st = mc_config_validate(cfg);
     if (st != MC_OK) {
         char msg[96];
         (void)snprintf(msg, sizeof msg, "controller configuration rejected: %s",
                        mc_status_name(st));
         set_err(err, errlen, msg);
+        return -1;
+    }
+    if (!need_fixed) {
+        mcq_config_default(qcfg); /* unused */
+        return 0;
+    }
+    if (sim_config_to_fixed(cfg, qcfg) != 0) {
+        set_err(err, errlen,
+                "configuration outside the fixed-point ranges (docs/fixed_point.md)");
+        return -1;
+    }
+    if (o->vary == SIM_VARY_DESIGN) {
+        /* The exact design inertia, not its float32 rounding. */
+        const double jn = o->delta * j_nom * 1e9;
+        if (!(jn >= 0.5 && jn <= 1e8)) {
+            set_err(err, errlen, "design inertia outside the fixed-point range");
+            return -1;
+        }
+        qcfg->design_j_nkgm2 = (uint32_t)llround(jn);
+    }
+    return 0;
+}
+
+/* The closed loop, optionally with a shadow pipeline in lockstep. */
+static int run_loop(const sim_opts_t *o, sim_result_t *r, sim_lockstep_t *ls, FILE *csv,
+                    char *err, size_t errlen)
+{
+    mc_config_t cfg;
+    mcq_config_t qcfg;
+    plant_params_t pp;
+    const bool need_fixed = ls != NULL || o->arith == SIM_ARITH_FIXED;
+    if (make_config(o, need_fixed, &cfg, &qcfg, &pp, err, errlen) != 0) {
         return -1;
     }
 
@@ -132,19 +342,37 @@ int sim_run(const sim_opts_t *o, sim_result_t *r, FILE *csv, char *err, size_t e
         return -1;
     }
 
-    static mc_app_t app; /* large-ish; one simulated drive per process */
+    /* Large-ish; one simulated drive per process (the HAL port is too). */
+    static sim_drive_t drive;
+    static sim_drive_t shadow;
+    static sim_dref_t dref;
+    const sim_arith_t other = (o->arith == SIM_ARITH_FIXED) ? SIM_ARITH_FLOAT : SIM_ARITH_FIXED;
     hal_host_reset();
     (void)hal_init();
-    st = mc_app_init(&app, &cfg);
+    mc_status_t st = drive_init(&drive, o->arith, &cfg, &qcfg);
+    if (st == MC_OK && ls != NULL) {
+        st = drive_init(&shadow, other, &cfg, &qcfg);
+    }
     if (st == MC_OK) {
-        (void)hal_tick_start(MC_TICK_US, mc_app_tick, &app);
-        hal_host_set_encoder_counts(encoder_read(&enc, plant.theta_rad));
-        st = mc_app_start(&app);
+        (void)hal_tick_start(MC_TICK_US, drive_tick_fn(&drive), drive_ctx(&drive));
+        const int32_t c0 = encoder_read(&enc, plant.theta_rad);
+        hal_host_set_encoder_counts(c0);
+        if (ls != NULL) {
+            st = drive_start(&shadow);
+            dref_init(&dref, &qcfg, c0);
+        }
+        if (st == MC_OK) {
+            st = drive_start(&drive);
+        }
     }
     if (st != MC_OK) {
+        hal_tick_stop();
         free(u_hist);
         set_err(err, errlen, "application failed to start");
         return -1;
+    }
+    if (ls != NULL) {
+        memset(ls, 0, sizeof *ls);
     }
 
     if (csv != NULL) {
@@ -162,12 +390,44 @@ int sim_run(const sim_opts_t *o, sim_result_t *r, FILE *csv, char *err, size_t e
     for (uint32_t k = 0; k < n; ++k) {
         const double theta = plant.theta_rad;
         hal_host_set_encoder_counts(encoder_read(&enc, theta));
+        if (ls != NULL) {
+            /* The shadow sees the same counts; the driver ticks last, so
+             * its DAC code is the one the plant receives. */
+            drive_tick_fn(&shadow)(drive_ctx(&shadow));
+        }
         (void)hal_host_fire_tick();
-        const mc_app_telemetry_t *t = &app.tel;
+        sim_tel_t t;
+        drive_tel(&drive, &t);
 
-        const double ref = (double)t->theta_ref_rad;
+        if (ls != NULL) {
+            sim_tel_t sh;
+            drive_tel(&shadow, &sh);
+            double u_ref;
+            dref_tick(&dref, t.enc_counts, &u_ref);
+            const sim_tel_t *tf = (o->arith == SIM_ARITH_FIXED) ? &sh : &t;
+            const sim_tel_t *tq = (o->arith == SIM_ARITH_FIXED) ? &t : &sh;
+            const double du = fabs(tq->u_v - tf->u_v) / SIM_DAC_LSB_V;
+            const double df = fabs(tf->u_v - u_ref) / SIM_DAC_LSB_V;
+            const double dq = fabs(tq->u_v - u_ref) / SIM_DAC_LSB_V;
+            const uint32_t dc = (uint32_t)abs((int)tq->dac_code - (int)tf->dac_code);
+            ls->max_du_lsb = fmax(ls->max_du_lsb, du);
+            ls->max_du_float_ref_lsb = fmax(ls->max_du_float_ref_lsb, df);
+            ls->max_du_fixed_ref_lsb = fmax(ls->max_du_fixed_ref_lsb, dq);
+            ls->max_dcode = dc > ls->max_dcode ? dc : ls->max_dcode;
+            ls->max_ds_rad_s = fmax(ls->max_ds_rad_s, fabs(tq->s_rad_s - tf->s_rad_s));
+            ls->max_domega_rad_s =
+                fmax(ls->max_domega_rad_s, fabs(tq->omega_est_rad_s - tf->omega_est_rad_s));
+            ls->max_dref_rad =
+                fmax(ls->max_dref_rad, fabs(tq->theta_ref_rad - tf->theta_ref_rad));
+            if (du > 2.0) {
+                ls->ticks_over_2lsb++;
+            }
+            ls->ticks++;
+        }
+
+        const double ref = t.theta_ref_rad;
         const double e = ref - theta;
-        const double u = (double)t->u_v;
+        const double u = t.u_v;
         if (!isfinite(theta) || !isfinite(u) || fabs(theta) > bound_rad) {
             finite_bounded = false;
         }
@@ -178,14 +438,13 @@ int sim_run(const sim_opts_t *o, sim_result_t *r, FILE *csv, char *err, size_t e
             u_max = fabs(u);
         }
         if (k + SIM_FINAL_TICKS >= n) {
-            final_acc += fabs(ref - (double)t->enc_counts * enc.rad_per_count);
+            final_acc += fabs(ref - (double)t.enc_counts * enc.rad_per_count);
         }
         last_err = e;
         u_hist[k] = u;
         if (csv != NULL) {
             fprintf(csv, "%.3f,%.9g,%.9g,%.9g,%.7g,%.7g,%.7g\n", (double)k * SIM_TICK_S,
-                    ref, theta, (double)t->theta_meas_rad, (double)t->omega_est_rad_s, u,
-                    (double)t->s_rad_s);
+                    ref, theta, t.theta_meas_rad, t.omega_est_rad_s, u, t.s_rad_s);
         }
 
         const double u_applied =
@@ -194,29 +453,44 @@ int sim_run(const sim_opts_t *o, sim_result_t *r, FILE *csv, char *err, size_t e
         hal_host_advance_us(MC_TICK_US);
     }
     hal_tick_stop();
+    if (ls != NULL && ls->ticks > 0u) {
+        ls->frac_within_2lsb = 1.0 - (double)ls->ticks_over_2lsb / (double)ls->ticks;
+    }
 
     const uint32_t nf = n < SIM_FINAL_TICKS ? n : SIM_FINAL_TICKS;
-    memset(r, 0, sizeof *r);
-    r->max_error_pct = 100.0 * max_err / theta_amp;
-    r->final_error_counts = (final_acc / (double)nf) / enc.rad_per_count;
-    r->stable = finite_bounded && fabs(last_err) < 0.05 * theta_amp;
-    r->u_max_abs_v = u_max;
-    r->chatter_rms_v = chatter_rms(u_hist, n);
-    r->final_theta_rad = plant.theta_rad;
-    r->ticks = n;
+    if (r != NULL) {
+        memset(r, 0, sizeof *r);
+        r->max_error_pct = 100.0 * max_err / theta_amp;
+        r->final_error_counts = (final_acc / (double)nf) / enc.rad_per_count;
+        r->stable = finite_bounded && fabs(last_err) < 0.05 * theta_amp;
+        r->u_max_abs_v = u_max;
+        r->chatter_rms_v = chatter_rms(u_hist, n);
+        r->final_theta_rad = plant.theta_rad;
+        r->ticks = n;
+    }
     free(u_hist);
     return 0;
+}
+
+int sim_run(const sim_opts_t *o, sim_result_t *r, FILE *csv, char *err, size_t errlen)
+{
+    return run_loop(o, r, NULL, csv, err, errlen);
+}
+
+int sim_lockstep(const sim_opts_t *o, sim_lockstep_t *ls, char *err, size_t errlen)
+{
+    return run_loop(o, NULL, ls, NULL, err, errlen);
 }
 
 void sim_print_json(FILE *f, const sim_opts_t *o, const sim_result_t *r, const char *extra)
 {
     fprintf(f,
-            "{\"controller\": \"%s\", \"arith\": \"float\", \"delta\": %.9g, "
+            "{\"controller\": \"%s\", \"arith\": \"%s\", \"delta\": %.9g, "
             "\"vary\": \"%s\", \"trajectory\": \"%s\", \"duration_s\": %.6g, "
             "\"noise_counts\": %.6g, \"noise_seed\": %llu, \"counts_per_rev\": %u, "
             "\"max_error_pct\": %.6g, \"final_error_counts\": %.6g, "
             "\"stable\": %s, \"u_max_abs_v\": %.6g, \"chatter_rms_v\": %.6g%s}",
-            sim_controller_name(o->controller), o->delta, sim_vary_name(o->vary),
+            sim_controller_name(o->controller), sim_arith_name(o->arith), o->delta, sim_vary_name(o->vary),
             sim_traj_name(o->trajectory), o->duration_s, o->noise_counts,
             (unsigned long long)o->noise_seed, o->counts_per_rev, r->max_error_pct,
             r->final_error_counts, r->stable ? "true" : "false", r->u_max_abs_v,

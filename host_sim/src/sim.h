@@ -9,8 +9,13 @@
 #include <stdint.h>
 #include <stdio.h>
 
+#include "mc_config.h"
+#include "mcq_config.h"
+
 typedef enum { SIM_VARY_DESIGN = 0, SIM_VARY_PAYLOAD = 1 } sim_vary_t;
 typedef enum { SIM_TRAJ_MOVE = 0, SIM_TRAJ_SINE = 1 } sim_traj_t;
+/* Which controller pipeline runs: mc_app (float32) or mcq_app (integer). */
+typedef enum { SIM_ARITH_FLOAT = 0, SIM_ARITH_FIXED = 1 } sim_arith_t;
 
 typedef struct {
     double delta;               /* J_a / J */
@@ -24,6 +29,8 @@ typedef struct {
     uint64_t noise_seed;
     uint32_t counts_per_rev;
     uint32_t plant_substeps;
+    sim_arith_t arith;
+    double plant_j_scale;       /* real inertia multiplier (1): sensitivity probes */
 } sim_opts_t;
 
 typedef struct {
@@ -37,13 +44,38 @@ typedef struct {
 } sim_result_t;
 
 /* Defaults: delta 1, design, paper, move of 1 rad in 1 s, 8 s run, no
- * noise, 90,000 counts/rev, one plant sub-step. */
+ * noise, 90,000 counts/rev, one plant sub-step, float arithmetic. */
 void sim_opts_default(sim_opts_t *o);
 
 /* Names for JSON and tables. */
 const char *sim_vary_name(sim_vary_t v);
 const char *sim_traj_name(sim_traj_t t);
 const char *sim_controller_name(int controller);
+const char *sim_arith_name(sim_arith_t a);
+
+/* The float configuration in the scaled integers of the fixed path
+ * (rounded to nearest); -1 if a value is outside mcq_config_t's ranges. */
+int sim_config_to_fixed(const mc_config_t *f, mcq_config_t *q);
+
+/* Lockstep comparison of the two arithmetics on one plant trajectory:
+ * the o->arith pipeline drives the plant, the other one (and a double-
+ * precision evaluation of the same equations) runs on the very same
+ * encoder counts every tick. Voltages are the clamped controller output
+ * before DAC coding; LSB = 20/65536 V. */
+typedef struct {
+    uint32_t ticks;
+    double max_du_lsb;          /* max |u_fixed - u_float| */
+    uint32_t ticks_over_2lsb;   /* ticks with |u_fixed - u_float| > 2 LSB */
+    double frac_within_2lsb;    /* 1 - ticks_over_2lsb / ticks */
+    uint32_t max_dcode;         /* max |DAC code difference| */
+    double max_du_float_ref_lsb; /* max |u_float - u_double| */
+    double max_du_fixed_ref_lsb; /* max |u_fixed - u_double| */
+    double max_ds_rad_s;        /* max |s_fixed - s_float| */
+    double max_domega_rad_s;    /* max |omega_fixed - omega_float| */
+    double max_dref_rad;        /* max |theta*_fixed - theta*_float| */
+} sim_lockstep_t;
+
+int sim_lockstep(const sim_opts_t *o, sim_lockstep_t *ls, char *err, size_t errlen);
 
 /* Run one experiment. If csv is not NULL, writes the time series (header
  * t_s,theta_ref_rad,theta_rad,theta_meas_rad,omega_est_rad_s,u_v,s).

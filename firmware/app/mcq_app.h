@@ -1,0 +1,52 @@
+/*
+ * mcq_app.h - the drive application on the fixed-point path: the same
+ * 1 ms pipeline as mc_app (encoder -> velocity -> reference -> controller
+ * -> clamp -> DAC code), built from the integer mcq_* stages, for MCUs
+ * without an FPU. Integer only: no float type is touched in this file or
+ * in what it calls (checked on the Cortex-M0 object code by
+ * tools/check.d/15-fixed-m0.sh). Units and Q formats as in the mcq_*
+ * headers and docs/fixed_point.md.
+ */
+#ifndef MCQ_APP_H
+#define MCQ_APP_H
+
+#include <stdbool.h>
+#include <stdint.h>
+#include "mcq_config.h"
+#include "mcq_smc.h"
+#include "mcq_traj.h"
+#include "mcq_vel.h"
+
+typedef struct {
+    int32_t enc_counts;
+    int32_t omega_est_q8;   /* counts/s Q8 */
+    int64_t theta_ref_q16;  /* counts Q16 */
+    int32_t omega_ref_q8;   /* counts/s Q8 */
+    int32_t u_cmd_q24;      /* controller output before the clamp, V Q24 */
+    int32_t u_q24;          /* clamped voltage sent to the DAC, V Q24 */
+    uint16_t dac_code;
+    int64_t s_q16;          /* counts/s Q16 */
+} mcq_app_telemetry_t;
+
+typedef struct {
+    mcq_config_t cfg;
+    mcq_vel_t vel;
+    mcq_traj_t traj;
+    mcq_smc_t smc;
+    int32_t u_limit_q24;
+    bool running;
+    uint32_t ticks;
+    mcq_app_telemetry_t tel;
+} mcq_app_t;
+
+/* Validate cfg and build every stage; the drive starts stopped (0 V). */
+mc_status_t mcq_app_init(mcq_app_t *app, const mcq_config_t *cfg);
+/* Start the configured trajectory from the present encoder position and
+ * enable the amplifier. */
+mc_status_t mcq_app_start(mcq_app_t *app);
+/* Disable the amplifier and hold 0 V. */
+void mcq_app_stop(mcq_app_t *app);
+/* The control tick; ctx is the mcq_app_t (hal_tick_fn_t signature). */
+void mcq_app_tick(void *ctx);
+
+#endif /* MCQ_APP_H */

@@ -1,0 +1,60 @@
+#include "mcq_config.h"
+
+#include <stddef.h>
+
+void mcq_config_default(mcq_config_t *cfg)
+{
+    if (cfg == NULL) {
+        return;
+    }
+    /* Same physical values as mc_config_default(); see the reasons there. */
+    cfg->design_j_nkgm2 = 68700u;     /* 6.87e-5 kg m^2 */
+    cfg->k_unm_per_v = 210000u;       /* 0.21 N m / V */
+    cfg->v_nnms = 1041000u;           /* 1.041e-3 N m s */
+    cfg->gear_ratio_milli = 50000u;   /* 50 */
+    cfg->lambda_mrad_s = 30000u;      /* 30 /s */
+    cfg->rho_mv = 2500u;              /* 2.5 V */
+    cfg->gamma_urad_s = 20000u;       /* 0.02 rad/s */
+    cfg->vel_tau_us = 2000u;          /* 2 ms */
+    cfg->traj_kind = MC_TRAJ_MOVE;
+    cfg->traj_amplitude_urad = 1000000; /* 1 rad */
+    cfg->traj_duration_ms = 1000u;    /* 1 s */
+    cfg->enc_counts_per_rev = MC_ENC_COUNTS_PER_REV_DEFAULT;
+    cfg->u_limit_mv = 10000u;         /* 10 V */
+    cfg->ctrl_mode = MC_CTRL_PAPER;
+}
+
+static int in_range(uint32_t x, uint32_t lo, uint32_t hi)
+{
+    return x >= lo && x <= hi;
+}
+
+mc_status_t mcq_config_validate(const mcq_config_t *cfg)
+{
+    if (cfg == NULL) {
+        return MC_ERR_NULL;
+    }
+    const int32_t a = cfg->traj_amplitude_urad;
+    const int ok = in_range(cfg->design_j_nkgm2, 1u, 100000000u) &&
+                   in_range(cfg->k_unm_per_v, 1u, 100000000u) &&
+                   in_range(cfg->v_nnms, 1u, 1000000000u) &&
+                   in_range(cfg->gear_ratio_milli, 1000u, 1000000u) &&
+                   in_range(cfg->lambda_mrad_s, 1u, 2000000u) &&
+                   in_range(cfg->rho_mv, 1u, 100000u) &&
+                   in_range(cfg->gamma_urad_s, 1u, 10000000u) &&
+                   cfg->vel_tau_us <= 1000000u && a >= -1000000000 && a <= 1000000000 &&
+                   in_range(cfg->traj_duration_ms, 1u, 3600000u) &&
+                   in_range(cfg->enc_counts_per_rev, 4u, 524288u) &&
+                   in_range(cfg->u_limit_mv, 1u, 10000u);
+    if (!ok) {
+        return MC_ERR_RANGE;
+    }
+    if (cfg->ctrl_mode != MC_CTRL_PAPER) {
+        return MC_ERR_RANGE;
+    }
+    if (cfg->traj_kind != MC_TRAJ_MOVE && cfg->traj_kind != MC_TRAJ_SINE &&
+        cfg->traj_kind != MC_TRAJ_HOLD) {
+        return MC_ERR_RANGE;
+    }
+    return MC_OK;
+}

@@ -1,0 +1,185 @@
+#include "mcq_math.h"
+
+int32_t mcq_sat_s32(int64_t x)
+{
+    if (x > INT32_MAX) {
+        return INT32_MAX;
+    }
+    if (x < INT32_MIN) {
+        return INT32_MIN;
+    }
+    return (int32_t)x;
+}
+
+/* |x| as unsigned, defined for INT64_MIN too. */
+static uint64_t mag_s64(int64_t x)
+{
+    return (x < 0) ? (uint64_t)(-(x + 1)) + 1u : (uint64_t)x;
+}
+
+/* Apply a sign to a magnitude, saturating to +/-(2^63 - 1). */
+static int64_t signed_sat(uint64_t m, bool neg)
+{
+    if (m > (uint64_t)INT64_MAX) {
+        m = (uint64_t)INT64_MAX;
+    }
+    return neg ? -(int64_t)m : (int64_t)m;
+}
+
+int64_t mcq_rshift_round_s64(int64_t x, unsigned sh)
+{
+    const uint64_t m = mag_s64(x);
+    /* m <= 2^63, so m + 2^(sh-1) <= 2^63 + 2^61 cannot wrap. */
+    const uint64_t r = (m + (1ull << (sh - 1u))) >> sh;
+    return signed_sat(r, x < 0);
+}
+
+int64_t mcq_mul_s64_s32_rshift(int64_t a, int32_t b, unsigned sh)
+{
+    const bool neg = (a < 0) != (b < 0);
+    const uint64_t ua = mag_s64(a);
+    const uint64_t ub = (b < 0) ? (uint64_t)(-(int64_t)b) : (uint64_t)b;
+    const uint64_t ph = (ua >> 32) * ub;          /* <= 2^31 * 2^31 */
+    const uint64_t pl = (ua & 0xFFFFFFFFull) * ub; /* < 2^32 * 2^31 */
+    uint64_t r;
+    if (sh <= 32u) {
+        const unsigned up = 32u - sh;
+        if (ph > ((uint64_t)INT64_MAX >> up)) {
+            return signed_sat(UINT64_MAX, neg);
+        }
+        r = (ph << up) + ((pl + (1ull << (sh - 1u))) >> sh);
+    } else {
+        /* p = T 2^32 + low with low < 2^32: the low word cannot change
+         * floor((p + 2^(sh-1)) / 2^sh). */
+        const uint64_t t = ph + (pl >> 32);
+        r = (t + (1ull << (sh - 33u))) >> (sh - 32u);
+    }
+    return signed_sat(r, neg);
+}
+
+/* Number of significant bits of x (0 for 0), 6 fixed steps. */
+static unsigned bit_length_u64(uint64_t x)
+{
+    unsigned n = 0u;
+    if (x >> 32) {
+        x >>= 32;
+        n += 32u;
+    }
+    if (x >> 16) {
+        x >>= 16;
+        n += 16u;
+    }
+    if (x >> 8) {
+        x >>= 8;
+        n += 8u;
+    }
+    if (x >> 4) {
+        x >>= 4;
+        n += 4u;
+    }
+    if (x >> 2) {
+        x >>= 2;
+        n += 2u;
+    }
+    if (x >> 1) {
+        x >>= 1;
+        n += 1u;
+    }
+    return n + (unsigned)x;
+}
+
+uint32_t mcq_div_q30(uint64_t num, uint64_t den)
+{
+    if (den == 0u) {
+        return 0u;
+    }
+    if (num >= den) {
+        return 1u << 30;
+    }
+    /* Shift so the divisor is below 2^31: the remainder then fits 32 bits. */
+    const unsigned k = bit_length_u64(den >> 31);
+    const uint32_t d = (uint32_t)(den >> k);
+    uint32_t r = (uint32_t)(num >> k);
+    uint32_t q = 0u;
+    for (unsigned i = 0u; i < 31u; ++i) {
+        r <<= 1;
+        q <<= 1;
+        if (r >= d) {
+            r -= d;
+            q |= 1u;
+        }
+    }
+    /* q = floor(2^31 num / den) < 2^31; halve with rounding. */
+    return (q + 1u) >> 1;
+}
+
+/* c_k = round(2^30 (pi/2)^(2k+1) / (2k+1)!), k = 0..6. */
+static const int64_t sin_coef_q30[7] = {1686629713, 693598668, 85569306, 5026995,
+                                        172272,     3864,      61};
+
+/* sin(pi x / 2) for x = f / 2^30 in [0, 1], Q30 in and out. */
+static int64_t sin_quarter_q30(int64_t f)
+{
+    const int64_t x2 = mcq_rshift_round_s64(f * f, 30);
+    int64_t y = sin_coef_q30[6];
+    for (int k = 5; k >= 0; --k) {
+        y = sin_coef_q30[k] - mcq_rshift_round_s64(y * x2, 30);
+    }
+    return mcq_rshift_round_s64(y * f, 30);
+}
+
+int32_t mcq_sin_q30(uint32_t phase_q32)
+{
+    const uint32_t quadrant = phase_q32 >> 30;
+    int64_t f = (int64_t)(phase_q32 & 0x3FFFFFFFu);
+    if (quadrant == 1u || quadrant == 3u) {
+        f = (1ll << 30) - f; /* sin(pi/2 + y) = sin(pi/2 - y) */
+    }
+    const int64_t s = sin_quarter_q30(f);
+    return (int32_t)((quadrant >= 2u) ? -s : s);
+}
+
+int32_t mcq_cos_q30(uint32_t phase_q32)
+{
+    return mcq_sin_q30(phase_q32 + (1u << 30)); /* wraps modulo 2^32 */
+}
+
+bool mcq_muldiv_u64(uint64_t a, uint64_t b, uint64_t c, uint64_t max, uint64_t *out)
+{
+    if (c == 0u) {
+        return false;
+    }
+    const uint64_t a0 = a & 0xFFFFFFFFull, a1 = a >> 32;
+    const uint64_t b0 = b & 0xFFFFFFFFull, b1 = b >> 32;
+    const uint64_t p00 = a0 * b0, p01 = a0 * b1, p10 = a1 * b0, p11 = a1 * b1;
+    /* 128-bit sum hi:lo of p11 2^64 + (p01 + p10) 2^32 + p00. */
+    const uint64_t mid = (p00 >> 32) + (p01 & 0xFFFFFFFFull) + (p10 & 0xFFFFFFFFull);
+    uint64_t lo = (p00 & 0xFFFFFFFFull) | (mid << 32);
+    uint64_t hi = p11 + (p01 >> 32) + (p10 >> 32) + (mid >> 32);
+    /* + c/2 for round-half-up. */
+    const uint64_t half = c >> 1;
+    lo += half;
+    if (lo < half) {
+        hi++;
+    }
+    if (hi >= c) {
+        return false; /* quotient >= 2^64 */
+    }
+    uint64_t r = hi;
+    uint64_t q = 0u;
+    for (int i = 63; i >= 0; --i) {
+        const bool carry = (r >> 63) != 0u;
+        r = (r << 1) | (lo >> 63);
+        lo <<= 1;
+        q <<= 1;
+        if (carry || r >= c) {
+            r -= c;
+            q |= 1u;
+        }
+    }
+    if (q > max) {
+        return false;
+    }
+    *out = q;
+    return true;
+}

@@ -1,0 +1,172 @@
+#include "mcq_traj.h"
+
+#include <stddef.h>
+#include "mcq_math.h"
+
+#define Q30_ONE (1ll << 30)
+#define MAX_AMP_Q16 (1ll << 47)
+
+static int64_t apply_sign(uint64_t m, bool neg)
+{
+    return neg ? -(int64_t)m : (int64_t)m;
+}
+
+mc_status_t mcq_traj_urad_to_q16(int64_t urad, uint32_t cpr, int64_t *out_q16)
+{
+    const bool neg = urad < 0;
+    const uint64_t m = neg ? (uint64_t)(-urad) : (uint64_t)urad;
+    if (m > 4000000000000ull) { /* 4e6 rad: keeps m * cpr below 2^64 */
+        return MC_ERR_RANGE;
+    }
+    uint64_t q;
+    /* urad cpr 2^48 / (2 pi 2^32 1e6) = urad 1e-6 cpr 2^16 / (2 pi) */
+    if (!mcq_muldiv_u64(m * cpr, 1ull << 48, MCQ_TWO_PI_Q32 * 1000000u,
+                        (uint64_t)MAX_AMP_Q16, &q)) {
+        return MC_ERR_RANGE;
+    }
+    *out_q16 = apply_sign(q, neg);
+    return MC_OK;
+}
+
+mc_status_t mcq_traj_start(mcq_traj_t *tr, mc_traj_kind_t kind, int32_t theta0_counts,
+                           int32_t amplitude_urad, uint32_t duration_ms, uint32_t cpr)
+{
+    if (tr == NULL) {
+        return MC_ERR_NULL;
+    }
+    if (duration_ms < 1u || duration_ms > 3600000u || cpr < 4u) {
+        return MC_ERR_RANGE;
+    }
+    if (kind != MC_TRAJ_MOVE && kind != MC_TRAJ_SINE && kind != MC_TRAJ_HOLD) {
+        return MC_ERR_RANGE;
+    }
+    int64_t amp_q16;
+    mc_status_t st = mcq_traj_urad_to_q16(amplitude_urad, cpr, &amp_q16);
+    if (st != MC_OK) {
+        return st;
+    }
+    const bool neg = amp_q16 < 0;
+    const uint64_t amp_m = neg ? (uint64_t)(-amp_q16) : (uint64_t)amp_q16;
+    const uint64_t n = duration_ms; /* 1 tick = 1 ms */
+    /* Peak omega* must fit the Q8 velocity format with margin: 1.875 A/D
+     * (MOVE) or pi A/D (SINE) below 2^22 counts/s, i.e. the gains below
+     * 2^37 in Q16. */
+    const uint64_t gain_max = 1ull << 37;
+    uint64_t vel_gain;
+    if (kind == MC_TRAJ_SINE) {
+        /* (A/2)(2 pi / D) = A pi 1000 / N, in counts/s Q16. */
+        st = mcq_muldiv_u64(amp_m * 500u, MCQ_TWO_PI_Q32, n << 32, gain_max, &vel_gain)
+                 ? MC_OK
+                 : MC_ERR_RANGE;
+    } else {
+        st = mcq_muldiv_u64(amp_m, 1000u, n, gain_max, &vel_gain) ? MC_OK : MC_ERR_RANGE;
+    }
+    if (st != MC_OK) {
+        return st;
+    }
+    tr->kind = kind;
+    tr->theta0_q16 = (int64_t)theta0_counts * 65536;
+    tr->amp_q16 = amp_q16;
+    tr->half_amp_q16 = apply_sign((amp_m + 1u) >> 1, neg);
+    tr->vel_gain_q16 = apply_sign(vel_gain, neg);
+    tr->duration_ticks = (uint32_t)n;
+    tr->inv_n_q52 = ((1ull << 52) + n / 2u) / n;
+    tr->tick = 0u;
+    tr->phase_tick = 0u;
+    return MC_OK;
+}
+
+mc_status_t mcq_traj_init(mcq_traj_t *tr, const mcq_config_t *cfg, int32_t theta0_counts)
+{
+    const mc_status_t st = mcq_config_validate(cfg);
+    if (st != MC_OK) {
+        return st;
+    }
+    return mcq_traj_start(tr, cfg->traj_kind, theta0_counts, cfg->traj_amplitude_urad,
+                          cfg->traj_duration_ms, cfg->enc_counts_per_rev);
+}
+
+void mcq_traj_reset(mcq_traj_t *tr)
+{
+    tr->tick = 0u;
+    tr->phase_tick = 0u;
+}
+
+/* round(a b / 2^30) for b a Q30 value that fits int32. */
+static int64_t mul_q30(int64_t a, int64_t b_q30)
+{
+    return mcq_mul_s64_s32_rshift(a, (int32_t)b_q30, 30);
+}
+
+static mcq_ref_t quintic(const mcq_traj_t *tr)
+{
+    mcq_ref_t r;
+    if (tr->tick >= tr->duration_ticks) {
+        r.theta_q16 = tr->theta0_q16 + tr->amp_q16;
+        r.omega_q8 = 0;
+        return r;
+    }
+    /* tick < N <= 3.6e6 and inv_n <= 2^52: the product is below 2^53. */
+    const int64_t x = (int64_t)(((uint64_t)tr->tick * tr->inv_n_q52 + (1ull << 21)) >> 22);
+    const int64_t x2 = mcq_rshift_round_s64(x * x, 30);
+    const int64_t x3 = mcq_rshift_round_s64(x2 * x, 30);
+    const int64_t x4 = mcq_rshift_round_s64(x3 * x, 30);
+    const int64_t x5 = mcq_rshift_round_s64(x4 * x, 30);
+    /* p in [0, 1], p' in [0, 1.875]: both fit int32 in Q30. */
+    int64_t p = 10 * x3 - 15 * x4 + 6 * x5;
+    int64_t dp = 30 * x2 - 60 * x3 + 30 * x4;
+    p = (p < 0) ? 0 : ((p > Q30_ONE) ? Q30_ONE : p);
+    dp = (dp < 0) ? 0 : dp;
+    r.theta_q16 = tr->theta0_q16 + mul_q30(tr->amp_q16, p);
+    r.omega_q8 = mcq_sat_s32(mcq_mul_s64_s32_rshift(tr->vel_gain_q16, (int32_t)dp, 38));
+    return r;
+}
+
+static mcq_ref_t raised_cosine(const mcq_traj_t *tr)
+{
+    mcq_ref_t r;
+    /* phase_tick < N, so the product is below 2^52 and the phase < 2^32
+     * except when rounding reaches a full turn, which wraps to 0. */
+    const uint32_t ph =
+        (uint32_t)(((uint64_t)tr->phase_tick * tr->inv_n_q52 + (1ull << 19)) >> 20);
+    const int64_t c = mcq_cos_q30(ph);
+    const int64_t s = mcq_sin_q30(ph);
+    /* (A/2)(1 - c) = A/2 - (A/2) c: 1 - c reaches 2^31, beyond int32. */
+    r.theta_q16 = tr->theta0_q16 + tr->half_amp_q16 - mul_q30(tr->half_amp_q16, c);
+    r.omega_q8 = mcq_sat_s32(mcq_mul_s64_s32_rshift(tr->vel_gain_q16, (int32_t)s, 38));
+    return r;
+}
+
+mcq_ref_t mcq_traj_step(mcq_traj_t *tr)
+{
+    mcq_ref_t r;
+    switch (tr->kind) {
+    case MC_TRAJ_MOVE:
+        r = quintic(tr);
+        break;
+    case MC_TRAJ_SINE:
+        r = raised_cosine(tr);
+        break;
+    case MC_TRAJ_HOLD:
+    default:
+        r.theta_q16 = tr->theta0_q16;
+        r.omega_q8 = 0;
+        break;
+    }
+    if (tr->tick < UINT32_MAX) {
+        tr->tick++;
+    }
+    tr->phase_tick = (tr->phase_tick + 1u >= tr->duration_ticks) ? 0u : tr->phase_tick + 1u;
+    return r;
+}
+
+int mcq_traj_done(const mcq_traj_t *tr)
+{
+    if (tr->kind == MC_TRAJ_HOLD) {
+        return 1;
+    }
+    if (tr->kind == MC_TRAJ_MOVE) {
+        return tr->tick >= tr->duration_ticks ? 1 : 0;
+    }
+    return 0;
+}

@@ -1,0 +1,61 @@
+/*
+ * mcq_traj.h - fixed-point twin of mc_traj (same three kinds, same
+ * formulas; see mc_traj.h), in encoder counts.
+ *
+ * Formats:
+ *   theta*     counts in Q16, int64: multi-turn (|theta0| < 2^31 counts
+ *              plus |A| < 2^27 counts) at 1/65536 count (1.1e-9 rad at
+ *              90,000 counts/rev), so lambda * (theta* rounding) stays four
+ *              orders below gamma.
+ *   omega*     counts/s in Q8, int32 (the format of mcq_vel).
+ *   x = t/D    Q30: round(tick * round(2^52/N) / 2^22), N = D in ticks;
+ *              no division in the tick (error < 2^-30 + N 2^-53).
+ *   phase      turns in Q32 (uint32, wraps): round(k * round(2^52/N) / 2^20)
+ *              with k = tick mod N kept as a wrapping counter.
+ * MOVE:  p, p' by Horner-free powers x^2..x^5 in Q30 (each product rounded:
+ *        |p error| <= 2^-27), theta* = theta0 + A p, omega* = (A/D) p'.
+ * SINE:  theta* = theta0 + (A/2)(1 - cos), omega* = (A/2)(2 pi/D) sin, with
+ *        mcq_sin_q30 (<= 8 LSB of Q30, 7.5e-9).
+ * Every product is the exactly rounded mcq_mul_s64_s32_rshift; the gains
+ * A (Q16 counts), A/D and pi A/D (Q16 counts/s) are derived once, in
+ * integers, and rejected (MC_ERR_RANGE) if the peak omega* would not fit
+ * omega's format or theta* could leave int64 Q16 with margin.
+ */
+#ifndef MCQ_TRAJ_H
+#define MCQ_TRAJ_H
+
+#include <stdint.h>
+#include "mcq_config.h"
+
+typedef struct {
+    int64_t theta_q16;      /* counts, Q16 */
+    int32_t omega_q8;       /* counts/s, Q8 */
+} mcq_ref_t;
+
+typedef struct {
+    mc_traj_kind_t kind;
+    int64_t theta0_q16;
+    int64_t amp_q16;        /* A in counts, Q16 */
+    int64_t half_amp_q16;   /* A/2 */
+    int64_t vel_gain_q16;   /* MOVE: A/D; SINE: (A/2)(2 pi / D); counts/s Q16 */
+    uint32_t duration_ticks;
+    uint64_t inv_n_q52;     /* round(2^52 / N) */
+    uint32_t tick;          /* ticks since start, saturates */
+    uint32_t phase_tick;    /* tick mod N */
+} mcq_traj_t;
+
+/* Counts Q16 of an angle in micro-radians at cpr counts/rev:
+ * round(urad 1e-6 cpr 2^16 / (2 pi)). MC_ERR_RANGE beyond 2^47. */
+mc_status_t mcq_traj_urad_to_q16(int64_t urad, uint32_t cpr, int64_t *out_q16);
+
+/* Configure from cfg (kind, amplitude, duration) starting at theta0. */
+mc_status_t mcq_traj_init(mcq_traj_t *tr, const mcq_config_t *cfg, int32_t theta0_counts);
+/* New segment: amplitude in urad, duration in ms (ranges of mcq_config_t). */
+mc_status_t mcq_traj_start(mcq_traj_t *tr, mc_traj_kind_t kind, int32_t theta0_counts,
+                           int32_t amplitude_urad, uint32_t duration_ms, uint32_t cpr);
+void mcq_traj_reset(mcq_traj_t *tr);
+/* Reference at the current tick, then advance one tick. Cannot fail. */
+mcq_ref_t mcq_traj_step(mcq_traj_t *tr);
+int mcq_traj_done(const mcq_traj_t *tr);
+
+#endif /* MCQ_TRAJ_H */

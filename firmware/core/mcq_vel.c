@@ -1,0 +1,44 @@
+#include "mcq_vel.h"
+
+#include <stddef.h>
+#include "mcq_math.h"
+
+mc_status_t mcq_vel_init(mcq_vel_t *vel, const mcq_config_t *cfg)
+{
+    if (vel == NULL) {
+        return MC_ERR_NULL;
+    }
+    const mc_status_t st = mcq_config_validate(cfg);
+    if (st != MC_OK) {
+        return st;
+    }
+    /* Configuration time: one integer division, rounded to nearest. */
+    const uint64_t den = (uint64_t)cfg->vel_tau_us + 1000u;
+    vel->alpha_q30 = (int32_t)((((uint64_t)1000u << 30) + den / 2u) / den);
+    mcq_vel_reset(vel);
+    return MC_OK;
+}
+
+void mcq_vel_reset(mcq_vel_t *vel)
+{
+    vel->prev_counts = 0;
+    vel->primed = false;
+    vel->omega_q8 = 0;
+}
+
+int32_t mcq_vel_step(mcq_vel_t *vel, int32_t counts)
+{
+    if (!vel->primed) {
+        vel->prev_counts = counts;
+        vel->primed = true;
+        return vel->omega_q8;
+    }
+    /* Modular difference: correct across the int32 wrap of the counter. */
+    const int32_t dc = (int32_t)((uint32_t)counts - (uint32_t)vel->prev_counts);
+    vel->prev_counts = counts;
+    const int32_t raw_q8 = mcq_sat_s32((int64_t)dc * (1000 << MCQ_OMEGA_FRAC_BITS));
+    const int64_t diff = (int64_t)raw_q8 - vel->omega_q8;
+    const int64_t step = mcq_rshift_round_s64(diff * vel->alpha_q30, 30);
+    vel->omega_q8 = mcq_sat_s32((int64_t)vel->omega_q8 + step);
+    return vel->omega_q8;
+}
