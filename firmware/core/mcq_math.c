@@ -135,7 +135,9 @@ int32_t mcq_sin_q30(uint32_t phase_q32)
     if (quadrant == 1u || quadrant == 3u) {
         f = (1ll << 30) - f; /* sin(pi/2 + y) = sin(pi/2 - y) */
     }
-    const int64_t s = sin_quarter_q30(f);
+    int64_t s = sin_quarter_q30(f);
+    /* The rounded coefficients overshoot 1 by one LSB at a quarter turn. */
+    s = (s > (1ll << 30)) ? (1ll << 30) : ((s < 0) ? 0 : s);
     return (int32_t)((quadrant >= 2u) ? -s : s);
 }
 

@@ -14,8 +14,9 @@
 #include <stdbool.h>
 #include <stdint.h>
 
-/* 2*pi in Q32 (round(2 pi 2^32), relative error 1.3e-11). */
-#define MCQ_TWO_PI_Q32 26986075409ull
+/* 2*pi in Q40: round(2 pi 2^40), relative error 4e-14. 43 bits, so
+ * 2 pi 1e6 (Q40) still fits 64 bits for the configuration-time muldivs. */
+#define MCQ_TWO_PI_Q40 6908435304715ull
 
 /* Saturate to int32. */
 int32_t mcq_sat_s32(int64_t x);

@@ -24,10 +24,10 @@ mc_status_t mcq_smc_init(mcq_smc_t *smc, const mcq_config_t *cfg)
     g.lambda_q20 = (uint32_t)((((uint64_t)cfg->lambda_mrad_s << 20) + 500u) / 1000u);
 
     /* gamma_c = gamma 1e-6 cpr / (2 pi) counts/s, Q16:
-     * gamma_u cpr 2^48 / (2 pi 2^32 1e6). Bounded by 2^40. */
+     * gamma_u cpr 2^56 / (2 pi 2^40 1e6). Bounded by 2^40. */
     uint64_t gq;
-    if (!mcq_muldiv_u64((uint64_t)cfg->gamma_urad_s * cpr, 1ull << 48,
-                        MCQ_TWO_PI_Q32 * 1000000u, 1ull << 40, &gq) ||
+    if (!mcq_muldiv_u64((uint64_t)cfg->gamma_urad_s * cpr, 1ull << 56,
+                        MCQ_TWO_PI_Q40 * 1000000u, 1ull << 40, &gq) ||
         gq == 0u) {
         return MC_ERR_RANGE;
     }
@@ -47,7 +47,7 @@ mc_status_t mcq_smc_init(mcq_smc_t *smc, const mcq_config_t *cfg)
     /* kc = k_eq 1e-9 2 pi / cpr, Q48: keq_n 2 pi 2^48 / (cpr 1e9). The
      * limit keeps kc * omega (|omega| < 2^31 in Q8) inside int64. */
     uint64_t kc_m;
-    if (!mcq_muldiv_u64(keq_m, MCQ_TWO_PI_Q32 << 16, cpr * 1000000000u, 1ull << 62,
+    if (!mcq_muldiv_u64(keq_m, MCQ_TWO_PI_Q40 << 8, cpr * 1000000000u, 1ull << 62,
                         &kc_m)) {
         return MC_ERR_RANGE;
     }

@@ -1,5 +1,6 @@
 #include "mcq_traj.h"
 
+#include <stdbool.h>
 #include <stddef.h>
 #include "mcq_math.h"
 
@@ -19,8 +20,8 @@ mc_status_t mcq_traj_urad_to_q16(int64_t urad, uint32_t cpr, int64_t *out_q16)
         return MC_ERR_RANGE;
     }
     uint64_t q;
-    /* urad cpr 2^48 / (2 pi 2^32 1e6) = urad 1e-6 cpr 2^16 / (2 pi) */
-    if (!mcq_muldiv_u64(m * cpr, 1ull << 48, MCQ_TWO_PI_Q32 * 1000000u,
+    /* urad cpr 2^56 / (2 pi 2^40 1e6) = urad 1e-6 cpr 2^16 / (2 pi) */
+    if (!mcq_muldiv_u64(m * cpr, 1ull << 56, MCQ_TWO_PI_Q40 * 1000000u,
                         (uint64_t)MAX_AMP_Q16, &q)) {
         return MC_ERR_RANGE;
     }
@@ -55,7 +56,7 @@ mc_status_t mcq_traj_start(mcq_traj_t *tr, mc_traj_kind_t kind, int32_t theta0_c
     uint64_t vel_gain;
     if (kind == MC_TRAJ_SINE) {
         /* (A/2)(2 pi / D) = A pi 1000 / N, in counts/s Q16. */
-        st = mcq_muldiv_u64(amp_m * 500u, MCQ_TWO_PI_Q32, n << 32, gain_max, &vel_gain)
+        st = mcq_muldiv_u64(amp_m * 500u, MCQ_TWO_PI_Q40, n << 40, gain_max, &vel_gain)
                  ? MC_OK
                  : MC_ERR_RANGE;
     } else {
@@ -107,15 +108,24 @@ static mcq_ref_t quintic(const mcq_traj_t *tr)
         return r;
     }
     /* tick < N <= 3.6e6 and inv_n <= 2^52: the product is below 2^53. */
-    const int64_t x = (int64_t)(((uint64_t)tr->tick * tr->inv_n_q52 + (1ull << 21)) >> 22);
-    const int64_t x2 = mcq_rshift_round_s64(x * x, 30);
-    const int64_t x3 = mcq_rshift_round_s64(x2 * x, 30);
-    const int64_t x4 = mcq_rshift_round_s64(x3 * x, 30);
-    const int64_t x5 = mcq_rshift_round_s64(x4 * x, 30);
+    const int64_t x_in = (int64_t)(((uint64_t)tr->tick * tr->inv_n_q52 + (1ull << 21)) >> 22);
+    /* As mc_traj: the second half is evaluated at y = 1 - x with
+     * p(x) = 1 - p(y), p'(x) = p'(y), where the powers are small. */
+    const bool mirror = x_in > (Q30_ONE >> 1);
+    const int64_t x = mirror ? Q30_ONE - x_in : x_in;
+    /* Powers in Q40 from the exact Q60 square (x <= 2^29 fits int32):
+     * each rounded to 0.5 LSB of Q40, so p and p' carry < 30 LSB of Q40
+     * (2.7e-11) before their final rounding to Q30. */
+    const int64_t x2_q60 = x * x;
+    const int64_t x2 = mcq_rshift_round_s64(x2_q60, 20);
+    const int64_t x3 = mcq_mul_s64_s32_rshift(x2_q60, (int32_t)x, 50);
+    const int64_t x4 = mcq_mul_s64_s32_rshift(x3, (int32_t)x, 30);
+    const int64_t x5 = mcq_mul_s64_s32_rshift(x4, (int32_t)x, 30);
     /* p in [0, 1], p' in [0, 1.875]: both fit int32 in Q30. */
-    int64_t p = 10 * x3 - 15 * x4 + 6 * x5;
-    int64_t dp = 30 * x2 - 60 * x3 + 30 * x4;
+    int64_t p = mcq_rshift_round_s64(10 * x3 - 15 * x4 + 6 * x5, 10);
+    int64_t dp = mcq_rshift_round_s64(30 * x2 - 60 * x3 + 30 * x4, 10);
     p = (p < 0) ? 0 : ((p > Q30_ONE) ? Q30_ONE : p);
+    p = mirror ? Q30_ONE - p : p;
     dp = (dp < 0) ? 0 : dp;
     r.theta_q16 = tr->theta0_q16 + mul_q30(tr->amp_q16, p);
     r.omega_q8 = mcq_sat_s32(mcq_mul_s64_s32_rshift(tr->vel_gain_q16, (int32_t)dp, 38));

@@ -12,8 +12,10 @@
  *              no division in the tick (error < 2^-30 + N 2^-53).
  *   phase      turns in Q32 (uint32, wraps): round(k * round(2^52/N) / 2^20)
  *              with k = tick mod N kept as a wrapping counter.
- * MOVE:  p, p' by Horner-free powers x^2..x^5 in Q30 (each product rounded:
- *        |p error| <= 2^-27), theta* = theta0 + A p, omega* = (A/D) p'.
+ * MOVE:  second half mirrored (p(x) = 1 - p(1-x), as mc_traj); powers
+ *        x^2..x^5 in Q40 from the exact Q60 square, p and p' rounded to
+ *        Q30: |p error| <= 0.5 LSB + p' * (x rounding 2^-31) < 1.5 LSB of
+ *        Q30 (1.4e-9); theta* = theta0 + A p, omega* = (A/D) p'.
  * SINE:  theta* = theta0 + (A/2)(1 - cos), omega* = (A/2)(2 pi/D) sin, with
  *        mcq_sin_q30 (<= 8 LSB of Q30, 7.5e-9).
  * Every product is the exactly rounded mcq_mul_s64_s32_rshift; the gains

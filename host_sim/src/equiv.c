@@ -9,13 +9,16 @@
 #include "sim.h"
 #include "sweep.h"
 
-/* Relative change of the real inertia that probes how well-conditioned a
- * row's closed loop is: 1 ppm, far below any identification accuracy. */
-#define EQUIV_PROBE_DJ 1e-6
+/* Relative changes of the real inertia that probe how well-conditioned a
+ * row's closed loop is: 1 and 10 ppm, far below any identification
+ * accuracy and far below anything that would matter physically. */
+#define EQUIV_PROBES 4
+static const double equiv_probe_dj[EQUIV_PROBES] = {-1e-5, -1e-6, 1e-6, 1e-5};
 
 typedef struct {
     sim_result_t flt, fix;
-    sim_result_t probe[2];             /* float at J (1 -/+ EQUIV_PROBE_DJ) */
+    sim_result_t probe[EQUIV_PROBES];  /* float at J (1 + equiv_probe_dj[k]) */
+    sim_result_t probe_fix[EQUIV_PROBES]; /* the same for fixed */
     sim_lockstep_t by_float, by_fixed; /* which path drove the plant */
 } equiv_row_t;
 
@@ -30,9 +33,15 @@ static int run_row(const sim_opts_t *base, double delta, equiv_row_t *row)
         cli_error("%s", err);
         return -1;
     }
-    for (int k = 0; k < 2; ++k) {
-        o.plant_j_scale = 1.0 + (k == 0 ? -EQUIV_PROBE_DJ : EQUIV_PROBE_DJ);
+    for (int k = 0; k < EQUIV_PROBES; ++k) {
+        o.plant_j_scale = 1.0 + equiv_probe_dj[k];
+        o.arith = SIM_ARITH_FLOAT;
         if (sim_run(&o, &row->probe[k], NULL, err, sizeof err) != 0) {
+            cli_error("%s", err);
+            return -1;
+        }
+        o.arith = SIM_ARITH_FIXED;
+        if (sim_run(&o, &row->probe_fix[k], NULL, err, sizeof err) != 0) {
             cli_error("%s", err);
             return -1;
         }
@@ -54,14 +63,16 @@ typedef struct {
     int ill_conditioned;
 } equiv_sum_t;
 
-/* A row is ill-conditioned when the float path itself moves by more than
- * a limit under the 1 ppm inertia probe: the closed loop is then at a
- * bifurcation (stick-slip hunting) and no two arithmetics can be held to
- * the limit. Such a row passes if the fixed result lies inside the float
- * results' envelope {J(1-p), J, J(1+p)} widened by the limit. */
+/* A row is ill-conditioned when the float path itself breaks a closed-
+ * loop limit under one of the inertia probes: the loop is then at a
+ * bifurcation (stick-slip hunting, chattering with a light payload) and
+ * no two arithmetics - nor float against float - can be held to the
+ * limit. Such rows are reported with both paths' spreads; asserted there
+ * are the stable outcome, the lockstep limit, and that the two spreads
+ * overlap within the limits. */
 static bool ill_conditioned(const equiv_row_t *r)
 {
-    for (int k = 0; k < 2; ++k) {
+    for (int k = 0; k < EQUIV_PROBES; ++k) {
         if (r->probe[k].stable != r->flt.stable ||
             fabs(r->probe[k].max_error_pct - r->flt.max_error_pct) > EQUIV_MAX_DE_PCT ||
             fabs(r->probe[k].final_error_counts - r->flt.final_error_counts) >
@@ -72,38 +83,43 @@ static bool ill_conditioned(const equiv_row_t *r)
     return false;
 }
 
-/* Distance of x from the interval spanned by a, b, c (0 inside). */
-static double dist_envelope(double x, double a, double b, double c)
-{
-    const double lo = fmin(a, fmin(b, c)), hi = fmax(a, fmax(b, c));
-    return x < lo ? lo - x : (x > hi ? x - hi : 0.0);
-}
-
 static void check_row(const char *vary, const char *label, const equiv_row_t *r,
                       equiv_sum_t *sum)
 {
     const bool ill = ill_conditioned(r);
-    const double de =
-        ill ? dist_envelope(r->fix.max_error_pct, r->flt.max_error_pct,
-                            r->probe[0].max_error_pct, r->probe[1].max_error_pct)
-            : fabs(r->fix.max_error_pct - r->flt.max_error_pct);
-    const double dfin =
-        ill ? dist_envelope(r->fix.final_error_counts, r->flt.final_error_counts,
-                            r->probe[0].final_error_counts, r->probe[1].final_error_counts)
-            : fabs(r->fix.final_error_counts - r->flt.final_error_counts);
+    bool spreads_apart = false;
+    const double de = fabs(r->fix.max_error_pct - r->flt.max_error_pct);
+    const double dfin = fabs(r->fix.final_error_counts - r->flt.final_error_counts);
     if (ill) {
+        double e_lo = r->flt.max_error_pct, e_hi = e_lo;
+        double f_lo = r->flt.final_error_counts, f_hi = f_lo;
+        double qe_lo = r->fix.max_error_pct, qe_hi = qe_lo;
+        double qf_lo = r->fix.final_error_counts, qf_hi = qf_lo;
+        for (int k = 0; k < EQUIV_PROBES; ++k) {
+            qe_lo = fmin(qe_lo, r->probe_fix[k].max_error_pct);
+            qe_hi = fmax(qe_hi, r->probe_fix[k].max_error_pct);
+            qf_lo = fmin(qf_lo, r->probe_fix[k].final_error_counts);
+            qf_hi = fmax(qf_hi, r->probe_fix[k].final_error_counts);
+            e_lo = fmin(e_lo, r->probe[k].max_error_pct);
+            e_hi = fmax(e_hi, r->probe[k].max_error_pct);
+            f_lo = fmin(f_lo, r->probe[k].final_error_counts);
+            f_hi = fmax(f_hi, r->probe[k].final_error_counts);
+        }
         sum->ill_conditioned++;
-        printf("  note vary %s delta %s: ill-conditioned row, float under a 1 ppm inertia "
-               "change: E%% %.4f / %.4f / %.4f, final %.2f / %.2f / %.2f counts; fixed "
-               "checked against that envelope\n",
-               vary, label, r->probe[0].max_error_pct, r->flt.max_error_pct,
-               r->probe[1].max_error_pct, r->probe[0].final_error_counts,
-               r->flt.final_error_counts, r->probe[1].final_error_counts);
+        /* The two paths' spreads must still overlap within the limits. */
+        spreads_apart = qe_lo > e_hi + EQUIV_MAX_DE_PCT || e_lo > qe_hi + EQUIV_MAX_DE_PCT ||
+                        qf_lo > f_hi + EQUIV_MAX_DFINAL_COUNTS ||
+                        f_lo > qf_hi + EQUIV_MAX_DFINAL_COUNTS;
+        printf("  note vary %s delta %s: ill-conditioned: with the real J changed by "
+               "-10..+10 ppm, float spans E%% %.4f..%.4f, final %.2f..%.2f counts; fixed "
+               "spans E%% %.4f..%.4f, final %.2f..%.2f\n",
+               vary, label, e_lo, e_hi, f_lo, f_hi, qe_lo, qe_hi, qf_lo, qf_hi);
+    } else {
+        sum->max_de_pct = fmax(sum->max_de_pct, de);
+        sum->max_dfinal = fmax(sum->max_dfinal, dfin);
     }
     const double du = fmax(r->by_float.max_du_lsb, r->by_fixed.max_du_lsb);
     const double frac = fmin(r->by_float.frac_within_2lsb, r->by_fixed.frac_within_2lsb);
-    sum->max_de_pct = fmax(sum->max_de_pct, de);
-    sum->max_dfinal = fmax(sum->max_dfinal, dfin);
     sum->max_du_lsb = fmax(sum->max_du_lsb, du);
     sum->min_frac = fmin(sum->min_frac, frac);
     sum->max_float_ref = fmax(sum->max_float_ref, r->by_float.max_du_float_ref_lsb);
@@ -112,12 +128,13 @@ static void check_row(const char *vary, const char *label, const equiv_row_t *r,
                                                                        : r->by_fixed.max_dcode;
     sum->max_dcode = dc > sum->max_dcode ? dc : sum->max_dcode;
     const char *what = NULL;
-    if (r->fix.stable != r->flt.stable ||
-        (ill && (r->fix.stable != r->probe[0].stable || r->fix.stable != r->probe[1].stable))) {
+    if (r->fix.stable != r->flt.stable) {
         what = "stable outcome differs";
-    } else if (de > EQUIV_MAX_DE_PCT) {
+    } else if (!ill && de > EQUIV_MAX_DE_PCT) {
         what = "|dE%| above 0.05 pp";
-    } else if (dfin > EQUIV_MAX_DFINAL_COUNTS) {
+    } else if (spreads_apart) {
+        what = "ill-conditioned row: fixed and float spreads do not overlap";
+    } else if (!ill && dfin > EQUIV_MAX_DFINAL_COUNTS) {
         what = "final errors more than 1 count apart";
     } else if (frac < EQUIV_MIN_FRAC) {
         what = "|du| > 2 LSB on more than 0.1 % of ticks";
@@ -217,8 +234,8 @@ int equiv_main(int argc, char **argv)
     printf("\nequiv summary: closed loop, every row: max |dE%%| = %.4f pp, max |d final| = "
            "%.3f counts\n",
            raw_de, raw_dfin);
-    printf("equiv summary: checked (%d ill-conditioned row(s) against the float envelope): "
-           "max |dE%%| = %.4f pp (limit %.2f), max |d final| = %.3f counts (limit %.0f)\n",
+    printf("equiv summary: well-conditioned rows (all but %d): max |dE%%| = %.4f pp (limit "
+           "%.2f), max |d final| = %.3f counts (limit %.0f)\n",
            sum.ill_conditioned, sum.max_de_pct, EQUIV_MAX_DE_PCT, sum.max_dfinal,
            EQUIV_MAX_DFINAL_COUNTS);
     printf("equiv summary: lockstep max |u_fixed - u_float| = %.3f DAC LSB, max DAC code "

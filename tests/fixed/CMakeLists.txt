@@ -1,0 +1,22 @@
+# Fixed-point path: unit tests of the integer helpers and stages, and the
+# fixed-vs-float equivalence over the paper's sweep (docs/fixed_point.md).
+mc_add_cmocka_test(test_mcq_math SOURCES test_mcq_math.c LIBS mcq_core mc_core
+                   LABELS fixed)
+mc_add_cmocka_test(test_mcq_stages SOURCES test_mcq_stages.c LIBS mcq_core mc_core
+                   LABELS fixed)
+
+foreach(vary design payload)
+    add_test(NAME equiv_${vary} COMMAND host_sim equiv --vary ${vary})
+    set_tests_properties(equiv_${vary} PROPERTIES LABELS "sil;fixed;equiv")
+endforeach()
+
+# The JSON of a run names the arithmetic that produced it.
+foreach(arith float fixed)
+    add_test(NAME json_arith_${arith}
+             COMMAND host_sim run --arith ${arith} --duration 0.5 --json)
+    set_tests_properties(json_arith_${arith} PROPERTIES LABELS "sil;fixed"
+        PASS_REGULAR_EXPRESSION "\"arith\": \"${arith}\"")
+endforeach()
+add_test(NAME cli_arith_rejects_unknown COMMAND host_sim run --arith double)
+set_tests_properties(cli_arith_rejects_unknown PROPERTIES LABELS "fixed"
+    PASS_REGULAR_EXPRESSION "--arith takes float or fixed, not .double.")

@@ -1,0 +1,187 @@
+/* mcq_math, mcq_out: every helper against exact 128-bit host arithmetic. */
+#include <setjmp.h>
+#include <stdlib.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <math.h>
+#include <cmocka.h>
+
+#define TEST_PI 3.14159265358979323846
+
+#include "mc_out.h"
+#include "mcq_math.h"
+#include "mcq_out.h"
+
+typedef __int128 i128;
+
+static uint64_t rng_state = 0x9E3779B97F4A7C15ull;
+static uint64_t rnd(void)
+{
+    uint64_t z = (rng_state += 0x9E3779B97F4A7C15ull);
+    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+    return z ^ (z >> 31);
+}
+
+/* Exact round(x / 2^sh), half away from zero. */
+static i128 round_shift(i128 x, unsigned sh)
+{
+    const i128 m = x < 0 ? -x : x;
+    const i128 r = (m + ((i128)1 << (sh - 1))) >> sh;
+    return x < 0 ? -r : r;
+}
+
+static int64_t sat64(i128 x)
+{
+    const i128 lim = (i128)INT64_MAX;
+    return x > lim ? INT64_MAX : (x < -lim ? -INT64_MAX : (int64_t)x);
+}
+
+static void test_rshift_round(void **state)
+{
+    (void)state;
+    assert_int_equal(mcq_rshift_round_s64(3, 1), 2);   /* 1.5 -> 2 */
+    assert_int_equal(mcq_rshift_round_s64(-3, 1), -2); /* -1.5 -> -2 */
+    assert_int_equal(mcq_rshift_round_s64(-1, 2), 0);  /* -0.25 -> 0 */
+    assert_int_equal(mcq_rshift_round_s64(INT64_MIN, 62), -2);
+    for (int i = 0; i < 200000; ++i) {
+        const int64_t x = (int64_t)rnd() >> (rnd() % 60u);
+        const unsigned sh = 1u + (unsigned)(rnd() % 62u);
+        assert_int_equal(mcq_rshift_round_s64(x, sh), sat64(round_shift(x, sh)));
+    }
+}
+
+static void test_mul_s64_s32(void **state)
+{
+    (void)state;
+    /* Saturation, both signs, and the extreme operands. */
+    assert_int_equal(mcq_mul_s64_s32_rshift(INT64_MAX, INT32_MAX, 1), INT64_MAX);
+    assert_int_equal(mcq_mul_s64_s32_rshift(INT64_MIN, INT32_MAX, 1), -INT64_MAX);
+    assert_int_equal(mcq_mul_s64_s32_rshift(INT64_MIN, INT32_MIN, 62),
+                     sat64(round_shift((i128)INT64_MIN * INT32_MIN, 62)));
+    for (int i = 0; i < 400000; ++i) {
+        const int64_t a = (int64_t)rnd() >> (rnd() % 63u);
+        const int32_t b = (int32_t)(uint32_t)rnd() >> (rnd() % 31u);
+        const unsigned sh = 1u + (unsigned)(rnd() % 62u);
+        const int64_t got = mcq_mul_s64_s32_rshift(a, b, sh);
+        const int64_t want = sat64(round_shift((i128)a * b, sh));
+        if (got != want) {
+            fail_msg("a=%lld b=%d sh=%u: got %lld want %lld", (long long)a, b, sh,
+                     (long long)got, (long long)want);
+        }
+    }
+}
+
+static void test_div_q30(void **state)
+{
+    (void)state;
+    assert_int_equal(mcq_div_q30(0u, 5u), 0u);
+    assert_int_equal(mcq_div_q30(7u, 7u), 1u << 30);
+    assert_int_equal(mcq_div_q30(1u, 2u), 1u << 29);
+    assert_int_equal(mcq_div_q30(1u, 0u), 0u);
+    uint64_t worst_small = 0u, worst_big = 0u;
+    for (int i = 0; i < 300000; ++i) {
+        const uint64_t den = 1u + (rnd() >> (1u + rnd() % 63u));
+        const uint64_t num = (den > 1u) ? rnd() % den : 0u;
+        const uint32_t q = mcq_div_q30(num, den);
+        /* exact round(2^30 num / den) */
+        const unsigned __int128 exact =
+            (((unsigned __int128)num << 31) / den + 1u) >> 1;
+        const uint64_t err = (uint64_t)(q > exact ? q - exact : exact - q);
+        if (den < (1ull << 31)) {
+            worst_small = err > worst_small ? err : worst_small;
+        } else {
+            worst_big = err > worst_big ? err : worst_big;
+        }
+    }
+    print_message("div_q30: max error %llu LSB (den < 2^31), %llu LSB (larger)\n",
+                  (unsigned long long)worst_small, (unsigned long long)worst_big);
+    assert_true(worst_small == 0u); /* exactly rounded */
+    assert_true(worst_big <= 2u);   /* documented: <= 2 LSB */
+}
+
+static void test_sin_cos(void **state)
+{
+    (void)state;
+    double worst = 0.0;
+    for (uint64_t p = 0; p < (1ull << 32); p += 4093u) {
+        const double ph = 2.0 * TEST_PI * (double)p / 4294967296.0;
+        const double es = fabs((double)mcq_sin_q30((uint32_t)p) - sin(ph) * 1073741824.0);
+        const double ec = fabs((double)mcq_cos_q30((uint32_t)p) - cos(ph) * 1073741824.0);
+        worst = fmax(worst, fmax(es, ec));
+    }
+    print_message("sin/cos q30: max error %.2f LSB\n", worst);
+    assert_true(worst <= 8.0); /* documented bound: 8 LSB of Q30 */
+    assert_int_equal(mcq_sin_q30(0u), 0);
+    assert_int_equal(mcq_sin_q30(1u << 30), 1 << 30);
+    assert_int_equal(mcq_sin_q30(3u << 30), -(1 << 30));
+    assert_int_equal(mcq_cos_q30(0u), 1 << 30);
+}
+
+static void test_muldiv(void **state)
+{
+    (void)state;
+    uint64_t q;
+    assert_false(mcq_muldiv_u64(1u, 1u, 0u, UINT64_MAX, &q));
+    assert_false(mcq_muldiv_u64(UINT64_MAX, UINT64_MAX, 1u, UINT64_MAX, &q));
+    assert_false(mcq_muldiv_u64(1000u, 1000u, 1u, 999999u, &q)); /* above max */
+    assert_true(mcq_muldiv_u64(7u, 3u, 2u, UINT64_MAX, &q));
+    assert_int_equal(q, 11u); /* 10.5 rounds up */
+    for (int i = 0; i < 100000; ++i) {
+        const uint64_t a = rnd() >> (rnd() % 64u);
+        const uint64_t b = rnd() >> (rnd() % 64u);
+        const uint64_t c = 1u + (rnd() >> (rnd() % 64u));
+        const unsigned __int128 exact = ((unsigned __int128)a * b + c / 2u) / c;
+        const bool ok = mcq_muldiv_u64(a, b, c, UINT64_MAX, &q);
+        if (exact > UINT64_MAX) {
+            assert_false(ok);
+        } else {
+            assert_true(ok);
+            assert_true(q == (uint64_t)exact);
+        }
+    }
+}
+
+static void test_dac_code(void **state)
+{
+    (void)state;
+    assert_int_equal(mcq_out_dac_code(0), 0x8000);
+    assert_int_equal(mcq_out_dac_code(10 << 24), 0xFFFF);
+    assert_int_equal(mcq_out_dac_code(-(10 << 24)), 0x0000);
+    assert_int_equal(mcq_out_dac_code(INT32_MAX), 0xFFFF);
+    assert_int_equal(mcq_out_dac_code(INT32_MIN), 0x0000);
+    assert_int_equal(mcq_out_dac_code(2560), 0x8001);  /* +0.5 LSB rounds away */
+    assert_int_equal(mcq_out_dac_code(-2560), 0x7FFF);
+    assert_int_equal(mcq_out_dac_code(2559), 0x8000);
+    /* Exact integer reference over the whole +/-10.5 V range, every 37th
+     * Q24 value, and agreement with the float coder within 1 code. */
+    for (int64_t u = -(21ll << 23); u <= (21ll << 23); u += 37) {
+        const int64_t m = u < 0 ? -u : u;
+        const int64_t off = (m + 2560) / 5120;
+        int64_t c = u < 0 ? 32768 - off : 32768 + off;
+        c = c < 0 ? 0 : (c > 65535 ? 65535 : c);
+        const uint16_t got = mcq_out_dac_code((int32_t)u);
+        if (got != (uint16_t)c) {
+            fail_msg("u_q24=%lld: got %u want %lld", (long long)u, got, (long long)c);
+        }
+        const int d = (int)got - (int)mc_out_dac_code((float)((double)u / 16777216.0));
+        assert_true(d >= -1 && d <= 1);
+    }
+    for (uint32_t c = 0; c <= 0xFFFFu; ++c) {
+        assert_int_equal(mcq_out_dac_code(mcq_out_dac_q24((uint16_t)c)), c);
+    }
+    assert_int_equal(mcq_out_clamp_q24(11 << 24, 10 << 24), 10 << 24);
+    assert_int_equal(mcq_out_clamp_q24(-(11 << 24), 10 << 24), -(10 << 24));
+    assert_int_equal(mcq_out_clamp_q24(123, 10 << 24), 123);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_rshift_round), cmocka_unit_test(test_mul_s64_s32),
+        cmocka_unit_test(test_div_q30),      cmocka_unit_test(test_sin_cos),
+        cmocka_unit_test(test_muldiv),       cmocka_unit_test(test_dac_code),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}

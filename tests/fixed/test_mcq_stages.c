@@ -1,0 +1,198 @@
+/* mcq_config, mcq_smc gains, mcq_vel, mcq_traj against double arithmetic. */
+#include <setjmp.h>
+#include <stdlib.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <math.h>
+#include <cmocka.h>
+
+#define TEST_PI 3.14159265358979323846
+
+#include "mc_vel.h"
+#include "mcq_config.h"
+#include "mcq_smc.h"
+#include "mcq_traj.h"
+#include "mcq_vel.h"
+
+static void test_config_ranges(void **state)
+{
+    (void)state;
+    mcq_config_t c;
+    mcq_config_default(&c);
+    assert_int_equal(mcq_config_validate(&c), MC_OK);
+    assert_int_equal(mcq_config_validate(NULL), MC_ERR_NULL);
+    /* One field at a time just outside its documented range. */
+    struct {
+        uint32_t *field;
+        uint32_t bad;
+    } cases[] = {
+        {&c.design_j_nkgm2, 0u},         {&c.design_j_nkgm2, 100000001u},
+        {&c.k_unm_per_v, 0u},            {&c.v_nnms, 1000000001u},
+        {&c.gear_ratio_milli, 999u},     {&c.lambda_mrad_s, 2000001u},
+        {&c.rho_mv, 100001u},            {&c.gamma_urad_s, 0u},
+        {&c.vel_tau_us, 1000001u},       {&c.traj_duration_ms, 0u},
+        {&c.enc_counts_per_rev, 524289u}, {&c.u_limit_mv, 10001u},
+    };
+    for (size_t i = 0; i < sizeof cases / sizeof cases[0]; ++i) {
+        mcq_config_default(&c);
+        *cases[i].field = cases[i].bad;
+        assert_int_equal(mcq_config_validate(&c), MC_ERR_RANGE);
+    }
+    mcq_config_default(&c);
+    c.traj_amplitude_urad = -1000000001;
+    assert_int_equal(mcq_config_validate(&c), MC_ERR_RANGE);
+}
+
+static void test_smc_gains(void **state)
+{
+    (void)state;
+    const uint32_t js[] = {3435u, 68700u, 1374000u, 100000000u};
+    const uint32_t lambdas[] = {1000u, 30000u, 500000u};
+    const uint32_t cprs[] = {4096u, 90000u, 524288u};
+    for (size_t a = 0; a < 4; ++a) {
+        for (size_t b = 0; b < 3; ++b) {
+            for (size_t d = 0; d < 3; ++d) {
+                mcq_config_t c;
+                mcq_config_default(&c);
+                c.design_j_nkgm2 = js[a];
+                c.lambda_mrad_s = lambdas[b];
+                c.enc_counts_per_rev = cprs[d];
+                mcq_smc_t g;
+                assert_int_equal(mcq_smc_init(&g, &c), MC_OK);
+                const double lam = c.lambda_mrad_s * 1e-3;
+                const double keq = c.gear_ratio_milli * 1e-3 *
+                                   (c.v_nnms * 1e-9 - lam * c.design_j_nkgm2 * 1e-9) /
+                                   (c.k_unm_per_v * 1e-6);
+                const double rpc = 2.0 * TEST_PI / c.enc_counts_per_rev;
+                assert_true(fabs(g.lambda_q20 - lam * 1048576.0) <= 0.5);
+                assert_true(fabs((double)g.gamma_q16 -
+                                 c.gamma_urad_s * 1e-6 / rpc * 65536.0) <= 1.0);
+                assert_true(fabs((double)g.k_eq_nv_s_rad - keq * 1e9) <= 1.0);
+                /* kc: within 1 LSB of Q48 plus k_eq's 0.5e-9 rounding. */
+                const double kc = keq * rpc * 281474976710656.0;
+                assert_true(fabs((double)g.kc_q48 - kc) <= 1.0 + 1e-13 * fabs(kc) + 0.5e-9 * rpc * 2.9e14);
+                assert_int_equal(g.rho_q24, (int32_t)llround(2.5 * 16777216.0));
+            }
+        }
+    }
+}
+
+static void test_smc_rejects_overflow(void **state)
+{
+    (void)state;
+    mcq_config_t c;
+    mcq_config_default(&c);
+    /* Valid fields whose k_eq = n (v - lambda J) / k exceeds 2^60 nV s/rad. */
+    c.gear_ratio_milli = 1000000u;
+    c.k_unm_per_v = 1u;
+    c.lambda_mrad_s = 2000000u;
+    c.design_j_nkgm2 = 100000000u;
+    assert_int_equal(mcq_config_validate(&c), MC_OK);
+    mcq_smc_t g = {0};
+    g.rho_q24 = 12345;
+    assert_int_equal(mcq_smc_init(&g, &c), MC_ERR_RANGE);
+    assert_int_equal(g.rho_q24, 12345); /* untouched */
+    /* k_eq fits but kc = k_eq 2 pi / cpr in Q48 does not, at 4 counts/rev. */
+    mcq_config_default(&c);
+    c.k_unm_per_v = 1u;
+    c.enc_counts_per_rev = 4u;
+    c.design_j_nkgm2 = 100000000u;
+    c.lambda_mrad_s = 1000000u;
+    assert_int_equal(mcq_smc_init(&g, &c), MC_ERR_RANGE);
+}
+
+static void test_vel(void **state)
+{
+    (void)state;
+    mcq_config_t qc;
+    mcq_config_default(&qc);
+    mcq_vel_t v;
+    assert_int_equal(mcq_vel_init(&v, &qc), MC_OK);
+    assert_int_equal(v.alpha_q30, (int32_t)llround(1073741824.0 / 3.0));
+    /* Constant rate across the int32 wrap: converges to 14 * 1000 * 256. */
+    int32_t c = INT32_MAX - 300;
+    assert_int_equal(mcq_vel_step(&v, c), 0);
+    for (int k = 0; k < 200; ++k) {
+        c = (int32_t)((uint32_t)c + 14u);
+        (void)mcq_vel_step(&v, c);
+    }
+    assert_true(c < 0); /* wrapped */
+    assert_true(abs(v.omega_q8 - 14 * 1000 * 256) <= 2);
+    /* Against a double filter on a ragged count sequence. */
+    mcq_vel_reset(&v);
+    double w = 0.0;
+    int32_t prev = 0;
+    double worst = 0.0;
+    for (int k = 0; k < 5000; ++k) {
+        const int32_t cnt = (int32_t)llround(3000.0 * sin(k * 0.01) + (k % 7) - 3);
+        const int32_t q = mcq_vel_step(&v, cnt);
+        if (k > 0) {
+            w += (1.0 / 3.0) * ((cnt - prev) * 1000.0 - w);
+        }
+        prev = cnt;
+        worst = fmax(worst, fabs(q / 256.0 - w));
+    }
+    print_message("vel: max |omega_fixed - omega_double| = %.4f counts/s\n", worst);
+    assert_true(worst <= 1.5 / 256.0 * 3.0); /* 0.5/alpha LSB documented, x3 margin */
+}
+
+static void test_traj_move(void **state)
+{
+    (void)state;
+    mcq_traj_t t;
+    const int32_t c0 = 2000000000; /* multi-turn start: 22,000 turns */
+    assert_int_equal(mcq_traj_start(&t, MC_TRAJ_MOVE, c0, 1000000, 1000u, 90000u), MC_OK);
+    const double a_counts = 1.0 / (2.0 * TEST_PI / 90000.0);
+    double worst_th = 0.0, worst_w = 0.0;
+    for (uint32_t k = 0; k <= 1100u; ++k) {
+        const mcq_ref_t r = mcq_traj_step(&t);
+        const double x = k >= 1000u ? 1.0 : k / 1000.0;
+        const double p = x * x * x * (10.0 + x * (-15.0 + 6.0 * x));
+        const double dp = x * x * (30.0 + x * (-60.0 + 30.0 * x));
+        const double th = ((double)c0 + a_counts * p) * 65536.0;
+        worst_th = fmax(worst_th, fabs((double)r.theta_q16 - th));
+        worst_w = fmax(worst_w, fabs(r.omega_q8 - a_counts * dp * 256.0));
+    }
+    print_message("traj move: max err %.3f Q16 LSB (theta*), %.3f Q8 LSB (omega*)\n", worst_th,
+                  worst_w);
+    /* documented |p error| < 1.5 LSB of Q30, plus 0.5 LSB rounding of A
+     * (times p <= 1) and 0.5 LSB of the product */
+    assert_true(worst_th <= 1.0 + a_counts * 65536.0 * 1.5 / 1073741824.0);
+    assert_true(worst_w <= 1.0);
+    assert_int_equal(mcq_traj_done(&t), 1);
+    /* Rejected: 1000 rad in 1 ms needs omega* beyond the Q8 format. */
+    assert_int_equal(mcq_traj_start(&t, MC_TRAJ_MOVE, 0, 1000000000, 1u, 90000u), MC_ERR_RANGE);
+}
+
+static void test_traj_sine(void **state)
+{
+    (void)state;
+    mcq_traj_t t;
+    assert_int_equal(mcq_traj_start(&t, MC_TRAJ_SINE, -5, -2000000, 2000u, 90000u), MC_OK);
+    const double half = -1.0 / (2.0 * TEST_PI / 90000.0); /* A/2 in counts */
+    double worst_th = 0.0, worst_w = 0.0;
+    for (uint32_t k = 0; k < 5000u; ++k) {
+        const mcq_ref_t r = mcq_traj_step(&t);
+        const double ph = 2.0 * TEST_PI * (double)(k % 2000u) / 2000.0;
+        const double th = (-5.0 + half * (1.0 - cos(ph))) * 65536.0;
+        const double w = half * (2.0 * TEST_PI / 2.0) * sin(ph) * 256.0;
+        worst_th = fmax(worst_th, fabs((double)r.theta_q16 - th));
+        worst_w = fmax(worst_w, fabs(r.omega_q8 - w));
+    }
+    print_message("traj sine: max err %.3f Q16 LSB (theta*), %.3f Q8 LSB (omega*)\n", worst_th,
+                  worst_w);
+    /* sin/cos <= 8 LSB of Q30 times A/2, plus rounding */
+    assert_true(worst_th <= 2.0 + fabs(half) * 65536.0 * 8.0 / 1073741824.0);
+    assert_true(worst_w <= 1.0);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_config_ranges), cmocka_unit_test(test_smc_gains),
+        cmocka_unit_test(test_smc_rejects_overflow), cmocka_unit_test(test_vel),
+        cmocka_unit_test(test_traj_move), cmocka_unit_test(test_traj_sine),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
