@@ -75,16 +75,49 @@ static mc_ref_t quintic(const mc_traj_t *tr)
     return r;
 }
 
+/* sin and cos of 2 pi k / n for k < n: the quadrant and the remainder are
+ * found in integers, so sinf/cosf see an angle below pi/2 with an error
+ * of ~1 ulp of pi/2 (1.2e-7 rad) instead of ~1 ulp of 2 pi; the float
+ * phase 2 pi k / n was worth ~3.6 DAC LSB through eq. (11). */
+static void sincos_turn(uint32_t k, uint32_t n, float *s, float *c)
+{
+    const uint32_t k4 = 4u * k; /* k < n <= 3.6e6: no wrap */
+    const uint32_t q = k4 / n;
+    const uint32_t rem = k4 - q * n;
+    const float a = (0.5f * MC_PI_F) * ((float)rem / (float)n);
+    const float sa = sinf(a);
+    const float ca = cosf(a);
+    switch (q) {
+    case 0u:
+        *s = sa;
+        *c = ca;
+        break;
+    case 1u:
+        *s = ca;
+        *c = -sa;
+        break;
+    case 2u:
+        *s = -sa;
+        *c = -ca;
+        break;
+    default:
+        *s = -ca;
+        *c = sa;
+        break;
+    }
+}
+
 static mc_ref_t raised_cosine(const mc_traj_t *tr)
 {
     mc_ref_t r;
     const uint32_t k = tr->tick % tr->duration_ticks;
     const float w_rad_s = MC_TWO_PI_F * tr->inv_duration_s;
-    const float ph = MC_TWO_PI_F * ((float)k / (float)tr->duration_ticks);
+    float sn, cs;
+    sincos_turn(k, tr->duration_ticks, &sn, &cs);
     const float half_a = 0.5f * tr->amplitude_rad;
-    r.theta_rad = tr->theta0_rad + half_a * (1.0f - cosf(ph));
-    r.omega_rad_s = half_a * w_rad_s * sinf(ph);
-    r.alpha_rad_s2 = half_a * w_rad_s * w_rad_s * cosf(ph);
+    r.theta_rad = tr->theta0_rad + half_a * (1.0f - cs);
+    r.omega_rad_s = half_a * w_rad_s * sn;
+    r.alpha_rad_s2 = half_a * w_rad_s * w_rad_s * cs;
     return r;
 }
 

@@ -175,11 +175,23 @@ int equiv_main(int argc, char **argv)
                 cli_error("--noise-counts must be >= 0");
                 rc = -1;
             }
+        } else if (strcmp(a, "--trajectory") == 0) {
+            if (val != NULL && strcmp(val, "move") == 0) {
+                o.trajectory = SIM_TRAJ_MOVE;
+                o.move_s = 1.0;
+            } else if (val != NULL && strcmp(val, "sine") == 0) {
+                o.trajectory = SIM_TRAJ_SINE;
+                o.move_s = 2.0; /* the period run uses for sine */
+            } else {
+                cli_error("--trajectory takes move or sine");
+                return 2;
+            }
         } else if (strcmp(a, "--noise-seed") == 0) {
             rc = cli_parse_u64(a, val, &o.noise_seed);
         } else if (strcmp(a, "--help") == 0 || strcmp(a, "-h") == 0) {
             puts("usage: host_sim equiv [--vary design|payload|both] [--duration S]\n"
-                 "                      [--noise-counts RMS] [--noise-seed N]\n"
+                 "                      [--trajectory move|sine] [--noise-counts RMS]\n"
+                 "                      [--noise-seed N]\n"
                  "see host_sim --help");
             return 0;
         } else {
@@ -200,8 +212,9 @@ int equiv_main(int argc, char **argv)
         }
         o.vary = (v == 0) ? SIM_VARY_DESIGN : SIM_VARY_PAYLOAD;
         const char *vn = sim_vary_name(o.vary);
-        printf("\nequiv: controller %s, vary %s, arith float vs fixed, %.0f s per run%s\n",
-               sim_controller_name(o.controller), vn, o.duration_s,
+        printf("\nequiv: controller %s, vary %s, trajectory %s, arith float vs fixed, %.0f s "
+               "per run%s\n",
+               sim_controller_name(o.controller), vn, sim_traj_name(o.trajectory), o.duration_s,
                o.noise_counts > 0.0 ? ", with encoder noise" : "");
         printf("  %-5s %8s %8s %7s %8s %8s %6s %5s | %8s %8s %6s | %8s %8s\n", "delta",
                "E%flt", "E%fix", "|dE%|", "fin flt", "fin fix", "|dfin|", "stab",

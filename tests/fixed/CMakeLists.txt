@@ -20,3 +20,7 @@ endforeach()
 add_test(NAME cli_arith_rejects_unknown COMMAND host_sim run --arith double)
 set_tests_properties(cli_arith_rejects_unknown PROPERTIES LABELS "fixed"
     PASS_REGULAR_EXPRESSION "--arith takes float or fixed, not .double.")
+
+# The sine reference through both paths (not part of the paper's sweep).
+add_test(NAME equiv_sine COMMAND host_sim equiv --trajectory sine)
+set_tests_properties(equiv_sine PROPERTIES LABELS "sil;fixed;equiv")
