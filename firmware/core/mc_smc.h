@@ -14,6 +14,15 @@
  * The equivalent-control term is evaluated on the measured plant state and
  * the switching function on the tracking error; the output is not clamped
  * here (mc_out does that before the DAC).
+ *
+ * Rounding budget (float32, eps = 2^-24, against an exact evaluation of the
+ * same real inputs; tested by tests/eigen):
+ *     ds <= eps (lambda (|theta| + |theta*| + 2|e|) + |omega| + |omega*|
+ *                + |de| + |s|)
+ *     |du| <= (rho/gamma) ds + eps (3 rho + 5 |k_eq omega| + |u|)
+ * rho/gamma (125 V per rad/s by default) multiplies the rounding of s, and
+ * that grows with the absolute angle: ~0.7 DAC LSB at 1 rad, ~50 LSB at
+ * 100 rad. The fixed-point twin (mcq_smc.h) keeps the angle in counts.
  */
 #ifndef MC_SMC_H
 #define MC_SMC_H

@@ -18,3 +18,5 @@ mc_need_pkgs() {
 # Packages every build and test here needs.
 MC_BASE_PKGS=(build-essential cmake libcmocka-dev python3 python3-numpy python3-matplotlib
               python3-pytest)
+# tests/eigen (double-precision reference tests) need Eigen 3.
+MC_BASE_PKGS+=(libeigen3-dev)
