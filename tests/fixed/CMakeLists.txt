@@ -24,3 +24,9 @@ set_tests_properties(cli_arith_rejects_unknown PROPERTIES LABELS "fixed"
 # The sine reference through both paths (not part of the paper's sweep).
 add_test(NAME equiv_sine COMMAND host_sim equiv --trajectory sine)
 set_tests_properties(equiv_sine PROPERTIES LABELS "sil;fixed;equiv")
+
+# The mc_drive API, once per arithmetic.
+foreach(arith float fixed)
+    mc_add_cmocka_test(test_mc_drive_${arith} SOURCES test_mc_drive.c
+                       LIBS mc_drive_${arith} hal_port LABELS fixed)
+endforeach()

@@ -30,6 +30,10 @@ for s in "${srcs[@]}"; do
     arm-none-eabi-gcc "${cflags[@]}" -c "$s" -o "$o"
     objs+=("$o")
 done
+# The one-API wrapper, bound to the fixed path.
+arm-none-eabi-gcc "${cflags[@]}" -DMC_ARITH_FIXED=1 -c firmware/app/mc_drive.c \
+    -o "$out/mc_drive_fixed.o"
+objs+=("$out/mc_drive_fixed.o")
 
 float_re='^(__aeabi_(f|d)[a-z0-9]*|__aeabi_[a-z0-9]+2(f|d)|__[a-z]+(sf|df)[0-9]?|__(fix|float)[a-z]*)$'
 libm_re='^(sin|cos|tan|exp|log|pow|sqrt|fabs|floor|ceil|round|lround|fmod|atan2?)f?$'
@@ -64,7 +68,7 @@ for line in open(sys.argv[1]):
     m = re.search(r'R_ARM_THM_(CALL|JUMP24|JUMP11)\s+(\S+)', line)
     if m and cur:
         calls[cur].add(m.group(2))
-seen, todo = set(), ['mcq_app_tick']
+seen, todo = set(), ['mcq_app_tick', 'mc_drive_tick']
 while todo:
     f = todo.pop()
     if f in seen:
@@ -73,7 +77,7 @@ while todo:
     todo.extend(calls.get(f, ()))
 ext = sorted(f for f in seen if f not in calls)
 div = [f for f in ext if 'div' in f]
-print('15-fixed-m0: reachable from mcq_app_tick: %d functions; external calls: %s'
+print('15-fixed-m0: reachable from mcq_app_tick/mc_drive_tick: %d functions; external calls: %s'
       % (len(seen - set(ext)), ', '.join(ext)))
 if div:
     print('15-fixed-m0: FAIL: the tick reaches division helpers: ' + ', '.join(div))
