@@ -29,22 +29,18 @@ mc_status_t mcq_traj_urad_to_q16(int64_t urad, uint32_t cpr, int64_t *out_q16)
     return MC_OK;
 }
 
-mc_status_t mcq_traj_start(mcq_traj_t *tr, mc_traj_kind_t kind, int32_t theta0_counts,
-                           int32_t amplitude_urad, uint32_t duration_ms, uint32_t cpr)
+mc_status_t mcq_traj_start_q16(mcq_traj_t *tr, mc_traj_kind_t kind, int64_t theta0_q16,
+                               int64_t amp_q16, uint32_t duration_ms)
 {
     if (tr == NULL) {
         return MC_ERR_NULL;
     }
-    if (duration_ms < 1u || duration_ms > 3600000u || cpr < 4u) {
+    if (duration_ms < 1u || duration_ms > 3600000u || amp_q16 >= MAX_AMP_Q16 ||
+        amp_q16 <= -MAX_AMP_Q16 || theta0_q16 >= MAX_AMP_Q16 || theta0_q16 <= -MAX_AMP_Q16) {
         return MC_ERR_RANGE;
     }
     if (kind != MC_TRAJ_MOVE && kind != MC_TRAJ_SINE && kind != MC_TRAJ_HOLD) {
         return MC_ERR_RANGE;
-    }
-    int64_t amp_q16;
-    mc_status_t st = mcq_traj_urad_to_q16(amplitude_urad, cpr, &amp_q16);
-    if (st != MC_OK) {
-        return st;
     }
     const bool neg = amp_q16 < 0;
     const uint64_t amp_m = neg ? (uint64_t)(-amp_q16) : (uint64_t)amp_q16;
@@ -54,19 +50,18 @@ mc_status_t mcq_traj_start(mcq_traj_t *tr, mc_traj_kind_t kind, int32_t theta0_c
      * 2^37 in Q16. */
     const uint64_t gain_max = 1ull << 37;
     uint64_t vel_gain;
+    bool ok;
     if (kind == MC_TRAJ_SINE) {
         /* (A/2)(2 pi / D) = A pi 1000 / N, in counts/s Q16. */
-        st = mcq_muldiv_u64(amp_m * 500u, MCQ_TWO_PI_Q40, n << 40, gain_max, &vel_gain)
-                 ? MC_OK
-                 : MC_ERR_RANGE;
+        ok = mcq_muldiv_u64(amp_m * 500u, MCQ_TWO_PI_Q40, n << 40, gain_max, &vel_gain);
     } else {
-        st = mcq_muldiv_u64(amp_m, 1000u, n, gain_max, &vel_gain) ? MC_OK : MC_ERR_RANGE;
+        ok = mcq_muldiv_u64(amp_m, 1000u, n, gain_max, &vel_gain);
     }
-    if (st != MC_OK) {
-        return st;
+    if (!ok) {
+        return MC_ERR_RANGE;
     }
     tr->kind = kind;
-    tr->theta0_q16 = (int64_t)theta0_counts * 65536;
+    tr->theta0_q16 = theta0_q16;
     tr->amp_q16 = amp_q16;
     tr->half_amp_q16 = apply_sign((amp_m + 1u) >> 1, neg);
     tr->vel_gain_q16 = apply_sign(vel_gain, neg);
@@ -75,6 +70,20 @@ mc_status_t mcq_traj_start(mcq_traj_t *tr, mc_traj_kind_t kind, int32_t theta0_c
     tr->tick = 0u;
     tr->phase_tick = 0u;
     return MC_OK;
+}
+
+mc_status_t mcq_traj_start(mcq_traj_t *tr, mc_traj_kind_t kind, int32_t theta0_counts,
+                           int32_t amplitude_urad, uint32_t duration_ms, uint32_t cpr)
+{
+    if (cpr < 4u) {
+        return MC_ERR_RANGE;
+    }
+    int64_t amp_q16;
+    const mc_status_t st = mcq_traj_urad_to_q16(amplitude_urad, cpr, &amp_q16);
+    if (st != MC_OK) {
+        return st;
+    }
+    return mcq_traj_start_q16(tr, kind, (int64_t)theta0_counts * 65536, amp_q16, duration_ms);
 }
 
 mc_status_t mcq_traj_init(mcq_traj_t *tr, const mcq_config_t *cfg, int32_t theta0_counts)

@@ -55,6 +55,10 @@ mc_status_t mcq_traj_init(mcq_traj_t *tr, const mcq_config_t *cfg, int32_t theta
 /* New segment: amplitude in urad, duration in ms (ranges of mcq_config_t). */
 mc_status_t mcq_traj_start(mcq_traj_t *tr, mc_traj_kind_t kind, int32_t theta0_counts,
                            int32_t amplitude_urad, uint32_t duration_ms, uint32_t cpr);
+/* The same with the start and amplitude as Q16 counts (a move command
+ * from where the reference stands: |theta0|, |amp| < 2^47). */
+mc_status_t mcq_traj_start_q16(mcq_traj_t *tr, mc_traj_kind_t kind, int64_t theta0_q16,
+                               int64_t amp_q16, uint32_t duration_ms);
 void mcq_traj_reset(mcq_traj_t *tr);
 /* Reference at the current tick, then advance one tick. Cannot fail. */
 mcq_ref_t mcq_traj_step(mcq_traj_t *tr);

@@ -165,6 +165,25 @@ static void test_traj_move(void **state)
     assert_int_equal(mcq_traj_start(&t, MC_TRAJ_MOVE, 0, 1000000000, 1u, 90000u), MC_ERR_RANGE);
 }
 
+static void test_traj_start_q16(void **state)
+{
+    (void)state;
+    mcq_traj_t t;
+    const int64_t from = 809061; /* 12345.5 counts in Q16 (+ 29 LSB) */
+    const int64_t amp = -65552401; /* -1000.25 counts */
+    assert_int_equal(mcq_traj_start_q16(&t, MC_TRAJ_MOVE, from, amp, 400u), MC_OK);
+    mcq_ref_t r = mcq_traj_step(&t);
+    assert_true(r.theta_q16 == from);
+    for (int k = 0; k < 400; ++k) {
+        r = mcq_traj_step(&t);
+    }
+    assert_true(r.theta_q16 == from + amp);
+    assert_int_equal(r.omega_q8, 0);
+    assert_int_equal(mcq_traj_start_q16(&t, MC_TRAJ_MOVE, 0, 1ll << 47, 400u), MC_ERR_RANGE);
+    assert_int_equal(mcq_traj_start_q16(&t, MC_TRAJ_MOVE, -(1ll << 47), 0, 400u), MC_ERR_RANGE);
+    assert_int_equal(mcq_traj_start_q16(&t, MC_TRAJ_MOVE, 0, 0, 0u), MC_ERR_RANGE);
+}
+
 static void test_traj_sine(void **state)
 {
     (void)state;
@@ -192,7 +211,8 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_config_ranges), cmocka_unit_test(test_smc_gains),
         cmocka_unit_test(test_smc_rejects_overflow), cmocka_unit_test(test_vel),
-        cmocka_unit_test(test_traj_move), cmocka_unit_test(test_traj_sine),
+        cmocka_unit_test(test_traj_move), cmocka_unit_test(test_traj_start_q16),
+        cmocka_unit_test(test_traj_sine),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
