@@ -2,6 +2,8 @@
 add_library(mc_core STATIC
     core/mc_config.c
     core/mc_smc.c
+    core/mc_rsmc.c
+    core/mc_pid.c
     core/mc_vel.c
     core/mc_traj.c
     core/mc_out.c

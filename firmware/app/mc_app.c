@@ -22,6 +22,12 @@ mc_status_t mc_app_init(mc_app_t *app, const mc_config_t *cfg)
     if (st == MC_OK) {
         st = mc_smc_init(&fresh.smc, cfg);
     }
+    if (st == MC_OK) {
+        st = mc_rsmc_init(&fresh.rsmc, cfg);
+    }
+    if (st == MC_OK) {
+        st = mc_pid_init(&fresh.pid, cfg);
+    }
     if (st != MC_OK) {
         return st;
     }
@@ -44,6 +50,8 @@ mc_status_t mc_app_start(mc_app_t *app)
     }
     mc_vel_reset(&app->vel);
     mc_smc_reset(&app->smc);
+    mc_rsmc_reset(&app->rsmc);
+    mc_pid_reset(&app->pid);
     app->running = true;
     hal_amp_enable(true);
     return MC_OK;
@@ -89,7 +97,19 @@ void mc_app_tick(void *ctx)
         .theta_meas_rad = tel->theta_meas_rad,
         .omega_est_rad_s = tel->omega_est_rad_s,
     };
-    const mc_ctrl_out_t out = mc_smc_step(&app->smc, &in);
+    mc_ctrl_out_t out;
+    switch (app->cfg.ctrl_mode) {
+    case MC_CTRL_ROBUST:
+        out = mc_rsmc_step(&app->rsmc, &in);
+        break;
+    case MC_CTRL_PID:
+        out = mc_pid_step(&app->pid, &in);
+        break;
+    case MC_CTRL_PAPER:
+    default:
+        out = mc_smc_step(&app->smc, &in);
+        break;
+    }
     tel->u_cmd_v = out.u_v;
     tel->s_rad_s = out.s_rad_s;
     tel->u_v = mc_out_clamp_v(out.u_v, app->cfg.u_limit_v);

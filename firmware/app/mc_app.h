@@ -14,6 +14,8 @@
 #include <stdbool.h>
 #include <stdint.h>
 #include "mc_config.h"
+#include "mc_pid.h"
+#include "mc_rsmc.h"
 #include "mc_smc.h"
 #include "mc_traj.h"
 #include "mc_vel.h"
@@ -35,7 +37,9 @@ typedef struct {
     mc_config_t cfg;
     mc_vel_t vel;
     mc_traj_t traj;
-    mc_smc_t smc;
+    mc_smc_t smc;       /* paper mode */
+    mc_rsmc_t rsmc;     /* robust mode */
+    mc_pid_t pid;       /* PID baseline */
     float rad_per_count;
     bool running;
     uint32_t ticks;

@@ -30,6 +30,7 @@ void mc_config_default(mc_config_t *cfg)
     cfg->k_nm_per_v = MC_RH8D_K_NM_PER_V;
     cfg->v_nm_s = MC_RH8D_V_NM_S;
     cfg->gear_ratio = MC_RH8D_GEAR_RATIO;
+    cfg->xi_nm = MC_RH8D_XI_NM;
 
     /* lambda: sliding-mode time constant 33 ms, well inside the 1 s move and
      * far from the sampling limit (lambda*T = 0.03). */
@@ -53,6 +54,23 @@ void mc_config_default(mc_config_t *cfg)
     cfg->enc_counts_per_rev = MC_ENC_COUNTS_PER_REV_DEFAULT;
     cfg->u_limit_v = MC_U_MAX_V;
     cfg->ctrl_mode = MC_CTRL_PAPER;
+
+    /* Robust mode, designed at J_a = J (README "Beyond the paper"). */
+    cfg->rob_lambda_rad_s = 40.0f;
+    cfg->rob_k_rad_s = 40.0f;
+    cfg->rob_wo_rad_s = 250.0f;
+    cfg->rob_adapt_s3_rad2 = 3.0f;
+    cfg->rob_adapt_max_1_s = 60.0f;
+    cfg->rob_j0_ratio = 0.2f;
+    cfg->rob_fric_eps_rad_s = 0.004f;
+    cfg->rob_j_ref_kg_m2 = MC_RH8D_J_KG_M2;
+    cfg->rob_tau_per_j_s = 0.002f;
+    cfg->rob_tau_max_s = 0.01f;
+
+    /* PID baseline: 150 rad/s velocity loop, position loop 5x slower. */
+    cfg->pid_pos_kp_1_s = 30.0f;
+    cfg->pid_vel_bw_rad_s = 150.0f;
+    cfg->pid_vel_ti_s = 0.027f;
 }
 
 static int is_pos_finite(float x)
@@ -69,7 +87,11 @@ mc_status_t mc_config_validate(const mc_config_t *cfg)
                          cfg->gear_ratio, cfg->lambda_rad_s, cfg->rho_v,
                          cfg->gamma_rad_s, cfg->vel_tau_s,
                          cfg->traj_amplitude_rad, cfg->traj_duration_s,
-                         cfg->u_limit_v};
+                         cfg->u_limit_v, cfg->xi_nm, cfg->rob_lambda_rad_s,
+                         cfg->rob_k_rad_s, cfg->rob_wo_rad_s, cfg->rob_adapt_s3_rad2,
+                         cfg->rob_adapt_max_1_s, cfg->rob_j0_ratio, cfg->rob_fric_eps_rad_s,
+                         cfg->rob_j_ref_kg_m2, cfg->rob_tau_per_j_s, cfg->rob_tau_max_s,
+                         cfg->pid_pos_kp_1_s, cfg->pid_vel_bw_rad_s, cfg->pid_vel_ti_s};
     for (size_t i = 0; i < sizeof all / sizeof all[0]; ++i) {
         if (!isfinite(all[i])) {
             return MC_ERR_NONFINITE;
@@ -94,7 +116,24 @@ mc_status_t mc_config_validate(const mc_config_t *cfg)
     if (!(cfg->u_limit_v > 0.0f) || cfg->u_limit_v > MC_U_MAX_V) {
         return MC_ERR_RANGE;
     }
-    if (cfg->ctrl_mode != MC_CTRL_PAPER) {
+    if (cfg->ctrl_mode != MC_CTRL_PAPER && cfg->ctrl_mode != MC_CTRL_ROBUST &&
+        cfg->ctrl_mode != MC_CTRL_PID) {
+        return MC_ERR_RANGE;
+    }
+    if (cfg->xi_nm < 0.0f || !is_pos_finite(cfg->rob_lambda_rad_s) ||
+        !is_pos_finite(cfg->rob_k_rad_s) || !is_pos_finite(cfg->rob_j_ref_kg_m2) ||
+        !is_pos_finite(cfg->rob_fric_eps_rad_s) || cfg->rob_adapt_s3_rad2 < 0.0f ||
+        cfg->rob_adapt_max_1_s < 0.0f || cfg->rob_tau_per_j_s < 0.0f ||
+        cfg->rob_tau_max_s < 0.0f || cfg->rob_tau_max_s > 1.0f ||
+        !(cfg->rob_j0_ratio >= 0.02f && cfg->rob_j0_ratio <= 50.0f)) {
+        return MC_ERR_RANGE;
+    }
+    /* The discrete observer needs wo T < 0.5 (its gains 3 wo T must stay < 1.5). */
+    if (!(cfg->rob_wo_rad_s > 0.0f && cfg->rob_wo_rad_s * MC_TICK_S <= 0.5f)) {
+        return MC_ERR_RANGE;
+    }
+    if (!is_pos_finite(cfg->pid_pos_kp_1_s) || !is_pos_finite(cfg->pid_vel_bw_rad_s) ||
+        !is_pos_finite(cfg->pid_vel_ti_s) || cfg->pid_vel_bw_rad_s * MC_TICK_S > 1.0f) {
         return MC_ERR_RANGE;
     }
     if (cfg->traj_kind != MC_TRAJ_MOVE && cfg->traj_kind != MC_TRAJ_SINE &&

@@ -36,7 +36,9 @@
 #define MC_TWO_PI_F 6.28318530717959f
 
 typedef enum {
-    MC_CTRL_PAPER = 0 /* eqs. (10)-(11), literal reading (README) */
+    MC_CTRL_PAPER = 0,  /* eqs. (10)-(11), literal reading (README) */
+    MC_CTRL_ROBUST = 1, /* tracking SMC + disturbance observer + inertia adaptation */
+    MC_CTRL_PID = 2     /* cascade position-velocity PID baseline */
 } mc_ctrl_mode_t;
 
 typedef enum {
@@ -52,7 +54,9 @@ typedef struct {
     float v_nm_s;               /* v */
     float gear_ratio;           /* n */
 
-    /* Sliding-mode tuning. */
+    float xi_nm;                /* xi: Coulomb friction of the design model */
+
+    /* Sliding-mode tuning (paper mode). */
     float lambda_rad_s;         /* sliding pole: s = 0 gives e' = -lambda e */
     float rho_v;                /* switching gain of eq. (11) */
     float gamma_rad_s;          /* boundary term of eq. (11), units of s */
@@ -70,6 +74,23 @@ typedef struct {
     float u_limit_v;            /* |u| clamp before the DAC, <= MC_U_MAX_V */
 
     mc_ctrl_mode_t ctrl_mode;
+
+    /* Robust mode (mc_rsmc.h). */
+    float rob_lambda_rad_s;     /* sliding surface s = e' + lambda e */
+    float rob_k_rad_s;          /* reaching law s' = -K s */
+    float rob_wo_rad_s;         /* observer bandwidth (triple pole) */
+    float rob_adapt_s3_rad2;    /* inertia adaptation gain */
+    float rob_adapt_max_1_s;    /* |d ln J^/dt| limit */
+    float rob_j0_ratio;         /* J^(0) = ratio * J_a */
+    float rob_fric_eps_rad_s;   /* friction feed-forward smoothing */
+    float rob_j_ref_kg_m2;      /* output filter engages above this J^ */
+    float rob_tau_per_j_s;      /* output filter tau per (J^/J_ref - 1) */
+    float rob_tau_max_s;        /* output filter tau limit */
+
+    /* PID baseline (mc_pid.h). */
+    float pid_pos_kp_1_s;       /* position loop: omega_cmd = omega* + kp e */
+    float pid_vel_bw_rad_s;     /* velocity loop bandwidth at J_a */
+    float pid_vel_ti_s;         /* velocity loop integral time */
 } mc_config_t;
 
 /* Defaults: design at J_a = J, tuning of README "Parameters and why". */

@@ -38,7 +38,9 @@ static void usage(FILE *f)
         "  --vary design|payload  design: J_a = delta*J, real plant nominal (the\n"
         "                       paper's experiment, default); payload: J_a = J and the\n"
         "                       real inertia is J/delta\n"
-        "  --controller paper   control law (paper: eqs. 10-11 of the paper)\n"
+        "  --controller paper|robust|pid  control law: paper = eqs. 10-11 of the paper;\n"
+        "                       robust = tracking SMC + disturbance observer + inertia\n"
+        "                       adaptation; pid = cascade PID baseline (paper)\n"
         "  --trajectory move|sine  move: quintic 0 -> amplitude in --move-time s,\n"
         "                       then hold; sine: amplitude*(1-cos(2 pi t/P))/2 with\n"
         "                       period P = --move-time (move)\n"
@@ -94,11 +96,15 @@ static int parse_vary(const char *v, sim_vary_t *out)
 
 static int parse_controller(const char *v, int *out)
 {
-    if (v != NULL && strcmp(v, "paper") == 0) {
-        *out = 0;
-        return 0;
+    static const char *const names[] = {"paper", "robust", "pid"};
+    for (int i = 0; i < 3; ++i) {
+        if (v != NULL && strcmp(v, names[i]) == 0) {
+            *out = i;
+            return 0;
+        }
     }
-    cli_error("--controller: unknown controller '%s' (available: paper)", v ? v : "(nothing)");
+    cli_error("--controller: unknown controller '%s' (available: paper, robust, pid)",
+              v ? v : "(nothing)");
     return -1;
 }
 

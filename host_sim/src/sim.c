@@ -41,7 +41,16 @@ const char *sim_traj_name(sim_traj_t t)
 
 const char *sim_controller_name(int controller)
 {
-    return (controller == (int)MC_CTRL_PAPER) ? "paper" : "unknown";
+    switch (controller) {
+    case (int)MC_CTRL_PAPER:
+        return "paper";
+    case (int)MC_CTRL_ROBUST:
+        return "robust";
+    case (int)MC_CTRL_PID:
+        return "pid";
+    default:
+        return "unknown";
+    }
 }
 
 static void set_err(char *err, size_t errlen, const char *msg)
