@@ -65,7 +65,7 @@ void mc_config_default(mc_config_t *cfg)
     cfg->rob_fric_eps_rad_s = 0.004f;
     cfg->rob_j_ref_kg_m2 = MC_RH8D_J_KG_M2;
     cfg->rob_tau_per_j_s = 0.002f;
-    cfg->rob_tau_max_s = 0.01f;
+    cfg->rob_tau_max_s = 0.02f;
 
     /* PID baseline: 150 rad/s velocity loop, position loop 5x slower. */
     cfg->pid_pos_kp_1_s = 30.0f;

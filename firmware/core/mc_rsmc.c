@@ -3,6 +3,9 @@
 #include <math.h>
 #include <stddef.h>
 
+/* Below this estimated speed the shaft counts as stuck for adaptation. */
+#define MC_RSMC_ADAPT_MIN_RAD_S 0.02f
+
 mc_status_t mc_rsmc_init(mc_rsmc_t *c, const mc_config_t *cfg)
 {
     if (c == NULL) {
@@ -96,9 +99,13 @@ mc_ctrl_out_t mc_rsmc_step(mc_rsmc_t *c, const mc_ctrl_in_t *in)
     c->u_filt_v = clampf(c->u_filt_v, -c->u_limit_v, c->u_limit_v);
     out.u_v = c->u_filt_v;
 
-    /* Inertia adaptation on the reference acceleration (see header). */
-    const float g = clampf(-c->adapt_gain * c->d_hat_rad_s2 * in->alpha_ref_rad_s2,
-                           -c->adapt_max_1_s, c->adapt_max_1_s);
+    /* Inertia adaptation on the reference acceleration (see header), only
+     * while the shaft moves the way the reference does: at standstill d^
+     * holds the static friction, which says nothing about inertia. */
+    const float g_raw = -c->adapt_gain * c->d_hat_rad_s2 * in->alpha_ref_rad_s2;
+    const int moving = (c->omega_hat_rad_s * in->omega_ref_rad_s > 0.0f) &&
+                       (fabsf(c->omega_hat_rad_s) > MC_RSMC_ADAPT_MIN_RAD_S);
+    const float g = moving ? clampf(g_raw, -c->adapt_max_1_s, c->adapt_max_1_s) : 0.0f;
     c->j_hat_kg_m2 = clampf(c->j_hat_kg_m2 * (1.0f + t_s * g), c->j_min_kg_m2, c->j_max_kg_m2);
 
     /* Observer prediction with the voltage actually applied. */

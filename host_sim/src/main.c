@@ -41,9 +41,11 @@ static void usage(FILE *f)
         "  --controller paper|robust|pid  control law: paper = eqs. 10-11 of the paper;\n"
         "                       robust = tracking SMC + disturbance observer + inertia\n"
         "                       adaptation; pid = cascade PID baseline (paper)\n"
-        "  --trajectory move|sine  move: quintic 0 -> amplitude in --move-time s,\n"
+        "  --trajectory move|sine|multi  move: quintic 0 -> amplitude in --move-time s,\n"
         "                       then hold; sine: amplitude*(1-cos(2 pi t/P))/2 with\n"
-        "                       period P = --move-time (move)\n"
+        "                       period P = --move-time; multi: four moves commanded\n"
+        "                       at 0, 2, 4.5, 5.5 s to 1, -0.5, 0.25, 0 x amplitude\n"
+        "                       lasting 1, 1.5, 0.6, 0.4 x --move-time (move)\n"
         "  --amplitude RAD      Theta, the reference amplitude (1)\n"
         "  --move-time S        move duration or sine period (1, or 2 for sine)\n"
         "  --duration S         length of the run (8)\n"
@@ -118,7 +120,11 @@ static int parse_traj(const char *v, sim_traj_t *out)
         *out = SIM_TRAJ_SINE;
         return 0;
     }
-    cli_error("--trajectory takes move or sine, not '%s'", v ? v : "(nothing)");
+    if (v != NULL && strcmp(v, "multi") == 0) {
+        *out = SIM_TRAJ_MULTI;
+        return 0;
+    }
+    cli_error("--trajectory takes move, sine or multi, not '%s'", v ? v : "(nothing)");
     return -1;
 }
 

@@ -14,6 +14,22 @@
 #define SIM_CHATTER_HALF 10     /* 21-sample centred window */
 #define SIM_FINAL_TICKS 100     /* last 100 ms */
 
+/* The multi-segment move: at each start tick the harness commands a new
+ * move from where the reference stands (as a CAN move command would), so
+ * moves start from rest, reverse, and differ in length and speed. Targets
+ * are in units of the amplitude; durations in units of --move-time. */
+typedef struct {
+    uint32_t start_tick;
+    double target;
+    double duration;
+} sim_segment_t;
+static const sim_segment_t multi_segments[] = {
+    {0u, 1.0, 1.0},
+    {2000u, -0.5, 1.5},
+    {4500u, 0.25, 0.6},
+    {5500u, 0.0, 0.4},
+};
+
 void sim_opts_default(sim_opts_t *o)
 {
     o->delta = 1.0;
@@ -36,7 +52,7 @@ const char *sim_vary_name(sim_vary_t v)
 
 const char *sim_traj_name(sim_traj_t t)
 {
-    return (t == SIM_TRAJ_SINE) ? "sine" : "move";
+    return (t == SIM_TRAJ_SINE) ? "sine" : ((t == SIM_TRAJ_MULTI) ? "multi" : "move");
 }
 
 const char *sim_controller_name(int controller)
@@ -109,8 +125,11 @@ int sim_run(const sim_opts_t *o, sim_result_t *r, FILE *csv, char *err, size_t e
         pp.j_kg_m2 = pp.j_kg_m2 / o->delta;
     }
     cfg.ctrl_mode = (mc_ctrl_mode_t)o->controller;
-    cfg.traj_kind = (o->trajectory == SIM_TRAJ_SINE) ? MC_TRAJ_SINE : MC_TRAJ_MOVE;
     cfg.traj_amplitude_rad = (float)o->amplitude_rad;
+    cfg.traj_kind = (o->trajectory == SIM_TRAJ_SINE) ? MC_TRAJ_SINE : MC_TRAJ_MOVE;
+    if (o->trajectory == SIM_TRAJ_MULTI) {
+        cfg.traj_amplitude_rad = 0.0f; /* segments are commanded below */
+    }
     cfg.traj_duration_s = (float)o->move_s;
     cfg.enc_counts_per_rev = o->counts_per_rev;
 
@@ -168,7 +187,17 @@ int sim_run(const sim_opts_t *o, sim_result_t *r, FILE *csv, char *err, size_t e
     bool finite_bounded = true;
     double last_err = 0.0;
 
+    size_t next_seg = 0u;
     for (uint32_t k = 0; k < n; ++k) {
+        if (o->trajectory == SIM_TRAJ_MULTI &&
+            next_seg < sizeof multi_segments / sizeof multi_segments[0] &&
+            multi_segments[next_seg].start_tick == k) {
+            const sim_segment_t *sg = &multi_segments[next_seg++];
+            const float from = (k == 0u) ? 0.0f : app.tel.theta_ref_rad;
+            (void)mc_traj_start(&app.traj, MC_TRAJ_MOVE, from,
+                                (float)(sg->target * o->amplitude_rad) - from,
+                                (float)(sg->duration * o->move_s));
+        }
         const double theta = plant.theta_rad;
         hal_host_set_encoder_counts(encoder_read(&enc, theta));
         (void)hal_host_fire_tick();

@@ -10,7 +10,7 @@
 #include <stdio.h>
 
 typedef enum { SIM_VARY_DESIGN = 0, SIM_VARY_PAYLOAD = 1 } sim_vary_t;
-typedef enum { SIM_TRAJ_MOVE = 0, SIM_TRAJ_SINE = 1 } sim_traj_t;
+typedef enum { SIM_TRAJ_MOVE = 0, SIM_TRAJ_SINE = 1, SIM_TRAJ_MULTI = 2 } sim_traj_t;
 
 typedef struct {
     double delta;               /* J_a / J */
