@@ -16,17 +16,27 @@ mkdir -p out
 
 echo "==> paper controller, the paper's experiment (--vary design)"
 $HS sweep --vary design --json out/sweep.json --csv-dir out/csv
-echo
-echo "==> paper controller, unknown payload (--vary payload)"
-$HS sweep --vary payload --json out/sweep_payload.json --csv-dir out/csv
+cp out/sweep.json out/sweep_paper_design.json
+for ctrl in paper robust pid; do
+    for vary in design payload; do
+        [ "$ctrl/$vary" = paper/design ] && continue
+        echo
+        echo "==> controller $ctrl, --vary $vary"
+        $HS sweep --controller $ctrl --vary $vary --json out/sweep_${ctrl}_${vary}.json \
+            --csv-dir out/csv
+    done
+done
 
 echo
-echo "==> figures"
+echo "==> figures and report"
 /usr/bin/python3 tools/plot_sweep.py out/sweep.json out
-/usr/bin/python3 tools/plot_sweep.py out/sweep_payload.json out --prefix fig_payload
+/usr/bin/python3 tools/plot_sweep.py out/sweep_paper_payload.json out --prefix fig_payload
+/usr/bin/python3 tools/plot_sweep.py out/sweep_robust_design.json out --prefix fig_robust
+/usr/bin/python3 tools/plot_sweep.py out/sweep_pid_design.json out --prefix fig_pid
+/usr/bin/python3 tools/report.py out
 
 echo
 echo "==> benchmark"
 $HS bench
 echo
-echo "reproduce.sh: done; results in out/ (sweep.json, csv/, fig1.png, fig2.png)"
+echo "reproduce.sh: done; results in out/ (report.md, sweep*.json, csv/, *.png)"
