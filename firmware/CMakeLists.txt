@@ -7,6 +7,7 @@ add_library(mc_core STATIC
     core/mc_vel.c
     core/mc_traj.c
     core/mc_out.c
+    core/mc_sup.c
 )
 target_include_directories(mc_core PUBLIC core)
 target_compile_options(mc_core PRIVATE ${MC_FW_WARNINGS})

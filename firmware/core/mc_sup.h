@@ -1,0 +1,109 @@
+/*
+ * mc_sup.h - drive supervisor: the state machine and the fault checks that
+ * stop the drive safely and say why.
+ *
+ * States and the only transitions between them:
+ *     DISABLED --enable--> READY --start--> RUNNING --stop--> READY
+ *     READY/RUNNING --disable--> DISABLED
+ *     any --fault detected--> FAULT --clear (all conditions gone)--> DISABLED
+ * The amplifier may be enabled only in RUNNING (mc_sup_amp_allowed). A
+ * fault latches: clearing succeeds only once no fault condition is present
+ * in the latest check, otherwise the clear is refused (MC_ERR_STATE).
+ *
+ * mc_sup_check() runs once per tick on what the tick measured and decided,
+ * and returns the faults it found this tick; any new fault moves the
+ * supervisor to FAULT in the same tick, so the reaction (0 V, amplifier
+ * off, or a ramp) is applied by the caller before the DAC is written.
+ */
+#ifndef MC_SUP_H
+#define MC_SUP_H
+
+#include <stdbool.h>
+#include <stdint.h>
+#include "mc_status.h"
+
+typedef enum {
+    MC_SUP_DISABLED = 0,
+    MC_SUP_READY = 1,
+    MC_SUP_RUNNING = 2,
+    MC_SUP_FAULT = 3
+} mc_sup_state_t;
+
+/* Fault bits (uint16_t mask); mc_sup_fault_name() names each. */
+#define MC_FAULT_FOLLOWING 0x0001u   /* |theta* - theta| beyond the limit */
+#define MC_FAULT_ENC_STALE 0x0002u   /* no count change while driven hard */
+#define MC_FAULT_ENC_JUMP 0x0004u    /* impossible step between two ticks */
+#define MC_FAULT_OVERSPEED 0x0008u   /* |omega| beyond the limit */
+#define MC_FAULT_POS_LIMIT 0x0010u   /* theta outside [min, max] */
+#define MC_FAULT_AMP 0x0020u         /* amplifier fault line asserted */
+#define MC_FAULT_CMD_TIMEOUT 0x0040u /* host silent too long while running */
+#define MC_FAULT_OVERRUN 0x0080u     /* a tick was due while one still ran */
+#define MC_FAULT_NONFINITE 0x0100u   /* NaN/inf or out-of-range internal value */
+#define MC_FAULT_PARAM 0x0200u       /* parameter record corrupt (defaults used) */
+#define MC_FAULT_COUNT 10u
+
+typedef struct {
+    float following_limit_rad;      /* 0 disables */
+    float stale_u_v;                /* |u| above which the shaft must move */
+    uint32_t stale_ticks;           /* ... within this many ticks */
+    int32_t jump_counts;            /* max |count step| per tick */
+    float overspeed_rad_s;
+    float pos_min_rad;
+    float pos_max_rad;
+    uint32_t cmd_timeout_ticks;     /* 0 disables */
+} mc_sup_limits_t;
+
+/* What one tick saw, for the checks. */
+typedef struct {
+    int32_t enc_counts;
+    float theta_meas_rad;
+    float theta_ref_rad;
+    float omega_est_rad_s;
+    float u_cmd_v;
+    bool amp_fault_line;
+    uint32_t overruns;              /* running count from the HAL */
+    bool host_alive;                /* a valid command or host heartbeat this tick */
+    bool param_corrupt;
+} mc_sup_input_t;
+
+typedef struct {
+    mc_sup_limits_t lim;
+    mc_sup_state_t state;
+    uint16_t latched;               /* faults since the last clear */
+    uint16_t present;               /* conditions present at the last check */
+    int32_t prev_counts;
+    bool primed;
+    uint32_t stale_run;             /* ticks driven hard without a count change */
+    uint32_t host_silence;          /* ticks since the host was last heard */
+    uint32_t overruns_seen;
+} mc_sup_t;
+
+/* Defaults for the RH-8D: following error 0.2 rad, stale 3 V for 50 ms,
+ * jump 900 counts/tick (56 rad/s, 1.5x the no-load speed at 10 V), over-speed
+ * 40 rad/s, position +-100 rad, command timeout off (the CAN service
+ * sets it). */
+void mc_sup_limits_default(mc_sup_limits_t *lim);
+
+/* MC_OK, or MC_ERR_RANGE/NONFINITE for a limit that makes no sense. */
+mc_status_t mc_sup_init(mc_sup_t *sup, const mc_sup_limits_t *lim);
+
+/* Events. Each returns MC_OK if the transition happened, MC_ERR_STATE if
+ * the event is not valid in the present state (nothing changes). */
+mc_status_t mc_sup_enable(mc_sup_t *sup);
+mc_status_t mc_sup_start(mc_sup_t *sup);
+mc_status_t mc_sup_stop(mc_sup_t *sup);
+mc_status_t mc_sup_disable(mc_sup_t *sup);
+mc_status_t mc_sup_clear(mc_sup_t *sup);
+/* Latch a fault found outside mc_sup_check (e.g. a corrupt parameter
+ * record at boot); moves to FAULT. */
+void mc_sup_raise(mc_sup_t *sup, uint16_t faults);
+
+/* Run every check; returns the faults found this tick (0: none). */
+uint16_t mc_sup_check(mc_sup_t *sup, const mc_sup_input_t *in);
+
+bool mc_sup_amp_allowed(const mc_sup_t *sup);
+const char *mc_sup_state_name(mc_sup_state_t st);
+/* Name of one fault bit, "unknown" for anything else. */
+const char *mc_sup_fault_name(uint16_t fault_bit);
+
+#endif /* MC_SUP_H */
