@@ -11,6 +11,6 @@ target_compile_options(sim PRIVATE ${MC_WARNINGS})
 target_compile_definitions(sim PUBLIC _POSIX_C_SOURCE=200809L)
 target_link_libraries(sim PUBLIC mc_app hal_port rh8d_plant)
 
-add_executable(host_sim src/main.c)
+add_executable(host_sim src/main.c src/montecarlo.c)
 target_compile_options(host_sim PRIVATE ${MC_WARNINGS})
 target_link_libraries(host_sim PRIVATE sim)

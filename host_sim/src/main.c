@@ -13,6 +13,7 @@
 #include <unistd.h>
 
 #include "cli.h"
+#include "montecarlo.h"
 #include "plant_csv.h"
 #include "sim.h"
 #include "sweep.h"
@@ -31,6 +32,7 @@ static void usage(FILE *f)
         "  sweep    the 13 rows of the paper's Tables 1 and 2\n"
         "  plant    open-loop plant: voltage profile in, true state out\n"
         "  bench    simulation speed: simulated seconds per wall second\n"
+        "  montecarlo  random plants and moves, percentiles (host_sim montecarlo --help)\n"
         "  help     this text\n"
         "\n"
         "run options:\n"
@@ -53,6 +55,9 @@ static void usage(FILE *f)
         "  --noise-seed N       seed of the noise generator (1)\n"
         "  --counts-per-rev N   encoder resolution, counts per output turn (90000)\n"
         "  --substeps N         plant integration sub-steps per 1 ms (1; exact anyway)\n"
+        "  --plant-j-scale F, --plant-v-scale F, --plant-xi-scale F, --plant-k-scale F\n"
+        "                       real plant J, v, xi, k = F x the paper's value (1); the\n"
+        "                       controller's design model stays nominal\n"
         "  --csv FILE           write the time series t_s,theta_ref_rad,theta_rad,\n"
         "                       theta_meas_rad,omega_est_rad_s,u_v,s\n"
         "  --json               print the result as one JSON object on stdout\n"
@@ -178,6 +183,24 @@ static int parse_common(int argc, char **argv, int *i, sim_opts_t *o, bool *move
         rc = cli_parse_u32(a, val, &o->plant_substeps);
         if (rc == 0 && (o->plant_substeps < 1u || o->plant_substeps > 10000u)) {
             cli_error("--substeps must be between 1 and 10000");
+            rc = -1;
+        }
+    } else if (strncmp(a, "--plant-", 8) == 0) {
+        double *dst = NULL;
+        if (strcmp(a, "--plant-j-scale") == 0) {
+            dst = &o->plant_j_scale;
+        } else if (strcmp(a, "--plant-v-scale") == 0) {
+            dst = &o->plant_v_scale;
+        } else if (strcmp(a, "--plant-xi-scale") == 0) {
+            dst = &o->plant_xi_scale;
+        } else if (strcmp(a, "--plant-k-scale") == 0) {
+            dst = &o->plant_k_scale;
+        } else {
+            return 0;
+        }
+        rc = cli_parse_double(a, val, dst);
+        if (rc == 0 && !(*dst > 0.0 && *dst <= 1.0e3)) {
+            cli_error("%s must be > 0 and <= 1000", a);
             rc = -1;
         }
     } else {
@@ -556,6 +579,9 @@ int main(int argc, char **argv)
     if (strcmp(cmd, "bench") == 0) {
         return cmd_bench(argc - 2, argv + 2);
     }
-    cli_error("unknown command '%s' (commands: run, sweep, plant, bench, help)", cmd);
+    if (strcmp(cmd, "montecarlo") == 0) {
+        return montecarlo_main(argc - 2, argv + 2);
+    }
+    cli_error("unknown command '%s' (commands: run, sweep, plant, bench, montecarlo, help)", cmd);
     return 2;
 }

@@ -43,6 +43,10 @@ void sim_opts_default(sim_opts_t *o)
     o->noise_seed = 1u;
     o->counts_per_rev = MC_ENC_COUNTS_PER_REV_DEFAULT;
     o->plant_substeps = 1u;
+    o->plant_j_scale = 1.0;
+    o->plant_v_scale = 1.0;
+    o->plant_xi_scale = 1.0;
+    o->plant_k_scale = 1.0;
 }
 
 const char *sim_vary_name(sim_vary_t v)
@@ -114,13 +118,28 @@ int sim_run(const sim_opts_t *o, sim_result_t *r, FILE *csv, char *err, size_t e
         return -1;
     }
 
+    const double scales[4] = {o->plant_j_scale, o->plant_v_scale, o->plant_xi_scale,
+                              o->plant_k_scale};
+    for (int i = 0; i < 4; ++i) {
+        if (!(isfinite(scales[i]) && scales[i] > 0.0 && scales[i] <= 1.0e3)) {
+            set_err(err, errlen, "plant scales must be finite, > 0 and <= 1000");
+            return -1;
+        }
+    }
+
     mc_config_t cfg;
     mc_config_default(&cfg);
     plant_params_t pp;
     plant_params_default(&pp);
     pp.substeps = o->plant_substeps;
+    /* Applied before --vary so the design model stays the nominal J. */
+    const double j_nominal = pp.j_kg_m2;
+    pp.j_kg_m2 *= o->plant_j_scale;
+    pp.v_nm_s *= o->plant_v_scale;
+    pp.xi_nm *= o->plant_xi_scale;
+    pp.k_nm_per_v *= o->plant_k_scale;
     if (o->vary == SIM_VARY_DESIGN) {
-        cfg.design_j_kg_m2 = (float)(o->delta * pp.j_kg_m2);
+        cfg.design_j_kg_m2 = (float)(o->delta * j_nominal);
     } else {
         pp.j_kg_m2 = pp.j_kg_m2 / o->delta;
     }

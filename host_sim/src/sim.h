@@ -24,6 +24,13 @@ typedef struct {
     uint64_t noise_seed;
     uint32_t counts_per_rev;
     uint32_t plant_substeps;
+    /* Real-plant parameter multipliers on the paper's values (1 = nominal).
+     * They change the simulated plant only; the controller's design model
+     * stays nominal (J_a = delta*J as --vary says), as with a payload. */
+    double plant_j_scale;
+    double plant_v_scale;
+    double plant_xi_scale;
+    double plant_k_scale;
 } sim_opts_t;
 
 typedef struct {
@@ -37,7 +44,7 @@ typedef struct {
 } sim_result_t;
 
 /* Defaults: delta 1, design, paper, move of 1 rad in 1 s, 8 s run, no
- * noise, 90,000 counts/rev, one plant sub-step. */
+ * noise, 90,000 counts/rev, one plant sub-step, plant scales 1. */
 void sim_opts_default(sim_opts_t *o);
 
 /* Names for JSON and tables. */
