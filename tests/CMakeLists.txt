@@ -21,3 +21,10 @@ add_test(NAME montecarlo.contract
          COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tests/montecarlo/test_montecarlo.py
                  $<TARGET_FILE:host_sim>)
 set_tests_properties(montecarlo.contract PROPERTIES LABELS "cli;montecarlo")
+
+# Identification of J, v, xi from logs (tests/identify/test_identify.py, pytest).
+add_test(NAME identify.accuracy
+         COMMAND /usr/bin/python3 -m pytest -q -p no:cacheprovider
+                 ${CMAKE_SOURCE_DIR}/tests/identify/test_identify.py)
+set_tests_properties(identify.accuracy PROPERTIES LABELS "cli;identify"
+                     ENVIRONMENT "HOST_SIM=$<TARGET_FILE:host_sim>")
