@@ -90,6 +90,16 @@ with tempfile.TemporaryDirectory() as tmp:
             fails.append(f"run {r['index']} is worse than the reported worst")
             break
 
+# Bad usage: exit status 2 with a message naming the option.
+for argv, word in ((["--jobs", "0"], "--jobs"), (["--runs", "0"], "--runs"),
+                   (["--controller", "lqr"], "--controller"), (["--bogus"], "--bogus")):
+    p = subprocess.run([HS, "montecarlo"] + argv, capture_output=True, text=True)
+    if p.returncode != 2 or word not in p.stderr:
+        fails.append(f"montecarlo {' '.join(argv)}: rc {p.returncode}, {p.stderr.strip()}")
+p = subprocess.run([HS, "run", "--plant-j-scale", "0"], capture_output=True, text=True)
+if p.returncode != 2 or "--plant-j-scale" not in p.stderr:
+    fails.append("run --plant-j-scale 0 was not rejected")
+
 for f in fails:
     print("FAIL:", f)
 print(f"montecarlo: {'FAILED' if fails else 'ok'}")
