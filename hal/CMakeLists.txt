@@ -7,6 +7,12 @@ if(MC_PORT STREQUAL "host")
     target_include_directories(hal_port PUBLIC host)
     target_link_libraries(hal_port PUBLIC hal_api)
     target_compile_options(hal_port PRIVATE ${MC_FW_WARNINGS})
+elseif(MC_PORT STREQUAL "stm32f4")
+    add_subdirectory(stm32f4)   # NUCLEO-F446RE, register level
+elseif(MC_PORT STREQUAL "qemu_mps2")
+    add_subdirectory(qemu_mps2) # PIL: QEMU mps2-an385/an386 + plant model
+elseif(MC_PORT STREQUAL "template")
+    add_subdirectory(template)  # stubs for the next MCU, built for CI
 else()
     message(FATAL_ERROR "unknown MC_PORT '${MC_PORT}'")
 endif()

@@ -1,0 +1,84 @@
+/*
+ * cm_startup.c - reset handler and the Armv6-M/Armv7-M core vector table,
+ * shared by every Cortex-M port.
+ *
+ * The table of core exceptions (ARMv7-M Architecture Reference Manual,
+ * B1.5.2 "Exception number definition") goes into section .isr_vector.core;
+ * a port puts its device interrupt vectors into .isr_vector.irq, which
+ * cm_sections.ld places right behind it. Every handler is weak and defaults
+ * to cm_default_handler, which calls the port's safe-state hook and halts
+ * (the watchdog, where there is one, then resets the chip).
+ */
+#include <stdint.h>
+
+#include "cm_startup.h"
+
+extern uint32_t _sidata; /* .data load address in flash */
+extern uint32_t _sdata;
+extern uint32_t _edata;
+extern uint32_t _sbss;
+extern uint32_t _ebss;
+extern uint32_t _estack;
+
+int main(void);
+
+/* Weak: a port without a safe state to enforce needs no hook. */
+__attribute__((weak)) void cm_safe_state(void)
+{
+}
+
+__attribute__((weak)) void cm_early_init(void)
+{
+}
+
+void cm_default_handler(void)
+{
+    cm_safe_state();
+    for (;;) {
+        __asm volatile("" ::: "memory");
+    }
+}
+
+void Reset_Handler(void);
+void NMI_Handler(void) __attribute__((weak, alias("cm_default_handler")));
+void HardFault_Handler(void) __attribute__((weak, alias("cm_default_handler")));
+void MemManage_Handler(void) __attribute__((weak, alias("cm_default_handler")));
+void BusFault_Handler(void) __attribute__((weak, alias("cm_default_handler")));
+void UsageFault_Handler(void) __attribute__((weak, alias("cm_default_handler")));
+void SVC_Handler(void) __attribute__((weak, alias("cm_default_handler")));
+void DebugMon_Handler(void) __attribute__((weak, alias("cm_default_handler")));
+void PendSV_Handler(void) __attribute__((weak, alias("cm_default_handler")));
+void SysTick_Handler(void) __attribute__((weak, alias("cm_default_handler")));
+
+__attribute__((section(".isr_vector.core"), used))
+const cm_vector_t cm_core_vectors[16] = {
+    (cm_vector_t)(uintptr_t)&_estack, /* 0: initial main stack pointer */
+    Reset_Handler,                    /* 1 */
+    NMI_Handler,                      /* 2 */
+    HardFault_Handler,                /* 3 */
+    MemManage_Handler,                /* 4 (reserved on Armv6-M) */
+    BusFault_Handler,                 /* 5 (reserved on Armv6-M) */
+    UsageFault_Handler,               /* 6 (reserved on Armv6-M) */
+    0, 0, 0, 0,                       /* 7-10 reserved */
+    SVC_Handler,                      /* 11 */
+    DebugMon_Handler,                 /* 12 (reserved on Armv6-M) */
+    0,                                /* 13 reserved */
+    PendSV_Handler,                   /* 14 */
+    SysTick_Handler,                  /* 15 */
+};
+
+/* Runs before .data/.bss exist: touches only registers and the section
+ * symbols, and uses no floating point (the FPU may still be off). */
+void Reset_Handler(void)
+{
+    cm_early_init();
+    const uint32_t *src = &_sidata;
+    for (uint32_t *dst = &_sdata; dst < &_edata; ++dst) {
+        *dst = *src++;
+    }
+    for (uint32_t *dst = &_sbss; dst < &_ebss; ++dst) {
+        *dst = 0u;
+    }
+    (void)main();
+    cm_default_handler();
+}

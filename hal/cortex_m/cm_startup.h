@@ -1,0 +1,24 @@
+/*
+ * cm_startup.h - hooks of the shared Cortex-M start-up code (cm_startup.c).
+ */
+#ifndef CM_STARTUP_H
+#define CM_STARTUP_H
+
+typedef void (*cm_vector_t)(void);
+
+/* Called first thing after reset, before .data and .bss are set up: enable
+ * the FPU here (CPACR) and nothing that needs RAM variables. Weak, empty by
+ * default. */
+void cm_early_init(void);
+
+/* Put the outputs in their safe state (0 V, amplifier off). Called by the
+ * default handler of every unexpected exception. Weak, empty by default. */
+void cm_safe_state(void);
+
+/* Default exception handler: cm_safe_state(), then halt. */
+void cm_default_handler(void);
+
+/* Section attribute for a port's table of device interrupt vectors. */
+#define CM_IRQ_VECTORS __attribute__((section(".isr_vector.irq"), used))
+
+#endif /* CM_STARTUP_H */
