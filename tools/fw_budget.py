@@ -12,8 +12,8 @@ Tick stack: the call graph comes from the disassembly of the linked image
 (objdump -d: every bl/b to the start of another function, so library code
 such as libgcc's soft-float helpers and libm is included); each function's
 frame comes from gcc's -fstack-usage file (.su, found under DIR) and, for
-library functions built without it, from its prologue (push/stmdb/vpush/
-sub sp). The worst path from ROOT is summed, plus FRAME bytes for the
+library functions built without it, from the sum of every stack decrement
+in its body (push/stmdb/vpush/sub sp; conservative). The worst path from ROOT is summed, plus FRAME bytes for the
 exception entry (8 words, or 26 with the FP context, + 4 alignment).
 An indirect call (blx/bx through a register) on the path fails the check
 unless --indirect names its targets; recursion and dynamic stack fail too.
@@ -75,7 +75,10 @@ def parse_disasm(elf, objdump):
             continue
         op, args = m.group(1), m.group(2)
         base = op.split(".")[0]
-        if cur["in_prologue"]:
+        # Library code is often shrink-wrapped (the push comes after an early
+        # return test), so every stack decrement in the body is summed: an
+        # over-estimate when several paths push, never an under-estimate.
+        if True:
             if base in ("push", "stmdb", "stmfd") and ("sp!" in args or base == "push"):
                 rl = REGLIST_RE.search(args)
                 if rl:
@@ -134,7 +137,7 @@ def worst_path(root, funcs, su, dynamic, indirect, errors):
             return 0, "?"
         if f["dyn"]:
             errors.append(f"{name}: stack pointer moved by a register (dynamic)")
-        return f["prologue"], "prologue"
+        return f["prologue"], "disasm"
 
     def visit(name, stack):
         if name in stack:

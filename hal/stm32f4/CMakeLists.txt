@@ -1,0 +1,23 @@
+# STM32F446RE (NUCLEO-F446RE) port, register level, and the firmware image.
+include(${PROJECT_SOURCE_DIR}/cmake/mc_image.cmake)
+add_library(hal_port STATIC hal_stm32f4.c ad5761r.c bxcan.c vectors_stm32f446.c)
+target_include_directories(hal_port PUBLIC . PRIVATE ${PROJECT_SOURCE_DIR}/hal/cortex_m)
+target_link_libraries(hal_port PUBLIC hal_api)
+target_compile_options(hal_port PRIVATE ${MC_FW_WARNINGS})
+
+mc_add_image(mc_stm32f4
+    LINKER_SCRIPT ${CMAKE_CURRENT_SOURCE_DIR}/stm32f446re.ld
+    SOURCES ${PROJECT_SOURCE_DIR}/firmware/app/mc_main.c
+    LIBS mc_app hal_port)
+# The vector table lives in hal_port; keep it even though nothing calls it.
+target_link_options(mc_stm32f4 PRIVATE -Wl,--undefined=stm32f446_irq_vectors)
+
+# cmake --build --preset stm32f4 --target flash: program the board over its
+# ST-LINK with OpenOCD (Debian package openocd, board/st_nucleo_f4.cfg).
+find_program(MC_OPENOCD openocd)
+add_custom_target(flash
+    COMMAND ${MC_OPENOCD} -f board/st_nucleo_f4.cfg
+            -c "program $<TARGET_FILE:mc_stm32f4> verify reset exit"
+    DEPENDS mc_stm32f4
+    COMMENT "Flashing mc_stm32f4.elf with OpenOCD (install: apt-get install openocd)"
+    VERBATIM)

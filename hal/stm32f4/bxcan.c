@@ -1,0 +1,143 @@
+/*
+ * bxcan.c - hal_can_send / hal_can_recv on bxCAN1 (RM0390 chapter 30).
+ *
+ * Bit timing (RM0390 30.7.7): f_APB1 = 45 MHz, BRP + 1 = 3 -> tq = 66.7 ns;
+ * bit = SYNC_SEG 1 + BS1 12 + BS2 2 = 15 tq = 1.000 us -> 1 Mbit/s;
+ * sample point (1 + 12) / 15 = 86.7 % (CiA 301 recommends 87.5 %, range
+ * 75-90 %); SJW 1 tq.
+ * Receive: filter bank 0, 32-bit mask mode with mask 0 (accept all) into
+ * FIFO 0; the FIFO 0 interrupt (priority 4, below the tick) moves frames
+ * into a 16-frame ring that hal_can_recv pops. One producer (the ISR) and
+ * one consumer (whoever calls hal_can_recv: tick or main loop, not both),
+ * so head/tail need no lock. Extended-id and remote frames are dropped: the
+ * HAL speaks classic 11-bit data frames only.
+ * Transmit: straight into a free hardware mailbox (3, sent in request order
+ * with TXFP = 1); HAL_ERR_BUSY when all three are pending.
+ */
+#include <stddef.h>
+
+#include "hal.h"
+#include "hal_stm32f4.h"
+#include "nucleo_f446re.h"
+#include "stm32f4_gpio.h"
+
+#define CAN_RX_RING 16u           /* power of two */
+#define CAN_SPIN_LIMIT 1000000u   /* polls of INAK before giving up */
+
+typedef struct {
+    hal_can_frame_t ring[CAN_RX_RING];
+    volatile uint8_t head;       /* written by the ISR only */
+    volatile uint8_t tail;       /* written by the consumer only */
+    volatile uint32_t dropped;   /* ring full or unsupported frame */
+} bxcan_state_t;
+
+static bxcan_state_t bxcan;
+
+static bool wait_inak(bool set)
+{
+    for (uint32_t i = 0; i < CAN_SPIN_LIMIT; ++i) {
+        if (((CAN_MSR & CAN_MSR_INAK) != 0u) == set) {
+            return true;
+        }
+    }
+    return false;
+}
+
+bool bxcan_init(void)
+{
+    RCC_APB1ENR |= RCC_APB1ENR_CAN1EN;
+    (void)RCC_APB1ENR;
+    gpio_af(GPIOB_BASE, PIN_CAN_RX, AF_CAN1);
+    gpio_pull(GPIOB_BASE, PIN_CAN_RX, GPIO_PULL_UP);
+    gpio_af(GPIOB_BASE, PIN_CAN_TX, AF_CAN1);
+
+    CAN_MCR = (CAN_MCR & ~CAN_MCR_SLEEP) | CAN_MCR_INRQ;
+    if (!wait_inak(true)) {
+        return false;
+    }
+    /* Automatic bus-off recovery; transmit in request order. */
+    CAN_MCR = CAN_MCR_INRQ | CAN_MCR_ABOM | CAN_MCR_TXFP;
+    CAN_BTR = (2u << CAN_BTR_BRP_POS) | (11u << CAN_BTR_TS1_POS) | (1u << CAN_BTR_TS2_POS) |
+              (0u << CAN_BTR_SJW_POS);
+
+    CAN_FMR |= CAN_FMR_FINIT;
+    CAN_FA1R &= ~1u;
+    CAN_FS1R |= 1u;   /* bank 0: one 32-bit filter */
+    CAN_FM1R &= ~1u;  /* mask mode */
+    CAN_FFA1R &= ~1u; /* to FIFO 0 */
+    CAN_F0R1 = 0u;    /* id */
+    CAN_F0R2 = 0u;    /* mask: no bit must match */
+    CAN_FA1R |= 1u;
+    CAN_FMR &= ~CAN_FMR_FINIT;
+
+    CAN_IER = CAN_IER_FMPIE0;
+    CAN_MCR &= ~CAN_MCR_INRQ; /* leaves init after 11 recessive bits */
+    return wait_inak(false);
+}
+
+hal_status_t hal_can_send(const hal_can_frame_t *frame)
+{
+    if (frame == NULL || frame->id > 0x7FFu || frame->dlc > 8u) {
+        return HAL_ERR_PARAM;
+    }
+    const uint32_t tsr = CAN_TSR;
+    if ((tsr & CAN_TSR_TME_ANY) == 0u) {
+        return HAL_ERR_BUSY;
+    }
+    const uint32_t mb = (tsr >> CAN_TSR_CODE_POS) & 3u; /* next empty mailbox */
+    const uint8_t *d = frame->data;
+    CAN_TDTR(mb) = frame->dlc;
+    CAN_TDLR(mb) = (uint32_t)d[0] | ((uint32_t)d[1] << 8) | ((uint32_t)d[2] << 16) |
+                   ((uint32_t)d[3] << 24);
+    CAN_TDHR(mb) = (uint32_t)d[4] | ((uint32_t)d[5] << 8) | ((uint32_t)d[6] << 16) |
+                   ((uint32_t)d[7] << 24);
+    CAN_TIR(mb) = (frame->id << CAN_RIR_STID_POS) | CAN_TIR_TXRQ;
+    return HAL_OK;
+}
+
+bool hal_can_recv(hal_can_frame_t *frame)
+{
+    if (frame == NULL) {
+        return false;
+    }
+    const uint8_t t = bxcan.tail;
+    if (t == bxcan.head) {
+        return false;
+    }
+    *frame = bxcan.ring[t];
+    __asm volatile("dmb" ::: "memory"); /* copy done before the slot is freed */
+    bxcan.tail = (uint8_t)((t + 1u) & (CAN_RX_RING - 1u));
+    return true;
+}
+
+void CAN1_RX0_IRQHandler(void)
+{
+    /* FIFO 0 holds at most 3 frames (RM0390 30.7.5): bounded loop. */
+    for (uint32_t n = 0; n < 3u && (CAN_RF0R & CAN_RF0R_FMP0_MASK) != 0u; ++n) {
+        const uint32_t rir = CAN_RI0R;
+        const uint32_t rdtr = CAN_RDT0R;
+        const uint32_t lo = CAN_RDL0R;
+        const uint32_t hi = CAN_RDH0R;
+        CAN_RF0R = CAN_RF0R_RFOM0; /* release the FIFO slot */
+        const uint8_t h = bxcan.head;
+        const uint8_t next = (uint8_t)((h + 1u) & (CAN_RX_RING - 1u));
+        if ((rir & (CAN_RIR_IDE | CAN_RIR_RTR)) != 0u || next == bxcan.tail) {
+            bxcan.dropped++;
+            continue;
+        }
+        hal_can_frame_t *f = &bxcan.ring[h];
+        f->id = rir >> CAN_RIR_STID_POS;
+        const uint32_t dlc = rdtr & 0xFu;
+        f->dlc = (uint8_t)(dlc > 8u ? 8u : dlc);
+        for (uint32_t i = 0; i < 4u; ++i) {
+            f->data[i] = (uint8_t)(lo >> (8u * i));
+            f->data[4u + i] = (uint8_t)(hi >> (8u * i));
+        }
+        __asm volatile("dmb" ::: "memory"); /* frame visible before head */
+        bxcan.head = next;
+    }
+    if ((CAN_RF0R & CAN_RF0R_FOVR0) != 0u) {
+        CAN_RF0R = CAN_RF0R_FOVR0; /* hardware overrun: frames already lost */
+        bxcan.dropped++;
+    }
+}

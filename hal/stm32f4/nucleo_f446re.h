@@ -1,0 +1,52 @@
+/*
+ * nucleo_f446re.h - the pins this drive uses on a NUCLEO-F446RE (UM1724,
+ * "STM32 Nucleo-64 boards", Table 16-19 for the Arduino/morpho headers).
+ * docs/mcu.md has the wiring table; keep both in step.
+ */
+#ifndef NUCLEO_F446RE_H
+#define NUCLEO_F446RE_H
+
+#include "stm32f446_regs.h"
+
+/* Clock: 8 MHz from the ST-LINK MCO into PH0/OSC_IN (HSE bypass). */
+#define BOARD_HSE_HZ 8000000u
+#define BOARD_SYSCLK_HZ 180000000u
+#define BOARD_PCLK1_HZ 45000000u     /* APB1 = SYSCLK / 4 */
+#define BOARD_PCLK2_HZ 90000000u     /* APB2 = SYSCLK / 2 */
+#define BOARD_TIMCLK1_HZ 90000000u   /* APB1 timers: 2 x PCLK1 (RM0390 6.2) */
+
+/* Encoder A/B: TIM2_CH1 on PA0 (A0), TIM2_CH2 on PA1 (A1), AF1. */
+#define PIN_ENC_A_PORT GPIOA_BASE
+#define PIN_ENC_A 0u
+#define PIN_ENC_B_PORT GPIOA_BASE
+#define PIN_ENC_B 1u
+#define AF_TIM2 1u
+
+/* DAC on SPI1: SCK PA5 (D13; also drives LED LD2), MISO PA6 (D12),
+ * MOSI PA7 (D11), AF5. Control lines are plain GPIO outputs. */
+#define PIN_SPI_SCK 5u
+#define PIN_SPI_MISO 6u
+#define PIN_SPI_MOSI 7u
+#define AF_SPI1 5u
+#define PIN_DAC_SYNC_PORT GPIOB_BASE /* /SYNC: PB6 (D10), active low */
+#define PIN_DAC_SYNC 6u
+#define PIN_DAC_LDAC_PORT GPIOC_BASE /* /LDAC: PC7 (D9), held low */
+#define PIN_DAC_LDAC 7u
+#define PIN_DAC_CLR_PORT GPIOA_BASE  /* /CLEAR: PA9 (D8), low = clear code */
+#define PIN_DAC_CLR 9u
+#define PIN_DAC_RST_PORT GPIOA_BASE  /* /RESET: PA8 (D7), active low */
+#define PIN_DAC_RST 8u
+
+/* Servo amplifier: enable PB5 (D4) output, active high, external
+ * pull-down; fault PB4 (D5) input, active low, internal pull-up. */
+#define PIN_AMP_EN_PORT GPIOB_BASE
+#define PIN_AMP_EN 5u
+#define PIN_AMP_FAULT_PORT GPIOB_BASE
+#define PIN_AMP_FAULT 4u
+
+/* CAN1: RX PB8 (D15), TX PB9 (D14), AF9, to a 3.3 V CAN transceiver. */
+#define PIN_CAN_RX 8u
+#define PIN_CAN_TX 9u
+#define AF_CAN1 9u
+
+#endif /* NUCLEO_F446RE_H */

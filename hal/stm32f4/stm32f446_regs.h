@@ -1,0 +1,216 @@
+/*
+ * stm32f446_regs.h - the STM32F446 registers this port uses, written from
+ * RM0390 "STM32F446xx advanced Arm-based 32-bit MCUs", Rev 6 (section
+ * numbers below), and the Cortex-M4 core registers from the ARMv7-M
+ * Architecture Reference Manual (B3.2 SCB, B3.4 NVIC). Only what the port
+ * needs: no vendor header. Each register is a volatile uint32_t at its
+ * address: REG32(base + offset).
+ */
+#ifndef STM32F446_REGS_H
+#define STM32F446_REGS_H
+
+#include <stdint.h>
+
+#define REG32(addr) (*(volatile uint32_t *)(uintptr_t)(addr))
+#define REG8(addr) (*(volatile uint8_t *)(uintptr_t)(addr))
+
+/* ---- Memory map, RM0390 2.2.2 Table 1 ---------------------------------- */
+#define TIM2_BASE 0x40000000u
+#define TIM5_BASE 0x40000C00u
+#define TIM6_BASE 0x40001000u
+#define IWDG_BASE 0x40003000u
+#define CAN1_BASE 0x40006400u
+#define PWR_BASE 0x40007000u
+#define SPI1_BASE 0x40013000u
+#define GPIOA_BASE 0x40020000u
+#define GPIOB_BASE 0x40020400u
+#define GPIOC_BASE 0x40020800u
+#define RCC_BASE 0x40023800u
+#define FLASH_R_BASE 0x40023C00u
+
+/* ---- RCC, RM0390 6.3 ---------------------------------------------------- */
+#define RCC_CR REG32(RCC_BASE + 0x00u)
+#define RCC_CR_HSION (1u << 0)
+#define RCC_CR_HSEON (1u << 16)
+#define RCC_CR_HSERDY (1u << 17)
+#define RCC_CR_HSEBYP (1u << 18)
+#define RCC_CR_PLLON (1u << 24)
+#define RCC_CR_PLLRDY (1u << 25)
+#define RCC_PLLCFGR REG32(RCC_BASE + 0x04u)
+#define RCC_PLLCFGR_M_POS 0u        /* PLLM[5:0], VCO input = src / M */
+#define RCC_PLLCFGR_N_POS 6u        /* PLLN[14:6], VCO = input * N */
+#define RCC_PLLCFGR_P_POS 16u       /* PLLP[17:16]: 0 = /2, 1 = /4, ... */
+#define RCC_PLLCFGR_SRC_HSE (1u << 22)
+#define RCC_PLLCFGR_Q_POS 24u       /* PLLQ[27:24] */
+#define RCC_PLLCFGR_R_POS 28u       /* PLLR[30:28] */
+#define RCC_CFGR REG32(RCC_BASE + 0x08u)
+#define RCC_CFGR_SW_MASK (3u << 0)
+#define RCC_CFGR_SW_PLLP (2u << 0)
+#define RCC_CFGR_SWS_MASK (3u << 2)
+#define RCC_CFGR_SWS_PLLP (2u << 2)
+#define RCC_CFGR_HPRE_DIV1 (0u << 4)
+#define RCC_CFGR_PPRE1_DIV4 (5u << 10)
+#define RCC_CFGR_PPRE2_DIV2 (4u << 13)
+#define RCC_AHB1ENR REG32(RCC_BASE + 0x30u)
+#define RCC_AHB1ENR_GPIOAEN (1u << 0)
+#define RCC_AHB1ENR_GPIOBEN (1u << 1)
+#define RCC_AHB1ENR_GPIOCEN (1u << 2)
+#define RCC_APB1ENR REG32(RCC_BASE + 0x40u)
+#define RCC_APB1ENR_TIM2EN (1u << 0)
+#define RCC_APB1ENR_TIM5EN (1u << 3)
+#define RCC_APB1ENR_TIM6EN (1u << 4)
+#define RCC_APB1ENR_CAN1EN (1u << 25)
+#define RCC_APB1ENR_PWREN (1u << 28)
+#define RCC_APB2ENR REG32(RCC_BASE + 0x44u)
+#define RCC_APB2ENR_SPI1EN (1u << 12)
+#define RCC_CSR REG32(RCC_BASE + 0x74u)
+#define RCC_CSR_LSION (1u << 0)
+#define RCC_CSR_LSIRDY (1u << 1)
+
+/* ---- PWR, RM0390 5.4 ---------------------------------------------------- */
+#define PWR_CR REG32(PWR_BASE + 0x00u)
+#define PWR_CR_VOS_SCALE1 (3u << 14)
+#define PWR_CR_ODEN (1u << 16)
+#define PWR_CR_ODSWEN (1u << 17)
+#define PWR_CSR REG32(PWR_BASE + 0x04u)
+#define PWR_CSR_ODRDY (1u << 16)
+#define PWR_CSR_ODSWRDY (1u << 17)
+
+/* ---- Flash interface, RM0390 3.8.1 -------------------------------------- */
+#define FLASH_ACR REG32(FLASH_R_BASE + 0x00u)
+#define FLASH_ACR_LATENCY_MASK 0xFu
+#define FLASH_ACR_PRFTEN (1u << 8)
+#define FLASH_ACR_ICEN (1u << 9)
+#define FLASH_ACR_DCEN (1u << 10)
+
+/* ---- GPIO, RM0390 7.4 --------------------------------------------------- */
+#define GPIO_MODER(b) REG32((b) + 0x00u)
+#define GPIO_OTYPER(b) REG32((b) + 0x04u)
+#define GPIO_OSPEEDR(b) REG32((b) + 0x08u)
+#define GPIO_PUPDR(b) REG32((b) + 0x0Cu)
+#define GPIO_IDR(b) REG32((b) + 0x10u)
+#define GPIO_ODR(b) REG32((b) + 0x14u)
+#define GPIO_BSRR(b) REG32((b) + 0x18u)
+#define GPIO_AFRL(b) REG32((b) + 0x20u)
+#define GPIO_AFRH(b) REG32((b) + 0x24u)
+#define GPIO_MODE_INPUT 0u
+#define GPIO_MODE_OUTPUT 1u
+#define GPIO_MODE_AF 2u
+#define GPIO_PULL_NONE 0u
+#define GPIO_PULL_UP 1u
+#define GPIO_PULL_DOWN 2u
+#define GPIO_SPEED_HIGH 2u
+
+/* ---- General-purpose timers TIM2..TIM5, RM0390 18.4; basic TIM6, 20.4 --- */
+#define TIM_CR1(b) REG32((b) + 0x00u)
+#define TIM_CR1_CEN (1u << 0)
+#define TIM_CR1_URS (1u << 2)
+#define TIM_SMCR(b) REG32((b) + 0x08u)
+#define TIM_SMCR_SMS_ENC3 (3u << 0)  /* encoder mode 3: both inputs, both edges */
+#define TIM_DIER(b) REG32((b) + 0x0Cu)
+#define TIM_DIER_UIE (1u << 0)
+#define TIM_SR(b) REG32((b) + 0x10u)
+#define TIM_SR_UIF (1u << 0)
+#define TIM_EGR(b) REG32((b) + 0x14u)
+#define TIM_EGR_UG (1u << 0)
+#define TIM_CCMR1(b) REG32((b) + 0x18u)
+#define TIM_CCMR1_CC1S_TI1 (1u << 0)
+#define TIM_CCMR1_IC1F_POS 4u
+#define TIM_CCMR1_CC2S_TI2 (1u << 8)
+#define TIM_CCMR1_IC2F_POS 12u
+#define TIM_CCER(b) REG32((b) + 0x20u)
+#define TIM_CCER_CC1P (1u << 1)
+#define TIM_CCER_CC2P (1u << 5)
+#define TIM_CNT(b) REG32((b) + 0x24u)
+#define TIM_PSC(b) REG32((b) + 0x28u)
+#define TIM_ARR(b) REG32((b) + 0x2Cu)
+
+/* ---- SPI, RM0390 26.7 --------------------------------------------------- */
+#define SPI_CR1(b) REG32((b) + 0x00u)
+#define SPI_CR1_CPHA (1u << 0)
+#define SPI_CR1_CPOL (1u << 1)
+#define SPI_CR1_MSTR (1u << 2)
+#define SPI_CR1_BR_POS 3u            /* BR[5:3]: f_PCLK / 2^(BR+1) */
+#define SPI_CR1_SPE (1u << 6)
+#define SPI_CR1_SSI (1u << 8)
+#define SPI_CR1_SSM (1u << 9)
+#define SPI_SR(b) REG32((b) + 0x08u)
+#define SPI_SR_RXNE (1u << 0)
+#define SPI_SR_TXE (1u << 1)
+#define SPI_SR_BSY (1u << 7)
+#define SPI_DR(b) REG32((b) + 0x0Cu)
+
+/* ---- Independent watchdog, RM0390 19.4 ---------------------------------- */
+#define IWDG_KR REG32(IWDG_BASE + 0x00u)
+#define IWDG_KR_RELOAD 0xAAAAu
+#define IWDG_KR_UNLOCK 0x5555u
+#define IWDG_KR_START 0xCCCCu
+#define IWDG_PR REG32(IWDG_BASE + 0x04u)
+#define IWDG_RLR REG32(IWDG_BASE + 0x08u)
+#define IWDG_SR REG32(IWDG_BASE + 0x0Cu)
+
+/* ---- bxCAN, RM0390 30.9 ------------------------------------------------- */
+#define CAN_MCR REG32(CAN1_BASE + 0x000u)
+#define CAN_MCR_INRQ (1u << 0)
+#define CAN_MCR_SLEEP (1u << 1)
+#define CAN_MCR_TXFP (1u << 2)
+#define CAN_MCR_ABOM (1u << 6)
+#define CAN_MSR REG32(CAN1_BASE + 0x004u)
+#define CAN_MSR_INAK (1u << 0)
+#define CAN_MSR_SLAK (1u << 1)
+#define CAN_TSR REG32(CAN1_BASE + 0x008u)
+#define CAN_TSR_CODE_POS 24u
+#define CAN_TSR_TME0 (1u << 26)
+#define CAN_TSR_TME_ANY (7u << 26)
+#define CAN_RF0R REG32(CAN1_BASE + 0x00Cu)
+#define CAN_RF0R_FMP0_MASK 3u
+#define CAN_RF0R_FOVR0 (1u << 4)
+#define CAN_RF0R_RFOM0 (1u << 5)
+#define CAN_IER REG32(CAN1_BASE + 0x014u)
+#define CAN_IER_FMPIE0 (1u << 1)
+#define CAN_BTR REG32(CAN1_BASE + 0x01Cu)
+#define CAN_BTR_BRP_POS 0u           /* tq = (BRP+1) / f_APB1 */
+#define CAN_BTR_TS1_POS 16u          /* BS1 = TS1+1 tq */
+#define CAN_BTR_TS2_POS 20u          /* BS2 = TS2+1 tq */
+#define CAN_BTR_SJW_POS 24u          /* SJW = SJW+1 tq */
+#define CAN_TIR(n) REG32(CAN1_BASE + 0x180u + 0x10u * (n))
+#define CAN_TIR_TXRQ (1u << 0)
+#define CAN_TDTR(n) REG32(CAN1_BASE + 0x184u + 0x10u * (n))
+#define CAN_TDLR(n) REG32(CAN1_BASE + 0x188u + 0x10u * (n))
+#define CAN_TDHR(n) REG32(CAN1_BASE + 0x18Cu + 0x10u * (n))
+#define CAN_RI0R REG32(CAN1_BASE + 0x1B0u)
+#define CAN_RIR_IDE (1u << 2)
+#define CAN_RIR_RTR (1u << 1)
+#define CAN_RIR_STID_POS 21u
+#define CAN_RDT0R REG32(CAN1_BASE + 0x1B4u)
+#define CAN_RDL0R REG32(CAN1_BASE + 0x1B8u)
+#define CAN_RDH0R REG32(CAN1_BASE + 0x1BCu)
+#define CAN_FMR REG32(CAN1_BASE + 0x200u)
+#define CAN_FMR_FINIT (1u << 0)
+#define CAN_FM1R REG32(CAN1_BASE + 0x204u)
+#define CAN_FS1R REG32(CAN1_BASE + 0x20Cu)
+#define CAN_FFA1R REG32(CAN1_BASE + 0x214u)
+#define CAN_FA1R REG32(CAN1_BASE + 0x21Cu)
+#define CAN_F0R1 REG32(CAN1_BASE + 0x240u)
+#define CAN_F0R2 REG32(CAN1_BASE + 0x244u)
+
+/* ---- Interrupt numbers, RM0390 10.2 Table 38 ----------------------------- */
+#define IRQN_CAN1_RX0 20u
+#define IRQN_TIM6_DAC 54u
+#define IRQN_COUNT 97u               /* 0 .. 96 (FMPI2C1 error) */
+
+/* ---- Cortex-M4 core: SCB, NVIC (ARMv7-M ARM B3.2, B3.4) ----------------- */
+#define SCB_VTOR REG32(0xE000ED08u)
+#define SCB_AIRCR REG32(0xE000ED0Cu)
+#define SCB_AIRCR_VECTKEY (0x05FAu << 16)
+#define SCB_AIRCR_SYSRESETREQ (1u << 2)
+#define SCB_CPACR REG32(0xE000ED88u)
+#define SCB_CPACR_CP10_CP11_FULL (0xFu << 20)
+#define NVIC_ISER(n) REG32(0xE000E100u + 4u * (n))
+#define NVIC_ICER(n) REG32(0xE000E180u + 4u * (n))
+#define NVIC_ICPR(n) REG32(0xE000E280u + 4u * (n))
+#define NVIC_IPR8(irq) REG8(0xE000E400u + (irq))
+/* STM32F4 implements 4 priority bits: the upper nibble of each byte. */
+#define NVIC_PRIO(p) ((uint8_t)((p) << 4))
+
+#endif /* STM32F446_REGS_H */
