@@ -39,7 +39,7 @@ void cm_default_handler(void)
     }
 }
 
-void Reset_Handler(void);
+
 void NMI_Handler(void) __attribute__((weak, alias("cm_default_handler")));
 void HardFault_Handler(void) __attribute__((weak, alias("cm_default_handler")));
 void MemManage_Handler(void) __attribute__((weak, alias("cm_default_handler")));

@@ -18,6 +18,11 @@ void cm_safe_state(void);
 /* Default exception handler: cm_safe_state(), then halt. */
 void cm_default_handler(void);
 
+/* Core exception handlers (weak in cm_startup.c; a port overrides them). */
+void Reset_Handler(void);
+void HardFault_Handler(void);
+void SysTick_Handler(void);
+
 /* Section attribute for a port's table of device interrupt vectors. */
 #define CM_IRQ_VECTORS __attribute__((section(".isr_vector.irq"), used))
 

@@ -1,0 +1,426 @@
+/*
+ * pil_main.c - processor-in-the-loop run: the firmware's application and
+ * control core on the target ISA, the RH-8D plant as the board's hardware
+ * (hal_qemu_mps2.c), one experiment per QEMU run, result as one JSON line
+ * on the semihosting console, then exit.
+ *
+ * Arguments (QEMU: -semihosting-config enable=on,target=native,arg=pil,
+ * arg=delta=1/20,...), the same meaning as host_sim run's options:
+ *   delta=D      J_a/J, a decimal or a fraction N/M (1)
+ *   vary=design|payload (design)
+ *   duration=S   run length in seconds (8)
+ *   bench=1      also time every tick (see below)
+ * Metrics are computed exactly as host_sim/src/sim.c does (max_error_pct on
+ * the true angle, final_error_counts on the measured angle over the last
+ * 100 ticks, stable = bounded and |e| < 5 % of Theta at the end).
+ *
+ * Bench: with QEMU's -icount shift=0 one instruction is one nanosecond of
+ * virtual time, and SysTick counts the 25 MHz clock, so one SysTick count
+ * is 40 instructions. To resolve single instructions each tick is run
+ * BENCH_REPS times from the same saved state (the tick is a deterministic
+ * function of its state and the latched encoder count; the HAL calls it
+ * makes are idempotent), and the copy loop alone, timed once at start, is
+ * subtracted: resolution 40 / BENCH_REPS = 1 instruction. The printed
+ * figures are instructions of mc_app_tick including its HAL calls.
+ * Exit status: 0 when the run completed, 2 on bad arguments or set-up.
+ */
+#include <math.h>
+#include <stdbool.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <string.h>
+
+#include "cm_startup.h"
+#include "hal.h"
+#include "hal_main.h"
+#include "hal_qemu_mps2.h"
+#include "mc_app.h"
+#include "mc_config.h"
+#include "semihost.h"
+
+#define PIL_FINAL_TICKS 100u
+#define BENCH_REPS 40u
+#define BENCH_HIST 8192u
+#define NS_PER_SYSTICK (1000000000u / HAL_QEMU_SYSCLK_HZ)
+
+#ifndef MC_PIL_ARITH
+#define MC_PIL_ARITH "float"
+#endif
+
+#if defined(__ARM_ARCH_7EM__)
+#define PIL_CPU "cortex-m4"
+#elif defined(__ARM_ARCH_7M__)
+#define PIL_CPU "cortex-m3"
+#else
+#define PIL_CPU "cortex-m"
+#endif
+
+typedef struct {
+    double delta;
+    bool vary_payload;
+    double duration_s;
+    bool bench;
+} pil_args_t;
+
+typedef struct {
+    mc_app_t app;
+    mc_app_t snap;
+    bool bench;
+    uint32_t n;
+    uint32_t k;
+    double theta_amp;
+    double bound_rad;
+    double max_err;
+    double final_acc;
+    double last_err;
+    bool finite_bounded;
+    uint32_t copy_clocks;           /* BENCH_REPS state copies alone */
+    uint32_t instr_min;
+    uint32_t instr_max;
+    uint16_t hist[BENCH_HIST];      /* per-tick instructions, saturating */
+} pil_t;
+
+static pil_t pil;
+
+/* ---- argument parsing (no libc number parsing: strtod may allocate) ---- */
+
+static bool parse_decimal(const char *s, size_t len, double *out)
+{
+    /* [digits][.digits], up to 15 significant digits: mantissa and power
+     * of ten are exact doubles, so the quotient is correctly rounded, the
+     * same value strtod gives on the host. */
+    uint64_t mant = 0u;
+    uint32_t digits = 0u;
+    uint32_t frac = 0u;
+    bool dot = false;
+    for (size_t i = 0; i < len; ++i) {
+        const char c = s[i];
+        if (c == '.' && !dot) {
+            dot = true;
+        } else if (c >= '0' && c <= '9') {
+            if (++digits > 15u) {
+                return false;
+            }
+            mant = mant * 10u + (uint64_t)(c - '0');
+            if (dot) {
+                frac++;
+            }
+        } else {
+            return false;
+        }
+    }
+    if (digits == 0u) {
+        return false;
+    }
+    double p10 = 1.0;
+    for (uint32_t i = 0; i < frac; ++i) {
+        p10 *= 10.0;
+    }
+    *out = (double)mant / p10;
+    return true;
+}
+
+static bool parse_number(const char *s, size_t len, double *out)
+{
+    for (size_t i = 0; i < len; ++i) {
+        if (s[i] == '/') {
+            double num;
+            double den;
+            if (!parse_decimal(s, i, &num) || !parse_decimal(s + i + 1, len - i - 1u, &den) ||
+                !(den > 0.0)) {
+                return false;
+            }
+            *out = num / den;
+            return true;
+        }
+    }
+    return parse_decimal(s, len, out);
+}
+
+static bool word_is(const char *w, size_t len, const char *lit)
+{
+    const size_t n = strlen(lit);
+    return len == n && memcmp(w, lit, n) == 0;
+}
+
+static bool parse_args(pil_args_t *a)
+{
+    static char line[256];
+    a->delta = 1.0;
+    a->vary_payload = false;
+    a->duration_s = 8.0;
+    a->bench = false;
+    const int len = semihost_cmdline(line, sizeof line);
+    if (len < 0) {
+        return true; /* no command line: defaults */
+    }
+    size_t i = 0;
+    bool first = true;
+    while (i < (size_t)len && line[i] != '\0') {
+        while (i < (size_t)len && line[i] == ' ') {
+            i++;
+        }
+        const size_t start = i;
+        while (i < (size_t)len && line[i] != ' ' && line[i] != '\0') {
+            i++;
+        }
+        const size_t wlen = i - start;
+        const char *w = line + start;
+        if (wlen == 0u) {
+            break;
+        }
+        if (first) { /* the program name */
+            first = false;
+            continue;
+        }
+        size_t eq = 0;
+        while (eq < wlen && w[eq] != '=') {
+            eq++;
+        }
+        if (eq == wlen) {
+            return false;
+        }
+        const char *v = w + eq + 1;
+        const size_t vlen = wlen - eq - 1u;
+        if (word_is(w, eq, "delta")) {
+            if (!parse_number(v, vlen, &a->delta) || !(a->delta > 0.0)) {
+                return false;
+            }
+        } else if (word_is(w, eq, "duration")) {
+            if (!parse_number(v, vlen, &a->duration_s) || a->duration_s < 0.2 ||
+                a->duration_s > 1000.0) {
+                return false;
+            }
+        } else if (word_is(w, eq, "vary")) {
+            if (word_is(v, vlen, "design")) {
+                a->vary_payload = false;
+            } else if (word_is(v, vlen, "payload")) {
+                a->vary_payload = true;
+            } else {
+                return false;
+            }
+        } else if (word_is(w, eq, "bench")) {
+            a->bench = word_is(v, vlen, "1");
+        } else {
+            return false;
+        }
+    }
+    return true;
+}
+
+/* ---- output (no stdio) -------------------------------------------------- */
+
+static char out_buf[768];
+static size_t out_len;
+
+static void out_str(const char *s)
+{
+    while (*s != '\0' && out_len + 1u < sizeof out_buf) {
+        out_buf[out_len++] = *s++;
+    }
+    out_buf[out_len] = '\0';
+}
+
+static void out_u64(uint64_t v)
+{
+    char tmp[21];
+    size_t n = 0;
+    do {
+        tmp[n++] = (char)('0' + (int)(v % 10u));
+        v /= 10u;
+    } while (v != 0u && n < sizeof tmp);
+    char rev[22];
+    for (size_t i = 0; i < n; ++i) {
+        rev[i] = tmp[n - 1u - i];
+    }
+    rev[n] = '\0';
+    out_str(rev);
+}
+
+/* Fixed-point decimal with 'decimals' digits, rounded half away from
+ * zero; JSON null for NaN, infinity or |v| >= 1e12. */
+static void out_fixed(double v, uint32_t decimals)
+{
+    if (!isfinite(v) || fabs(v) >= 1.0e12) {
+        out_str("null");
+        return;
+    }
+    uint64_t scale = 1u;
+    for (uint32_t i = 0; i < decimals; ++i) {
+        scale *= 10u;
+    }
+    if (v < 0.0) {
+        out_str("-");
+        v = -v;
+    }
+    const uint64_t q = (uint64_t)(v * (double)scale + 0.5);
+    out_u64(q / scale);
+    if (decimals > 0u) {
+        out_str(".");
+        uint64_t f = q % scale;
+        for (uint64_t d = scale / 10u; d > 0u; d /= 10u) {
+            out_u64(f / d);
+            f %= d;
+        }
+    }
+}
+
+/* ---- the tick wrapper and the observer ----------------------------------- */
+
+__attribute__((noinline)) static uint32_t bench_reps(pil_t *p, bool run_tick)
+{
+    const uint32_t t0 = hal_qemu_systick_now();
+    for (uint32_t i = 0; i < BENCH_REPS; ++i) {
+        p->app = p->snap;
+        if (run_tick) {
+            mc_app_tick(&p->app);
+        }
+        __asm volatile("" ::: "memory");
+    }
+    return hal_qemu_systick_elapsed(t0, hal_qemu_systick_now());
+}
+
+static void pil_tick(void *ctx)
+{
+    pil_t *p = (pil_t *)ctx;
+    if (!p->bench) {
+        mc_app_tick(&p->app);
+        return;
+    }
+    p->snap = p->app;
+    const uint32_t clocks = bench_reps(p, true);
+    const uint32_t net = clocks > p->copy_clocks ? clocks - p->copy_clocks : 0u;
+    /* instructions = ns at shift 0; rounded to the nearest instruction */
+    const uint32_t instr = (net * NS_PER_SYSTICK + BENCH_REPS / 2u) / BENCH_REPS;
+    p->hist[instr < BENCH_HIST ? instr : BENCH_HIST - 1u]++;
+    if (instr < p->instr_min) {
+        p->instr_min = instr;
+    }
+    if (instr > p->instr_max) {
+        p->instr_max = instr;
+    }
+}
+
+static void pil_observe(void *ctx)
+{
+    pil_t *p = (pil_t *)ctx;
+    const mc_app_telemetry_t *t = &p->app.tel;
+    const double theta = hal_qemu_plant_theta_rad();
+    const double ref = (double)t->theta_ref_rad;
+    const double e = ref - theta;
+    const double u = (double)t->u_v;
+    if (!isfinite(theta) || !isfinite(u) || fabs(theta) > p->bound_rad) {
+        p->finite_bounded = false;
+    }
+    if (fabs(e) > p->max_err) {
+        p->max_err = fabs(e);
+    }
+    if (p->k + PIL_FINAL_TICKS >= p->n) {
+        p->final_acc += fabs(ref - (double)t->enc_counts * hal_qemu_encoder_rad_per_count());
+    }
+    p->last_err = e;
+    p->k++;
+}
+
+static uint32_t hist_median(const pil_t *p, uint32_t count)
+{
+    uint32_t acc = 0u;
+    for (uint32_t i = 0; i < BENCH_HIST; ++i) {
+        acc += p->hist[i];
+        if (2u * acc >= count) {
+            return i;
+        }
+    }
+    return BENCH_HIST - 1u;
+}
+
+static __attribute__((noreturn)) void fail(const char *msg)
+{
+    semihost_write0("pil: ");
+    semihost_write0(msg);
+    semihost_write0("\n");
+    semihost_exit(2);
+}
+
+int main(void)
+{
+    pil_args_t a;
+    if (!parse_args(&a)) {
+        fail("bad arguments (delta=D vary=design|payload duration=S bench=0|1)");
+    }
+
+    /* Same configuration as host_sim/src/sim.c sim_run(). */
+    mc_config_t cfg;
+    mc_config_default(&cfg);
+    plant_params_t pp;
+    plant_params_default(&pp);
+    if (a.vary_payload) {
+        pp.j_kg_m2 = pp.j_kg_m2 / a.delta;
+    } else {
+        cfg.design_j_kg_m2 = (float)(a.delta * pp.j_kg_m2);
+    }
+    if (mc_config_validate(&cfg) != MC_OK || hal_qemu_setup(&pp, cfg.enc_counts_per_rev) != 0 ||
+        hal_init() != HAL_OK || mc_app_init(&pil.app, &cfg) != MC_OK) {
+        fail("set-up rejected");
+    }
+
+    pil.bench = a.bench;
+    pil.n = (uint32_t)lround(a.duration_s / 1.0e-3);
+    const double amp = fabs((double)cfg.traj_amplitude_rad);
+    pil.theta_amp = amp > 0.0 ? amp : 1.0;
+    pil.bound_rad = 10.0 * pil.theta_amp + 1.0;
+    pil.finite_bounded = true;
+    pil.instr_min = UINT32_MAX;
+
+    if (mc_app_start(&pil.app) != MC_OK) {
+        fail("application failed to start");
+    }
+    if (pil.bench) {
+        pil.snap = pil.app;
+        pil.copy_clocks = bench_reps(&pil, false);
+    }
+    hal_qemu_set_observer(pil_observe, &pil);
+    hal_qemu_set_tick_limit(pil.n);
+    if (hal_tick_start(MC_TICK_US, pil_tick, &pil) != HAL_OK) {
+        fail("tick did not start");
+    }
+    while (!hal_qemu_done()) {
+        hal_idle();
+    }
+    hal_tick_stop();
+
+    const uint32_t nf = pil.n < PIL_FINAL_TICKS ? pil.n : PIL_FINAL_TICKS;
+    const double max_error_pct = 100.0 * pil.max_err / pil.theta_amp;
+    const double final_error_counts =
+        (pil.final_acc / (double)nf) / hal_qemu_encoder_rad_per_count();
+    const bool stable = pil.finite_bounded && fabs(pil.last_err) < 0.05 * pil.theta_amp;
+
+    out_str("{\"controller\": \"paper\", \"arith\": \"" MC_PIL_ARITH "\", \"cpu\": \"" PIL_CPU
+            "\", \"delta\": ");
+    out_fixed(a.delta, 9);
+    out_str(a.vary_payload ? ", \"vary\": \"payload\"" : ", \"vary\": \"design\"");
+    out_str(", \"trajectory\": \"move\", \"duration_s\": ");
+    out_fixed(a.duration_s, 3);
+    out_str(", \"max_error_pct\": ");
+    out_fixed(max_error_pct, 6);
+    out_str(", \"final_error_counts\": ");
+    out_fixed(final_error_counts, 6);
+    out_str(stable ? ", \"stable\": true" : ", \"stable\": false");
+    out_str(", \"ticks\": ");
+    out_u64(hal_qemu_ticks());
+    out_str(", \"overruns\": ");
+    out_u64(hal_tick_overruns());
+    if (pil.bench) {
+        out_str(", \"tick_instr_median\": ");
+        out_u64(hist_median(&pil, pil.n));
+        out_str(", \"tick_instr_min\": ");
+        out_u64(pil.instr_min);
+        out_str(", \"tick_instr_max\": ");
+        out_u64(pil.instr_max);
+        out_str(", \"bench_resolution_instr\": ");
+        out_u64(NS_PER_SYSTICK / BENCH_REPS);
+    }
+    out_str("}\n");
+    semihost_write0(out_buf);
+    semihost_exit(0);
+}

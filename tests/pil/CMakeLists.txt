@@ -1,0 +1,28 @@
+# Processor-in-the-loop: the images of the pil-m4 / pil-m3 cross presets
+# run in QEMU and are compared with host_sim on the same sweep rows. The
+# images come from the cross build directories (tools/check.d/20-mcu.sh);
+# without them, or without qemu-system-arm, the tests report SKIPPED.
+set(MC_PIL_BUILD_ROOT "${PROJECT_SOURCE_DIR}/build" CACHE PATH
+    "Directory holding the pil-m4/ and pil-m3/ cross build trees")
+find_program(MC_QEMU_ARM qemu-system-arm)
+if(NOT MC_QEMU_ARM)
+    set(MC_QEMU_ARM qemu-system-arm)
+endif()
+
+# name:machine:preset
+foreach(spec m4:mps2-an386:pil-m4 m3:mps2-an385:pil-m3)
+    string(REPLACE ":" ";" img "${spec}")
+    list(GET img 0 tag)
+    list(GET img 1 machine)
+    list(GET img 2 preset)
+    foreach(delta 1 1/20 20)
+        string(REPLACE "/" "_" dname "${delta}")
+        set(t pil_${tag}_delta_${dname})
+        add_test(NAME ${t}
+            COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tools/pil_run.py
+                --qemu ${MC_QEMU_ARM} --machine ${machine}
+                --image ${MC_PIL_BUILD_ROOT}/${preset}/bin/mc_pil.elf
+                --host-sim $<TARGET_FILE:host_sim> --delta ${delta} --vary design)
+        set_tests_properties(${t} PROPERTIES LABELS "pil" SKIP_RETURN_CODE 77 TIMEOUT 300)
+    endforeach()
+endforeach()

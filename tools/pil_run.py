@@ -1,0 +1,128 @@
+#!/usr/bin/python3
+"""pil_run.py - run one PIL image in QEMU and compare it with host_sim.
+
+  pil_run.py --qemu QEMU --machine mps2-an386 --image mc_pil.elf
+             --host-sim host_sim --delta D [--vary design|payload]
+             [--duration S] [--bench] [--no-compare]
+
+Runs the image under -icount shift=0,sleep=off (deterministic virtual time:
+one instruction = 1 ns, idle time skipped), reads its JSON result line from
+the semihosting console, runs `host_sim run --delta D --vary V --json` with
+the same options (and --arith when the image is not the float path), and
+checks: same stable outcome, |dE%| <= 0.05 percentage points, final error
+within 1 count. Prints both results and the differences.
+Exit: 0 pass, 1 mismatch or failed run, 77 image or QEMU missing (CTest
+SKIP_RETURN_CODE), 2 usage.
+"""
+import argparse
+import json
+import os
+import shutil
+import subprocess
+import sys
+
+SKIP = 77
+TOL_E_PP = 0.05
+TOL_FINAL_COUNTS = 1.0
+
+
+def run_pil(qemu, machine, image, delta, vary, duration, bench, timeout):
+    args = ["arg=pil", f"arg=delta={delta}", f"arg=vary={vary}", f"arg=duration={duration}"]
+    if bench:
+        args.append("arg=bench=1")
+    cmd = [qemu, "-M", machine, "-nographic", "-monitor", "none", "-serial", "none",
+           "-icount", "shift=0,sleep=off",
+           "-semihosting-config", "enable=on,target=native," + ",".join(args),
+           "-kernel", image]
+    p = subprocess.run(cmd, capture_output=True, text=True, timeout=timeout)
+    text = p.stdout + p.stderr  # QEMU writes the semihosting console to stderr
+    lines = [ln for ln in text.splitlines() if ln.startswith("{")]
+    if p.returncode != 0 or not lines:
+        print(" ".join(cmd))
+        print(text)
+        raise RuntimeError(f"PIL run failed (exit {p.returncode})")
+    return json.loads(lines[-1]), cmd
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--qemu", default="qemu-system-arm")
+    ap.add_argument("--machine", required=True)
+    ap.add_argument("--image", required=True)
+    ap.add_argument("--host-sim")
+    ap.add_argument("--delta", default="1")
+    ap.add_argument("--vary", default="design", choices=["design", "payload"])
+    ap.add_argument("--duration", default="8")
+    ap.add_argument("--bench", action="store_true")
+    ap.add_argument("--no-compare", action="store_true")
+    ap.add_argument("--timeout", type=float, default=300.0)
+    a = ap.parse_args()
+
+    qemu = shutil.which(a.qemu)
+    if qemu is None:
+        print(f"SKIP: {a.qemu} not found (Debian package qemu-system-arm)")
+        return SKIP
+    if not os.path.isfile(a.image):
+        print(f"SKIP: PIL image {a.image} not built (tools/check.d/20-mcu.sh builds it)")
+        return SKIP
+
+    try:
+        pil, _ = run_pil(qemu, a.machine, a.image, a.delta, a.vary, a.duration, a.bench,
+                         a.timeout)
+    except (RuntimeError, subprocess.TimeoutExpired, json.JSONDecodeError) as e:
+        print(f"FAIL: {e}")
+        return 1
+    print("pil :", json.dumps(pil))
+    if a.no_compare:
+        return 0
+    if not a.host_sim:
+        print("FAIL: --host-sim is required to compare")
+        return 2
+
+    hcmd = [a.host_sim, "run", "--delta", a.delta, "--vary", a.vary,
+            "--duration", a.duration, "--json"]
+    if pil.get("arith", "float") != "float":
+        hcmd += ["--arith", pil["arith"]]
+    h = subprocess.run(hcmd, capture_output=True, text=True, timeout=a.timeout)
+    if h.returncode != 0:
+        print(" ".join(hcmd))
+        print(h.stdout, h.stderr)
+        print("FAIL: host_sim run failed")
+        return 1
+    host = json.loads(h.stdout.strip().splitlines()[-1])
+    print("host:", json.dumps(host))
+
+    ok = True
+    if pil["stable"] != host["stable"]:
+        print(f"FAIL: stable differs: pil {pil['stable']} host {host['stable']}")
+        ok = False
+    d_e = None
+    if pil["max_error_pct"] is None:
+        print("FAIL: PIL max_error_pct is not finite")
+        ok = False
+    else:
+        d_e = pil["max_error_pct"] - host["max_error_pct"]
+        if abs(d_e) > TOL_E_PP:
+            print(f"FAIL: |dE%| = {abs(d_e):.6g} pp > {TOL_E_PP}")
+            ok = False
+    d_f = None
+    if pil["final_error_counts"] is None:
+        print("FAIL: PIL final_error_counts is not finite")
+        ok = False
+    else:
+        d_f = pil["final_error_counts"] - host["final_error_counts"]
+        if abs(d_f) > TOL_FINAL_COUNTS:
+            print(f"FAIL: |d final error| = {abs(d_f):.6g} counts > {TOL_FINAL_COUNTS}")
+            ok = False
+    if pil.get("overruns", 0) != 0:
+        print(f"FAIL: {pil['overruns']} tick overruns in QEMU")
+        ok = False
+    print(f"delta {a.delta} vary {a.vary} on {pil.get('cpu')}: dE% = "
+          f"{d_e if d_e is None else f'{d_e:+.6f}'} pp, d final = "
+          f"{d_f if d_f is None else f'{d_f:+.6f}'} counts, stable {pil['stable']} -> "
+          f"{'PASS' if ok else 'FAIL'}")
+    return 0 if ok else 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())
