@@ -75,6 +75,7 @@ typedef struct {
     double last_err;
     bool finite_bounded;
     uint32_t copy_clocks;           /* BENCH_REPS state copies alone */
+    uint32_t nop1000_instr;         /* time base check, see bench_nops */
     uint32_t instr_min;
     uint32_t instr_max;
     uint16_t hist[BENCH_HIST];      /* per-tick instructions, saturating */
@@ -280,6 +281,15 @@ __attribute__((noinline)) static uint32_t bench_reps(pil_t *p, bool run_tick)
     return hal_qemu_systick_elapsed(t0, hal_qemu_systick_now());
 }
 
+/* Time base check: 1000 NOPs, timed like a tick (40 counts per SysTick
+ * tick at shift 0 means 1000 NOPs read as about 1000 instructions). */
+__attribute__((noinline)) static uint32_t bench_nops(void)
+{
+    const uint32_t t0 = hal_qemu_systick_now();
+    __asm volatile(".rept 1000\n\tnop\n\t.endr" ::: "memory");
+    return hal_qemu_systick_elapsed(t0, hal_qemu_systick_now()) * NS_PER_SYSTICK;
+}
+
 static void pil_tick(void *ctx)
 {
     pil_t *p = (pil_t *)ctx;
@@ -288,6 +298,10 @@ static void pil_tick(void *ctx)
         return;
     }
     p->snap = p->app;
+    if (p->k == 0u) { /* SysTick runs from here on: calibrate once */
+        p->nop1000_instr = bench_nops();
+        p->copy_clocks = bench_reps(p, false);
+    }
     const uint32_t clocks = bench_reps(p, true);
     const uint32_t net = clocks > p->copy_clocks ? clocks - p->copy_clocks : 0u;
     /* instructions = ns at shift 0; rounded to the nearest instruction */
@@ -375,10 +389,6 @@ int main(void)
     if (mc_app_start(&pil.app) != MC_OK) {
         fail("application failed to start");
     }
-    if (pil.bench) {
-        pil.snap = pil.app;
-        pil.copy_clocks = bench_reps(&pil, false);
-    }
     hal_qemu_set_observer(pil_observe, &pil);
     hal_qemu_set_tick_limit(pil.n);
     if (hal_tick_start(MC_TICK_US, pil_tick, &pil) != HAL_OK) {
@@ -417,6 +427,10 @@ int main(void)
         out_u64(pil.instr_min);
         out_str(", \"tick_instr_max\": ");
         out_u64(pil.instr_max);
+        out_str(", \"bench_1000_nops_instr\": ");
+        out_u64(pil.nop1000_instr);
+        out_str(", \"bench_copy_instr\": ");
+        out_u64(pil.copy_clocks * NS_PER_SYSTICK / BENCH_REPS);
         out_str(", \"bench_resolution_instr\": ");
         out_u64(NS_PER_SYSTICK / BENCH_REPS);
     }

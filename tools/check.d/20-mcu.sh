@@ -1,0 +1,67 @@
+#!/usr/bin/env bash
+# 20-mcu: cross-build every MCU image and check its budgets.
+#   stm32f4   NUCLEO-F446RE firmware, Cortex-M4F hard float (float path)
+#   cortex-m0 template port on Cortex-M0, soft float (the fixed path once
+#             issue 3 lands; today the float core with soft float)
+#   pil-m4, pil-m3  QEMU images for tools/check.d/30-pil.sh (size reported,
+#             not budgeted: they carry the plant model)
+# Budgets (tools/fw_budget.py): flash <= 32 KiB, RAM <= 8 KiB (incl. the
+# reserved main stack), tick stack <= 512 B incl. the exception frame, and
+# no heap or stdio symbol linked.
+set -euo pipefail
+cd "$(dirname "$0")/../.."
+. tools/lib/deps.sh
+mc_need_pkgs gcc-arm-none-eabi libnewlib-arm-none-eabi binutils-arm-none-eabi cmake
+
+for preset in stm32f4 cortex-m0 pil-m4 pil-m3; do
+    echo "--> cross build: $preset"
+    cmake --preset "$preset" >/dev/null
+    cmake --build --preset "$preset"
+done
+
+# The budget checker must be able to fail: an image that links malloc and
+# printf is rejected.
+tmp="$(mktemp -d)"
+trap 'rm -rf "$tmp"' EXIT
+cat >"$tmp/bad.c" <<'C'
+#include <stdio.h>
+#include <stdlib.h>
+int main(void) { char *p = malloc(4); printf("%p\n", (void *)p); return 0; }
+C
+arm-none-eabi-gcc -mcpu=cortex-m4 -mthumb --specs=nosys.specs -O2 "$tmp/bad.c" -o "$tmp/bad.elf"
+if /usr/bin/python3 tools/fw_budget.py --elf "$tmp/bad.elf" --build-dir "$tmp" --root main \
+        >"$tmp/bad.txt" 2>&1; then
+    cat "$tmp/bad.txt"
+    echo "20-mcu: fw_budget.py accepted an image that links malloc/printf" >&2
+    exit 1
+fi
+grep -q "heap/stdio symbols linked" "$tmp/bad.txt"
+echo "--> budget checker rejects heap/stdio (self-test passed)"
+
+# The sine trajectory calls cosf/sinf with a phase in [0, 2 pi)
+# (firmware/core/mc_traj.c raised_cosine); newlib's __ieee754_rem_pio2f
+# only calls __kernel_rem_pio2f (416 B of stack) for |x| > 2^7 pi/2, so
+# that edge is pruned. The unpruned figure is printed too.
+prune=(--prune __ieee754_rem_pio2f=__kernel_rem_pio2f)
+status=0
+# Exception entry: 8 words (+4 alignment) on M0/M3; M4F with the FPU
+# enabled reserves the FP context too: 26 words + 4 (ARMv7-M ARM B1.5.7).
+/usr/bin/python3 tools/fw_budget.py --elf build/stm32f4/bin/mc_stm32f4.elf \
+    --build-dir build/stm32f4 --root TIM6_DAC_IRQHandler \
+    --indirect TIM6_DAC_IRQHandler=mc_app_tick --frame 108 "${prune[@]}" || status=1
+/usr/bin/python3 tools/fw_budget.py --elf build/cortex-m0/bin/mc_template.elf \
+    --build-dir build/cortex-m0 --root hal_template_tick_irq_handler \
+    --indirect hal_template_tick_irq_handler=mc_app_tick --frame 36 "${prune[@]}" || status=1
+echo "--> without the pruned edge (conservative, not budgeted):"
+for spec in stm32f4:mc_stm32f4:TIM6_DAC_IRQHandler:108 \
+            cortex-m0:mc_template:hal_template_tick_irq_handler:36; do
+    IFS=: read -r p img root frame <<<"$spec"
+    /usr/bin/python3 tools/fw_budget.py --elf "build/$p/bin/$img.elf" --build-dir "build/$p" \
+        --root "$root" --indirect "$root=mc_app_tick" --frame "$frame" --stack-max 100000 |
+        grep "tick stack" || true
+done
+for p in pil-m4 pil-m3; do
+    echo "--> $p (QEMU image, not budgeted):"
+    arm-none-eabi-size "build/$p/bin/mc_pil.elf"
+done
+exit $status
