@@ -26,8 +26,9 @@ TOL_E_PP = 0.05
 TOL_FINAL_COUNTS = 1.0
 
 
-def run_pil(qemu, machine, image, delta, vary, duration, bench, timeout):
-    args = ["arg=pil", f"arg=delta={delta}", f"arg=vary={vary}", f"arg=duration={duration}"]
+def run_pil(qemu, machine, image, delta, vary, duration, traj, bench, timeout):
+    args = ["arg=pil", f"arg=delta={delta}", f"arg=vary={vary}", f"arg=duration={duration}",
+            f"arg=traj={traj}"]
     if bench:
         args.append("arg=bench=1")
     cmd = [qemu, "-M", machine, "-nographic", "-monitor", "none", "-serial", "none",
@@ -50,9 +51,11 @@ def main():
     ap.add_argument("--machine", required=True)
     ap.add_argument("--image", required=True)
     ap.add_argument("--host-sim")
+    ap.add_argument("--host-ref", help="pil_host_ref: full-precision host metrics")
     ap.add_argument("--delta", default="1")
     ap.add_argument("--vary", default="design", choices=["design", "payload"])
     ap.add_argument("--duration", default="8")
+    ap.add_argument("--trajectory", default="move", choices=["move", "sine"])
     ap.add_argument("--bench", action="store_true")
     ap.add_argument("--no-compare", action="store_true")
     ap.add_argument("--timeout", type=float, default=300.0)
@@ -67,8 +70,8 @@ def main():
         return SKIP
 
     try:
-        pil, _ = run_pil(qemu, a.machine, a.image, a.delta, a.vary, a.duration, a.bench,
-                         a.timeout)
+        pil, _ = run_pil(qemu, a.machine, a.image, a.delta, a.vary, a.duration,
+                         a.trajectory, a.bench, a.timeout)
     except (RuntimeError, subprocess.TimeoutExpired, json.JSONDecodeError) as e:
         print(f"FAIL: {e}")
         return 1
@@ -80,7 +83,7 @@ def main():
         return 2
 
     hcmd = [a.host_sim, "run", "--delta", a.delta, "--vary", a.vary,
-            "--duration", a.duration, "--json"]
+            "--duration", a.duration, "--trajectory", a.trajectory, "--json"]
     if pil.get("arith", "float") != "float":
         hcmd += ["--arith", pil["arith"]]
     h = subprocess.run(hcmd, capture_output=True, text=True, timeout=a.timeout)
@@ -117,7 +120,19 @@ def main():
     if pil.get("overruns", 0) != 0:
         print(f"FAIL: {pil['overruns']} tick overruns in QEMU")
         ok = False
-    print(f"delta {a.delta} vary {a.vary} on {pil.get('cpu')}: dE% = "
+    if a.host_ref:
+        r = subprocess.run([a.host_ref, a.delta, a.vary, a.duration, a.trajectory], capture_output=True,
+                           text=True, timeout=a.timeout)
+        if r.returncode == 0:
+            ref = json.loads(r.stdout)
+            if ref["stable"] != host["stable"]:
+                print("FAIL: pil_host_ref disagrees with host_sim")
+                ok = False
+            if pil["max_error_pct"] is not None and pil["final_error_counts"] is not None:
+                print(f"full precision: dE% = {pil['max_error_pct'] - ref['max_error_pct']:+.3e} pp, "
+                      f"d final = {pil['final_error_counts'] - ref['final_error_counts']:+.3e} counts "
+                      f"(PIL printed to 1e-9)")
+    print(f"{a.trajectory} delta {a.delta} vary {a.vary} on {pil.get('cpu')}: dE% = "
           f"{d_e if d_e is None else f'{d_e:+.6f}'} pp, d final = "
           f"{d_f if d_f is None else f'{d_f:+.6f}'} counts, stable {pil['stable']} -> "
           f"{'PASS' if ok else 'FAIL'}")

@@ -9,6 +9,8 @@
  *   delta=D      J_a/J, a decimal or a fraction N/M (1)
  *   vary=design|payload (design)
  *   duration=S   run length in seconds (8)
+ *   traj=move|sine  quintic move of 1 rad in 1 s, or the raised-cosine sine
+ *                of period 2 s (host_sim's --trajectory defaults) (move)
  *   bench=1      also time every tick (see below)
  * Metrics are computed exactly as host_sim/src/sim.c does (max_error_pct on
  * the true angle, final_error_counts on the measured angle over the last
@@ -59,6 +61,7 @@ typedef struct {
     double delta;
     bool vary_payload;
     double duration_s;
+    bool sine;
     bool bench;
 } pil_args_t;
 
@@ -150,6 +153,7 @@ static bool parse_args(pil_args_t *a)
     a->delta = 1.0;
     a->vary_payload = false;
     a->duration_s = 8.0;
+    a->sine = false;
     a->bench = false;
     const int len = semihost_cmdline(line, sizeof line);
     if (len < 0) {
@@ -197,6 +201,14 @@ static bool parse_args(pil_args_t *a)
                 a->vary_payload = false;
             } else if (word_is(v, vlen, "payload")) {
                 a->vary_payload = true;
+            } else {
+                return false;
+            }
+        } else if (word_is(w, eq, "traj")) {
+            if (word_is(v, vlen, "move")) {
+                a->sine = false;
+            } else if (word_is(v, vlen, "sine")) {
+                a->sine = true;
             } else {
                 return false;
             }
@@ -360,7 +372,8 @@ int main(void)
 {
     pil_args_t a;
     if (!parse_args(&a)) {
-        fail("bad arguments (delta=D vary=design|payload duration=S bench=0|1)");
+        fail("bad arguments (delta=D vary=design|payload duration=S traj=move|sine "
+             "bench=0|1)");
     }
 
     /* Same configuration as host_sim/src/sim.c sim_run(). */
@@ -372,6 +385,10 @@ int main(void)
         pp.j_kg_m2 = pp.j_kg_m2 / a.delta;
     } else {
         cfg.design_j_kg_m2 = (float)(a.delta * pp.j_kg_m2);
+    }
+    if (a.sine) {
+        cfg.traj_kind = MC_TRAJ_SINE;
+        cfg.traj_duration_s = 2.0f;
     }
     if (mc_config_validate(&cfg) != MC_OK || hal_qemu_setup(&pp, cfg.enc_counts_per_rev) != 0 ||
         hal_init() != HAL_OK || mc_app_init(&pil.app, &cfg) != MC_OK) {
@@ -409,12 +426,13 @@ int main(void)
             "\", \"delta\": ");
     out_fixed(a.delta, 9);
     out_str(a.vary_payload ? ", \"vary\": \"payload\"" : ", \"vary\": \"design\"");
-    out_str(", \"trajectory\": \"move\", \"duration_s\": ");
+    out_str(a.sine ? ", \"trajectory\": \"sine\"" : ", \"trajectory\": \"move\"");
+    out_str(", \"duration_s\": ");
     out_fixed(a.duration_s, 3);
     out_str(", \"max_error_pct\": ");
-    out_fixed(max_error_pct, 6);
+    out_fixed(max_error_pct, 9);
     out_str(", \"final_error_counts\": ");
-    out_fixed(final_error_counts, 6);
+    out_fixed(final_error_counts, 9);
     out_str(stable ? ", \"stable\": true" : ", \"stable\": false");
     out_str(", \"ticks\": ");
     out_u64(hal_qemu_ticks());

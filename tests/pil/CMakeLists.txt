@@ -9,6 +9,11 @@ if(NOT MC_QEMU_ARM)
     set(MC_QEMU_ARM qemu-system-arm)
 endif()
 
+# Full-precision host reference for the reported differences.
+add_executable(pil_host_ref pil_host_ref.c)
+target_compile_options(pil_host_ref PRIVATE ${MC_WARNINGS})
+target_link_libraries(pil_host_ref PRIVATE sim)
+
 # name:machine:preset
 foreach(spec m4:mps2-an386:pil-m4 m3:mps2-an385:pil-m3)
     string(REPLACE ":" ";" img "${spec}")
@@ -22,7 +27,18 @@ foreach(spec m4:mps2-an386:pil-m4 m3:mps2-an385:pil-m3)
             COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tools/pil_run.py
                 --qemu ${MC_QEMU_ARM} --machine ${machine}
                 --image ${MC_PIL_BUILD_ROOT}/${preset}/bin/mc_pil.elf
-                --host-sim $<TARGET_FILE:host_sim> --delta ${delta} --vary design)
+                --host-sim $<TARGET_FILE:host_sim> --host-ref $<TARGET_FILE:pil_host_ref>
+                --delta ${delta} --vary design)
         set_tests_properties(${t} PROPERTIES LABELS "pil" SKIP_RETURN_CODE 77 TIMEOUT 300)
     endforeach()
+    # The sine reference runs through libm's cosf/sinf: newlib on the
+    # target, glibc on the host.
+    set(t pil_${tag}_sine_delta_1)
+    add_test(NAME ${t}
+        COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tools/pil_run.py
+            --qemu ${MC_QEMU_ARM} --machine ${machine}
+            --image ${MC_PIL_BUILD_ROOT}/${preset}/bin/mc_pil.elf
+            --host-sim $<TARGET_FILE:host_sim> --host-ref $<TARGET_FILE:pil_host_ref>
+            --delta 1 --vary design --trajectory sine)
+    set_tests_properties(${t} PROPERTIES LABELS "pil" SKIP_RETURN_CODE 77 TIMEOUT 300)
 endforeach()
