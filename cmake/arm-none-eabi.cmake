@@ -20,10 +20,12 @@ set(CMAKE_TRY_COMPILE_TARGET_TYPE STATIC_LIBRARY)
 set(MC_CPU_FLAGS "-mcpu=cortex-m4 -mfpu=fpv4-sp-d16 -mfloat-abi=hard" CACHE STRING
     "Target CPU flags (-mcpu/-mfpu/-mfloat-abi)")
 
-# -fstack-usage and -fcallgraph-info=su write <object>.su and .ci files next
-# to each object; tools/fw_budget.py sums them along the tick's call tree.
+# -fstack-usage writes <object>.su next to each object; tools/fw_budget.py
+# sums those frames along the tick's call tree, which it takes from the
+# linked image's disassembly (that also covers libgcc and newlib, which
+# -fcallgraph-info could not).
 set(CMAKE_C_FLAGS_INIT
-    "${MC_CPU_FLAGS} -mthumb -ffunction-sections -fdata-sections -fno-common -fstack-usage -fcallgraph-info=su")
+    "${MC_CPU_FLAGS} -mthumb -ffunction-sections -fdata-sections -fno-common -fstack-usage")
 set(CMAKE_ASM_FLAGS_INIT "${MC_CPU_FLAGS} -mthumb")
 # nano.specs: newlib-nano (libm is the same); no nosys.specs on purpose, so
 # anything that drags in malloc/stdio fails to link (no _sbrk, _write...).

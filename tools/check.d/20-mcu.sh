@@ -37,6 +37,13 @@ if /usr/bin/python3 tools/fw_budget.py --elf "$tmp/bad.elf" --build-dir "$tmp" -
 fi
 grep -q "heap/stdio symbols linked" "$tmp/bad.txt"
 echo "--> budget checker rejects heap/stdio (self-test passed)"
+if /usr/bin/python3 tools/fw_budget.py --elf build/stm32f4/bin/mc_stm32f4.elf \
+        --build-dir build/stm32f4 --root TIM6_DAC_IRQHandler \
+        --indirect TIM6_DAC_IRQHandler=mc_app_tick --stack-max 64 >/dev/null; then
+    echo "20-mcu: fw_budget.py accepted a 64 B tick stack limit" >&2
+    exit 1
+fi
+echo "--> budget checker rejects a stack over its limit (self-test passed)"
 
 # The sine trajectory calls cosf/sinf with a phase in [0, 2 pi)
 # (firmware/core/mc_traj.c raised_cosine); newlib's __ieee754_rem_pio2f

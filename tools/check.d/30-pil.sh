@@ -16,7 +16,7 @@ cmake --build --preset host >/dev/null
 log="$(mktemp)"
 trap 'rm -f "$log"' EXIT
 ctest --preset host -L pil --no-tests=error -V >"$log" 2>&1 || { cat "$log"; exit 1; }
-grep -E '^[0-9]+: delta .* -> ' "$log" | sed 's/^[0-9]*: /    /'
+grep -E '^[0-9]+: ((move|sine) delta .* -> |full precision)' "$log" | sed 's/^[0-9]*: /    /'
 if grep -q "(Skipped)" "$log"; then
     cat "$log"
     echo "30-pil: PIL tests were skipped (image or QEMU missing)" >&2
