@@ -1,7 +1,8 @@
 /*
- * bxcan.c - hal_can_send / hal_can_recv on bxCAN1 (RM0390 chapter 30).
+ * bxcan.c - hal_can_send / hal_can_recv on bxCAN1 (RM0390 "Controller area
+ * network (bxCAN)").
  *
- * Bit timing (RM0390 30.7.7): f_APB1 = 45 MHz, BRP + 1 = 3 -> tq = 66.7 ns;
+ * Bit timing (RM0390 bxCAN "Bit timing"): f_APB1 = 45 MHz, BRP + 1 = 3 -> tq = 66.7 ns;
  * bit = SYNC_SEG 1 + BS1 12 + BS2 2 = 15 tq = 1.000 us -> 1 Mbit/s;
  * sample point (1 + 12) / 15 = 86.7 % (CiA 301 recommends 87.5 %, range
  * 75-90 %); SJW 1 tq.
@@ -112,7 +113,7 @@ bool hal_can_recv(hal_can_frame_t *frame)
 
 void CAN1_RX0_IRQHandler(void)
 {
-    /* FIFO 0 holds at most 3 frames (RM0390 30.7.5): bounded loop. */
+    /* FIFO 0 holds at most 3 frames (RM0390 bxCAN reception: three-stage FIFOs): bounded loop. */
     for (uint32_t n = 0; n < 3u && (CAN_RF0R & CAN_RF0R_FMP0_MASK) != 0u; ++n) {
         const uint32_t rir = CAN_RI0R;
         const uint32_t rdtr = CAN_RDT0R;

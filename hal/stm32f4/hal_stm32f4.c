@@ -25,7 +25,7 @@
 
 #define DAC_CODE_ZERO 0x8000u
 #define HSE_SPIN_LIMIT 1000000u  /* polls of a ready flag before giving up */
-/* IWDG: LSI (32 kHz typ., 17-47 kHz, DS10693 6.3.8) / 4 = 8 kHz; 80
+/* IWDG: LSI (32 kHz typ., 17-47 kHz, STM32F446 data sheet DS10693, LSI characteristics) / 4 = 8 kHz; 80
  * counts = 10 ms nominal (6.8 .. 18.8 ms over the LSI range): ten ticks. */
 #define IWDG_PRESCALER_DIV4 0u
 #define IWDG_RELOAD 80u
@@ -54,10 +54,10 @@ static bool wait_set(volatile uint32_t *reg, uint32_t mask, uint32_t value)
     return false;
 }
 
-/* RM0390 6.3 / 5.1.4: HSE bypass -> PLL (M=4, N=180, P=2: 8/4*180/2 =
+/* RM0390 RCC chapter and PWR "over-drive" entry sequence: HSE bypass -> PLL (M=4, N=180, P=2: 8/4*180/2 =
  * 180 MHz; VCO input 2 MHz, VCO 360 MHz), voltage scale 1 + over-drive
- * (required above 168 MHz), 5 flash wait states (RM0390 3.4.1 Table 5,
- * 150 < HCLK <= 180 MHz at 2.7-3.6 V), AHB /1, APB1 /4 = 45 MHz
+ * (required above 168 MHz), 5 flash wait states (RM0390 flash chapter,
+ * wait states vs HCLK: 150 < HCLK <= 180 MHz at 2.7-3.6 V), AHB /1, APB1 /4 = 45 MHz
  * (max 45), APB2 /2 = 90 MHz (max 90), then switch SYSCLK to the PLL. */
 static bool clock_init(void)
 {
@@ -103,7 +103,7 @@ static void amp_pins_init(void)
     gpio_pull(PIN_AMP_FAULT_PORT, PIN_AMP_FAULT, GPIO_PULL_UP);
 }
 
-/* RM0390 18.3.16: encoder interface mode 3 counts every edge of TI1 and
+/* RM0390 TIM2-TIM5 "Encoder interface mode": mode 3 counts every edge of TI1 and
  * TI2 (x4); TIM2 is 32 bits, so CNT itself is the multi-turn count modulo
  * 2^32 and needs no software overflow extension: (int32_t)(CNT - zero)
  * is exact until the shaft has moved 2^31 counts. */
@@ -247,7 +247,7 @@ hal_status_t hal_tick_start(uint32_t period_us, hal_tick_fn_t fn, void *ctx)
     hal_f4.tick_ctx = ctx;
     hal_f4.tick_fn = fn;
 
-    /* TIM6: 90 MHz / 90 = 1 MHz, update every period_us (RM0390 20.3). */
+    /* TIM6: 90 MHz / 90 = 1 MHz, update every period_us (RM0390 basic timers). */
     RCC_APB1ENR |= RCC_APB1ENR_TIM6EN;
     (void)RCC_APB1ENR;
     TIM_CR1(TIM6_BASE) = TIM_CR1_URS; /* only overflow raises UIF */
@@ -264,7 +264,7 @@ hal_status_t hal_tick_start(uint32_t period_us, hal_tick_fn_t fn, void *ctx)
 
 void hal_tick_stop(void)
 {
-    /* The IWDG cannot be stopped (RM0390 19.3): stopping the tick means a
+    /* The IWDG cannot be stopped (RM0390 IWDG: only a reset stops it): stopping the tick means a
      * watchdog reset about 10 ms later, i.e. the safe state. */
     TIM_CR1(TIM6_BASE) &= ~TIM_CR1_CEN;
     nvic_disable(IRQN_TIM6_DAC);

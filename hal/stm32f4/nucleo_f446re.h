@@ -1,6 +1,6 @@
 /*
  * nucleo_f446re.h - the pins this drive uses on a NUCLEO-F446RE (UM1724,
- * "STM32 Nucleo-64 boards", Table 16-19 for the Arduino/morpho headers).
+ * "STM32 Nucleo-64 boards": Arduino and morpho header pin-outs).
  * docs/mcu.md has the wiring table; keep both in step.
  */
 #ifndef NUCLEO_F446RE_H
@@ -13,7 +13,7 @@
 #define BOARD_SYSCLK_HZ 180000000u
 #define BOARD_PCLK1_HZ 45000000u     /* APB1 = SYSCLK / 4 */
 #define BOARD_PCLK2_HZ 90000000u     /* APB2 = SYSCLK / 2 */
-#define BOARD_TIMCLK1_HZ 90000000u   /* APB1 timers: 2 x PCLK1 (RM0390 6.2) */
+#define BOARD_TIMCLK1_HZ 90000000u   /* APB1 timers: 2 x PCLK1 (RM0390 RCC: x2 when the APB1 prescaler is not 1) */
 
 /* Encoder A/B: TIM2_CH1 on PA0 (A0), TIM2_CH2 on PA1 (A1), AF1. */
 #define PIN_ENC_A_PORT GPIOA_BASE

@@ -1,7 +1,7 @@
 /*
  * stm32f446_regs.h - the STM32F446 registers this port uses, written from
- * RM0390 "STM32F446xx advanced Arm-based 32-bit MCUs", Rev 6 (section
- * numbers below), and the Cortex-M4 core registers from the ARMv7-M
+ * RM0390 "STM32F446xx advanced Arm-based 32-bit MCUs" (the chapter
+ * of each block below), and the Cortex-M4 core registers from the ARMv7-M
  * Architecture Reference Manual (B3.2 SCB, B3.4 NVIC). Only what the port
  * needs: no vendor header. Each register is a volatile uint32_t at its
  * address: REG32(base + offset).
@@ -14,7 +14,8 @@
 #define REG32(addr) (*(volatile uint32_t *)(uintptr_t)(addr))
 #define REG8(addr) (*(volatile uint8_t *)(uintptr_t)(addr))
 
-/* ---- Memory map, RM0390 2.2.2 Table 1 ---------------------------------- */
+/* ---- Memory map: RM0390 "Memory and bus architecture", register boundary
+ * addresses table ---------------------------------- */
 #define TIM2_BASE 0x40000000u
 #define TIM5_BASE 0x40000C00u
 #define TIM6_BASE 0x40001000u
@@ -28,7 +29,7 @@
 #define RCC_BASE 0x40023800u
 #define FLASH_R_BASE 0x40023C00u
 
-/* ---- RCC, RM0390 6.3 ---------------------------------------------------- */
+/* ---- RCC: RM0390 "Reset and clock control (RCC)", registers ---------------------------------------------------- */
 #define RCC_CR REG32(RCC_BASE + 0x00u)
 #define RCC_CR_HSION (1u << 0)
 #define RCC_CR_HSEON (1u << 16)
@@ -67,7 +68,7 @@
 #define RCC_CSR_LSION (1u << 0)
 #define RCC_CSR_LSIRDY (1u << 1)
 
-/* ---- PWR, RM0390 5.4 ---------------------------------------------------- */
+/* ---- PWR: RM0390 "Power controller (PWR)", registers ---------------------------------------------------- */
 #define PWR_CR REG32(PWR_BASE + 0x00u)
 #define PWR_CR_VOS_SCALE1 (3u << 14)
 #define PWR_CR_ODEN (1u << 16)
@@ -76,14 +77,14 @@
 #define PWR_CSR_ODRDY (1u << 16)
 #define PWR_CSR_ODSWRDY (1u << 17)
 
-/* ---- Flash interface, RM0390 3.8.1 -------------------------------------- */
+/* ---- Flash interface: RM0390 "Embedded flash memory interface", FLASH_ACR -------------------------------------- */
 #define FLASH_ACR REG32(FLASH_R_BASE + 0x00u)
 #define FLASH_ACR_LATENCY_MASK 0xFu
 #define FLASH_ACR_PRFTEN (1u << 8)
 #define FLASH_ACR_ICEN (1u << 9)
 #define FLASH_ACR_DCEN (1u << 10)
 
-/* ---- GPIO, RM0390 7.4 --------------------------------------------------- */
+/* ---- GPIO: RM0390 "General-purpose I/Os (GPIO)", registers --------------------------------------------------- */
 #define GPIO_MODER(b) REG32((b) + 0x00u)
 #define GPIO_OTYPER(b) REG32((b) + 0x04u)
 #define GPIO_OSPEEDR(b) REG32((b) + 0x08u)
@@ -101,7 +102,8 @@
 #define GPIO_PULL_DOWN 2u
 #define GPIO_SPEED_HIGH 2u
 
-/* ---- General-purpose timers TIM2..TIM5, RM0390 18.4; basic TIM6, 20.4 --- */
+/* ---- Timers: RM0390 "General-purpose timers (TIM2 to TIM5)" and "Basic
+ * timers (TIM6/TIM7)", register maps (same offsets) --- */
 #define TIM_CR1(b) REG32((b) + 0x00u)
 #define TIM_CR1_CEN (1u << 0)
 #define TIM_CR1_URS (1u << 2)
@@ -125,7 +127,7 @@
 #define TIM_PSC(b) REG32((b) + 0x28u)
 #define TIM_ARR(b) REG32((b) + 0x2Cu)
 
-/* ---- SPI, RM0390 26.7 --------------------------------------------------- */
+/* ---- SPI: RM0390 "Serial peripheral interface/inter-IC sound (SPI/I2S)" --------------------------------------------------- */
 #define SPI_CR1(b) REG32((b) + 0x00u)
 #define SPI_CR1_CPHA (1u << 0)
 #define SPI_CR1_CPOL (1u << 1)
@@ -140,7 +142,7 @@
 #define SPI_SR_BSY (1u << 7)
 #define SPI_DR(b) REG32((b) + 0x0Cu)
 
-/* ---- Independent watchdog, RM0390 19.4 ---------------------------------- */
+/* ---- IWDG: RM0390 "Independent watchdog (IWDG)" ---------------------------------- */
 #define IWDG_KR REG32(IWDG_BASE + 0x00u)
 #define IWDG_KR_RELOAD 0xAAAAu
 #define IWDG_KR_UNLOCK 0x5555u
@@ -149,7 +151,7 @@
 #define IWDG_RLR REG32(IWDG_BASE + 0x08u)
 #define IWDG_SR REG32(IWDG_BASE + 0x0Cu)
 
-/* ---- bxCAN, RM0390 30.9 ------------------------------------------------- */
+/* ---- bxCAN: RM0390 "Controller area network (bxCAN)", CAN registers ------------------------------------------------- */
 #define CAN_MCR REG32(CAN1_BASE + 0x000u)
 #define CAN_MCR_INRQ (1u << 0)
 #define CAN_MCR_SLEEP (1u << 1)
@@ -194,7 +196,7 @@
 #define CAN_F0R1 REG32(CAN1_BASE + 0x240u)
 #define CAN_F0R2 REG32(CAN1_BASE + 0x244u)
 
-/* ---- Interrupt numbers, RM0390 10.2 Table 38 ----------------------------- */
+/* ---- Interrupt numbers: RM0390 "Interrupts and events", vector table ----------------------------- */
 #define IRQN_CAN1_RX0 20u
 #define IRQN_TIM6_DAC 54u
 #define IRQN_COUNT 97u               /* 0 .. 96 (FMPI2C1 error) */

@@ -1,5 +1,5 @@
 /*
- * stm32f4_gpio.h - small GPIO helpers (RM0390 7.4): mode, pull, alternate
+ * stm32f4_gpio.h - small GPIO helpers (RM0390 "General-purpose I/Os"): mode, pull, alternate
  * function and atomic set/reset through BSRR.
  */
 #ifndef STM32F4_GPIO_H

@@ -1,6 +1,6 @@
 /*
  * vectors_stm32f446.c - device interrupt vectors of the STM32F446 (RM0390
- * 10.2 Table 38, positions 0..96), behind the core table of cm_startup.c.
+ * "Interrupts and events", vector table: positions 0..96), behind the core table of cm_startup.c.
  * Only the two interrupts this port enables have handlers; every other
  * slot goes to the default handler (safe state, halt, watchdog reset).
  */
@@ -31,4 +31,4 @@ CM_IRQ_VECTORS const cm_vector_t stm32f446_irq_vectors[IRQN_COUNT] = {
 };
 
 _Static_assert(sizeof stm32f446_irq_vectors / sizeof stm32f446_irq_vectors[0] == 97u,
-               "RM0390 Table 38: 97 device interrupts");
+               "RM0390 vector table: 97 device interrupts");
