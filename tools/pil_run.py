@@ -96,6 +96,9 @@ def main():
     print("host:", json.dumps(host))
 
     ok = True
+    if abs(pil["delta"] - host["delta"]) > 1e-9 * max(1.0, abs(host["delta"])):
+        print(f"FAIL: the runs disagree on delta: pil {pil['delta']} host {host['delta']}")
+        ok = False
     if pil["stable"] != host["stable"]:
         print(f"FAIL: stable differs: pil {pil['stable']} host {host['stable']}")
         ok = False
