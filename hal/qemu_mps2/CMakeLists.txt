@@ -14,13 +14,7 @@ target_include_directories(hal_port PUBLIC . PRIVATE ${PROJECT_SOURCE_DIR}/hal/c
 target_link_libraries(hal_port PUBLIC hal_api pil_plant)
 target_compile_options(hal_port PRIVATE ${MC_FW_WARNINGS})
 
-if(NOT DEFINED MC_ARITH)
-    set(MC_PIL_ARITH_LABEL float)
-else()
-    set(MC_PIL_ARITH_LABEL ${MC_ARITH})
-endif()
 mc_add_image(mc_pil
     LINKER_SCRIPT ${CMAKE_CURRENT_SOURCE_DIR}/mps2.ld
     SOURCES pil_main.c
     LIBS mc_app hal_port)
-target_compile_definitions(mc_pil PRIVATE MC_PIL_ARITH="${MC_PIL_ARITH_LABEL}")

@@ -45,9 +45,8 @@
 #define BENCH_HIST 8192u
 #define NS_PER_SYSTICK (1000000000u / HAL_QEMU_SYSCLK_HZ)
 
-#ifndef MC_PIL_ARITH
+/* The image links the float application (mc_app); the JSON says so. */
 #define MC_PIL_ARITH "float"
-#endif
 
 #if defined(__ARM_ARCH_7EM__)
 #define PIL_CPU "cortex-m4"
