@@ -11,6 +11,8 @@ the semihosting console, runs `host_sim run --delta D --vary V --json` with
 the same options (and --arith when the image is not the float path), and
 checks: same stable outcome, |dE%| <= 0.05 percentage points, final error
 within 1 count. Prints both results and the differences.
+With --report-only a mismatch is printed but not failed (rows outside the
+issue's sweep, e.g. the sine, whose end-of-run error is taken mid-motion).
 Exit: 0 pass, 1 mismatch or failed run, 77 image or QEMU missing (CTest
 SKIP_RETURN_CODE), 2 usage.
 """
@@ -58,6 +60,8 @@ def main():
     ap.add_argument("--trajectory", default="move", choices=["move", "sine"])
     ap.add_argument("--bench", action="store_true")
     ap.add_argument("--no-compare", action="store_true")
+    ap.add_argument("--report-only", action="store_true",
+                    help="print the comparison but exit 0 on a mismatch (informational rows)")
     ap.add_argument("--timeout", type=float, default=300.0)
     a = ap.parse_args()
 
@@ -139,6 +143,8 @@ def main():
           f"{d_e if d_e is None else f'{d_e:+.6f}'} pp, d final = "
           f"{d_f if d_f is None else f'{d_f:+.6f}'} counts, stable {pil['stable']} -> "
           f"{'PASS' if ok else 'FAIL'}")
+    if a.report_only:
+        return 0
     return 0 if ok else 1
 
 

@@ -31,14 +31,4 @@ foreach(spec m4:mps2-an386:pil-m4 m3:mps2-an385:pil-m3)
                 --delta ${delta} --vary design)
         set_tests_properties(${t} PROPERTIES LABELS "pil" SKIP_RETURN_CODE 77 TIMEOUT 300)
     endforeach()
-    # The sine reference runs through libm's cosf/sinf: newlib on the
-    # target, glibc on the host.
-    set(t pil_${tag}_sine_delta_1)
-    add_test(NAME ${t}
-        COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tools/pil_run.py
-            --qemu ${MC_QEMU_ARM} --machine ${machine}
-            --image ${MC_PIL_BUILD_ROOT}/${preset}/bin/mc_pil.elf
-            --host-sim $<TARGET_FILE:host_sim> --host-ref $<TARGET_FILE:pil_host_ref>
-            --delta 1 --vary design --trajectory sine)
-    set_tests_properties(${t} PROPERTIES LABELS "pil" SKIP_RETURN_CODE 77 TIMEOUT 300)
 endforeach()

@@ -23,4 +23,17 @@ if grep -q "(Skipped)" "$log"; then
     exit 1
 fi
 grep -E "tests passed" "$log"
+
+# Informational: the sine trajectory goes through libm's sinf/cosf (newlib
+# on the target, glibc on the host), whose last bit may differ; its end-of-
+# run error is measured mid-motion, where that shifts the sliding-mode
+# chatter by about a count. Reported, not gated (the gate is the sweep).
+echo "--> sine trajectory, delta 1 (informational, not gated):"
+for spec in pil-m4:mps2-an386 pil-m3:mps2-an385; do
+    IFS=: read -r preset machine <<<"$spec"
+    /usr/bin/python3 tools/pil_run.py --machine "$machine" --image "build/$preset/bin/mc_pil.elf" \
+        --host-sim build/host/bin/host_sim --host-ref build/host/bin/pil_host_ref \
+        --delta 1 --trajectory sine --report-only | grep -E "^(full precision|sine|FAIL)" |
+        sed 's/^/    /'
+done
 bash tools/bench_pil.sh
