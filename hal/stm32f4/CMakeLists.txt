@@ -15,9 +15,17 @@ target_link_options(mc_stm32f4 PRIVATE -Wl,--undefined=stm32f446_irq_vectors)
 # cmake --build --preset stm32f4 --target flash: program the board over its
 # ST-LINK with OpenOCD (Debian package openocd, board/st_nucleo_f4.cfg).
 find_program(MC_OPENOCD openocd)
-add_custom_target(flash
-    COMMAND ${MC_OPENOCD} -f board/st_nucleo_f4.cfg
-            -c "program $<TARGET_FILE:mc_stm32f4> verify reset exit"
-    DEPENDS mc_stm32f4
-    COMMENT "Flashing mc_stm32f4.elf with OpenOCD (install: apt-get install openocd)"
-    VERBATIM)
+if(MC_OPENOCD)
+    add_custom_target(flash
+        COMMAND ${MC_OPENOCD} -f board/st_nucleo_f4.cfg
+                -c "program $<TARGET_FILE:mc_stm32f4> verify reset exit"
+        DEPENDS mc_stm32f4
+        COMMENT "Flashing mc_stm32f4.elf through the NUCLEO's ST-LINK with OpenOCD"
+        VERBATIM)
+else()
+    add_custom_target(flash
+        COMMAND ${CMAKE_COMMAND} -E echo
+                "openocd not found: sudo apt-get install openocd, then reconfigure"
+        COMMAND ${CMAKE_COMMAND} -E false
+        VERBATIM)
+endif()
