@@ -35,8 +35,6 @@ FORBIDDEN_EXACT = {
 FORBIDDEN_SUBSTR = ("printf", "malloc", "sbrk", "scanf")
 
 FUNC_RE = re.compile(r"^([0-9a-f]+) <([^>]+)>:$")
-INSN_RE = re.compile(r"^\s*([0-9a-f]+):\s+(?:[0-9a-f]{4}(?: [0-9a-f]{4})?|[0-9a-f]{8})\s+(\S+)\s*(.*)$")
-TARGET_RE = re.compile(r"\b[0-9a-f]+ <([^>+]+)>")
 REGLIST_RE = re.compile(r"\{([^}]*)\}")
 
 
@@ -58,14 +56,19 @@ def count_regs(reglist, dbl):
     return n * (8 if dbl else 4)
 
 
+BRANCH_RE = re.compile(r"^(b|bl|blx|bx|cbz|cbnz|b(?:eq|ne|cs|hs|cc|lo|mi|pl|vs|vc|hi|ls|ge|lt|gt|le|al))$")
+TARGET_ANY_RE = re.compile(r"\b[0-9a-f]+ <([^>+]+)(\+0x[0-9a-f]+)?>")
+
+
 def parse_disasm(elf, objdump):
+    """Per function: callees, indirect calls, summed stack decrements."""
     funcs = {}
     cur = None
     for line in run([objdump, "-d", "--no-show-raw-insn", elf]).splitlines():
         m = FUNC_RE.match(line)
         if m:
             cur = {"name": m.group(2), "calls": set(), "indirect": False,
-                   "prologue": 0, "in_prologue": True, "dyn": False}
+                   "prologue": 0, "dyn": False}
             funcs[cur["name"]] = cur
             continue
         if cur is None:
@@ -78,32 +81,31 @@ def parse_disasm(elf, objdump):
         # Library code is often shrink-wrapped (the push comes after an early
         # return test), so every stack decrement in the body is summed: an
         # over-estimate when several paths push, never an under-estimate.
-        if True:
-            if base in ("push", "stmdb", "stmfd") and ("sp!" in args or base == "push"):
-                rl = REGLIST_RE.search(args)
-                if rl:
-                    cur["prologue"] += count_regs(rl.group(1), False)
-            elif base == "vpush" or (base in ("vstmdb",) and "sp!" in args):
-                rl = REGLIST_RE.search(args)
-                if rl:
-                    cur["prologue"] += count_regs(rl.group(1), rl.group(1).strip().startswith("d"))
-            elif base in ("sub", "subw") and re.match(r"sp,\s*(sp,\s*)?#", args):
-                cur["prologue"] += int(args.split("#")[1].split()[0], 0)
-            elif base in ("sub", "subw") and args.startswith("sp,"):
-                cur["dyn"] = True  # sp adjusted by a register
-        if base.startswith("b") or base.startswith("cb"):
-            if base in ("blx", "bx") and not TARGET_RE.search(args):
-                if args.strip() != "lr":
-                    cur["indirect"] = True
-                cur["in_prologue"] = False
-                continue
-            t = TARGET_RE.search(args)
-            if t and t.group(1) != cur["name"]:
-                cur["calls"].add(t.group(1))
-            if base not in ("bic", "bics", "bfi", "bfc"):
-                cur["in_prologue"] = False
-        # "mov pc, rN" / "ldr pc, [...]" are the jump tables of switch
-        # statements inside one function (libgcc on Armv6-M), not calls.
+        if base in ("push", "stmdb", "stmfd") and ("sp!" in args or base == "push"):
+            rl = REGLIST_RE.search(args)
+            if rl:
+                cur["prologue"] += count_regs(rl.group(1), False)
+        elif base == "vpush" or (base == "vstmdb" and "sp!" in args):
+            rl = REGLIST_RE.search(args)
+            if rl:
+                cur["prologue"] += count_regs(rl.group(1), rl.group(1).strip().startswith("d"))
+        elif base in ("sub", "subw") and re.match(r"sp,\s*(sp,\s*)?#", args):
+            cur["prologue"] += int(args.split("#")[1].split()[0], 0)
+        elif base in ("sub", "subw") and args.startswith("sp,"):
+            cur["dyn"] = True  # sp moved by a register: unbounded
+        if not BRANCH_RE.match(base):
+            # "mov pc, rN" / "ldr pc, [...]" are the jump tables of switch
+            # statements inside one function (libgcc on Armv6-M), not calls.
+            continue
+        t = TARGET_ANY_RE.search(args)
+        if t is None:
+            if base in ("blx", "bx") and args.strip() != "lr":
+                cur["indirect"] = True
+            continue
+        # A branch into another function (also at an offset: libgcc has
+        # several entry points per body) is a call or a tail call.
+        if t.group(1) != cur["name"]:
+            cur["calls"].add(t.group(1))
     return funcs
 
 
