@@ -20,15 +20,24 @@ foreach(spec m4:mps2-an386:pil-m4 m3:mps2-an385:pil-m3)
     list(GET img 0 tag)
     list(GET img 1 machine)
     list(GET img 2 preset)
-    foreach(delta 1 1/20 20)
+    # The issue's rows (vary design: the paper's Tables 1 and 2), plus the
+    # extremes with the real inertia changed instead (vary payload).
+    foreach(row design:1 design:1/20 design:20 payload:1/20 payload:20)
+        string(REPLACE ":" ";" r "${row}")
+        list(GET r 0 vary)
+        list(GET r 1 delta)
         string(REPLACE "/" "_" dname "${delta}")
-        set(t pil_${tag}_delta_${dname})
+        if(vary STREQUAL "design")
+            set(t pil_${tag}_delta_${dname})
+        else()
+            set(t pil_${tag}_payload_delta_${dname})
+        endif()
         add_test(NAME ${t}
             COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tools/pil_run.py
                 --qemu ${MC_QEMU_ARM} --machine ${machine}
                 --image ${MC_PIL_BUILD_ROOT}/${preset}/bin/mc_pil.elf
                 --host-sim $<TARGET_FILE:host_sim> --host-ref $<TARGET_FILE:pil_host_ref>
-                --delta ${delta} --vary design)
+                --delta ${delta} --vary ${vary})
         set_tests_properties(${t} PROPERTIES LABELS "pil" SKIP_RETURN_CODE 77 TIMEOUT 300)
     endforeach()
 endforeach()
