@@ -13,6 +13,7 @@
 #include <unistd.h>
 
 #include "cli.h"
+#include "montecarlo.h"
 #include "plant_csv.h"
 #include "sim.h"
 #include "sweep.h"
@@ -32,6 +33,7 @@ static void usage(FILE *f)
         "  sweep    the 13 rows of the paper's Tables 1 and 2\n"
         "  plant    open-loop plant: voltage profile in, true state out\n"
         "  bench    simulation speed: simulated seconds per wall second\n"
+        "  montecarlo  random plants and moves, percentiles (host_sim montecarlo --help)\n"
         "  equiv    fixed vs float over the 13 rows: closed-loop metrics and a\n"
         "           lockstep per-tick |u_fixed - u_float| (exit 1 if a limit fails)\n"
         "  help     this text\n"
@@ -41,12 +43,17 @@ static void usage(FILE *f)
         "  --vary design|payload  design: J_a = delta*J, real plant nominal (the\n"
         "                       paper's experiment, default); payload: J_a = J and the\n"
         "                       real inertia is J/delta\n"
-        "  --controller paper   control law (paper: eqs. 10-11 of the paper)\n"
+        "  --controller paper|robust|pid  control law: paper = eqs. 10-11 of the paper;\n"
+        "                       robust = tracking SMC + disturbance observer + inertia\n"
+        "                       adaptation; pid = cascade PID baseline (paper)\n"
         "  --arith float|fixed  controller arithmetic: float32 path (mc_*) or the\n"
-        "                       integer path (mcq_*, docs/fixed_point.md) (float)\n"
-        "  --trajectory move|sine  move: quintic 0 -> amplitude in --move-time s,\n"
+        "                       integer path (mcq_*, docs/fixed_point.md; paper\n"
+        "                       controller only) (float)\n"
+        "  --trajectory move|sine|multi  move: quintic 0 -> amplitude in --move-time s,\n"
         "                       then hold; sine: amplitude*(1-cos(2 pi t/P))/2 with\n"
-        "                       period P = --move-time (move)\n"
+        "                       period P = --move-time; multi: four moves commanded\n"
+        "                       at 0, 2, 4.5, 5.5 s to 1, -0.5, 0.25, 0 x amplitude\n"
+        "                       lasting 1, 1.5, 0.6, 0.4 x --move-time (move)\n"
         "  --amplitude RAD      Theta, the reference amplitude (1)\n"
         "  --move-time S        move duration or sine period (1, or 2 for sine)\n"
         "  --duration S         length of the run (8)\n"
@@ -54,6 +61,9 @@ static void usage(FILE *f)
         "  --noise-seed N       seed of the noise generator (1)\n"
         "  --counts-per-rev N   encoder resolution, counts per output turn (90000)\n"
         "  --substeps N         plant integration sub-steps per 1 ms (1; exact anyway)\n"
+        "  --plant-j-scale F, --plant-v-scale F, --plant-xi-scale F, --plant-k-scale F\n"
+        "                       real plant J, v, xi, k = F x the paper's value (1); the\n"
+        "                       controller's design model stays nominal\n"
         "  --csv FILE           write the time series t_s,theta_ref_rad,theta_rad,\n"
         "                       theta_meas_rad,omega_est_rad_s,u_v,s\n"
         "  --json               print the result as one JSON object on stdout\n"
@@ -71,8 +81,8 @@ static void usage(FILE *f)
         "  --payload-ratio R    real inertia = R * J (1)\n"
         "\n"
         "equiv options: --vary design|payload|both (both), --trajectory, --duration,\n"
-        "  --noise-counts, --noise-seed as for run. Limits per row: same stable outcome, |dE%| <= 0.05,\n"
-        "  |d final| <= 1 count, |du| <= 2 DAC LSB on >= 99.9 % of ticks (both ways:\n"
+        "  --noise-counts, --noise-seed as for run. Limits per row: same stable\n"
+        "  outcome, |dE%| <= 0.05, |d final| <= 1 count, |du| <= 2 DAC LSB on >= 99.9 % of ticks (both ways:\n"
         "  float driving the plant with fixed in lockstep, and fixed driving).\n"
         "\n"
         "bench options:\n"
@@ -104,11 +114,15 @@ static int parse_vary(const char *v, sim_vary_t *out)
 
 static int parse_controller(const char *v, int *out)
 {
-    if (v != NULL && strcmp(v, "paper") == 0) {
-        *out = 0;
-        return 0;
+    static const char *const names[] = {"paper", "robust", "pid"};
+    for (int i = 0; i < 3; ++i) {
+        if (v != NULL && strcmp(v, names[i]) == 0) {
+            *out = i;
+            return 0;
+        }
     }
-    cli_error("--controller: unknown controller '%s' (available: paper)", v ? v : "(nothing)");
+    cli_error("--controller: unknown controller '%s' (available: paper, robust, pid)",
+              v ? v : "(nothing)");
     return -1;
 }
 
@@ -136,7 +150,11 @@ static int parse_traj(const char *v, sim_traj_t *out)
         *out = SIM_TRAJ_SINE;
         return 0;
     }
-    cli_error("--trajectory takes move or sine, not '%s'", v ? v : "(nothing)");
+    if (v != NULL && strcmp(v, "multi") == 0) {
+        *out = SIM_TRAJ_MULTI;
+        return 0;
+    }
+    cli_error("--trajectory takes move, sine or multi, not '%s'", v ? v : "(nothing)");
     return -1;
 }
 
@@ -192,6 +210,24 @@ static int parse_common(int argc, char **argv, int *i, sim_opts_t *o, bool *move
         rc = cli_parse_u32(a, val, &o->plant_substeps);
         if (rc == 0 && (o->plant_substeps < 1u || o->plant_substeps > 10000u)) {
             cli_error("--substeps must be between 1 and 10000");
+            rc = -1;
+        }
+    } else if (strncmp(a, "--plant-", 8) == 0) {
+        double *dst = NULL;
+        if (strcmp(a, "--plant-j-scale") == 0) {
+            dst = &o->plant_j_scale;
+        } else if (strcmp(a, "--plant-v-scale") == 0) {
+            dst = &o->plant_v_scale;
+        } else if (strcmp(a, "--plant-xi-scale") == 0) {
+            dst = &o->plant_xi_scale;
+        } else if (strcmp(a, "--plant-k-scale") == 0) {
+            dst = &o->plant_k_scale;
+        } else {
+            return 0;
+        }
+        rc = cli_parse_double(a, val, dst);
+        if (rc == 0 && !(*dst > 0.0 && *dst <= 1.0e3)) {
+            cli_error("%s must be > 0 and <= 1000", a);
             rc = -1;
         }
     } else {
@@ -573,9 +609,14 @@ int main(int argc, char **argv)
     if (strcmp(cmd, "bench") == 0) {
         return cmd_bench(argc - 2, argv + 2);
     }
+    if (strcmp(cmd, "montecarlo") == 0) {
+        return montecarlo_main(argc - 2, argv + 2);
+    }
     if (strcmp(cmd, "equiv") == 0) {
         return equiv_main(argc - 2, argv + 2);
     }
-    cli_error("unknown command '%s' (commands: run, sweep, plant, bench, equiv, help)", cmd);
+    cli_error("unknown command '%s' (commands: run, sweep, plant, bench, montecarlo, equiv, "
+              "help)",
+              cmd);
     return 2;
 }

@@ -18,6 +18,22 @@
 #define SIM_CHATTER_HALF 10     /* 21-sample centred window */
 #define SIM_FINAL_TICKS 100     /* last 100 ms */
 
+/* The multi-segment move: at each start tick the harness commands a new
+ * move from where the reference stands (as a CAN move command would), so
+ * moves start from rest, reverse, and differ in length and speed. Targets
+ * are in units of the amplitude; durations in units of --move-time. */
+typedef struct {
+    uint32_t start_tick;
+    double target;
+    double duration;
+} sim_segment_t;
+static const sim_segment_t multi_segments[] = {
+    {0u, 1.0, 1.0},
+    {2000u, -0.5, 1.5},
+    {4500u, 0.25, 0.6},
+    {5500u, 0.0, 0.4},
+};
+
 void sim_opts_default(sim_opts_t *o)
 {
     o->delta = 1.0;
@@ -33,6 +49,9 @@ void sim_opts_default(sim_opts_t *o)
     o->plant_substeps = 1u;
     o->arith = SIM_ARITH_FLOAT;
     o->plant_j_scale = 1.0;
+    o->plant_v_scale = 1.0;
+    o->plant_xi_scale = 1.0;
+    o->plant_k_scale = 1.0;
 }
 
 const char *sim_vary_name(sim_vary_t v)
@@ -42,12 +61,21 @@ const char *sim_vary_name(sim_vary_t v)
 
 const char *sim_traj_name(sim_traj_t t)
 {
-    return (t == SIM_TRAJ_SINE) ? "sine" : "move";
+    return (t == SIM_TRAJ_SINE) ? "sine" : ((t == SIM_TRAJ_MULTI) ? "multi" : "move");
 }
 
 const char *sim_controller_name(int controller)
 {
-    return (controller == (int)MC_CTRL_PAPER) ? "paper" : "unknown";
+    switch (controller) {
+    case (int)MC_CTRL_PAPER:
+        return "paper";
+    case (int)MC_CTRL_ROBUST:
+        return "robust";
+    case (int)MC_CTRL_PID:
+        return "pid";
+    default:
+        return "unknown";
+    }
 }
 
 const char *sim_arith_name(sim_arith_t a)
@@ -158,12 +186,29 @@ static void drive_tel(const sim_drive_t *d, sim_tel_t *t)
     }
 }
 
+/* A new move from where the reference stands (as a CAN move command
+ * would start it), to target_rad in dur_s. */
+static void drive_segment(sim_drive_t *d, uint32_t k, double target_rad, double dur_s)
+{
+    if (d->arith == SIM_ARITH_FIXED) {
+        const int64_t from = (k == 0u) ? 0 : d->q.tel.theta_ref_q16;
+        const int64_t to = llround(target_rad / d->rad_per_count * 65536.0);
+        (void)mcq_traj_start_q16(&d->q.traj, MC_TRAJ_MOVE, from, to - from,
+                                 (uint32_t)llround(dur_s * 1e3));
+    } else {
+        const float from = (k == 0u) ? 0.0f : d->f.tel.theta_ref_rad;
+        (void)mc_traj_start(&d->f.traj, MC_TRAJ_MOVE, from, (float)target_rad - from,
+                            (float)dur_s);
+    }
+}
+
 /* Double-precision evaluation of the same pipeline (mc_vel, mc_traj,
  * mc_smc, clamp) from the configured physical values, for the lockstep
  * comparison: the reference both arithmetics are measured against. */
 typedef struct {
     double rpc, alpha, omega, lambda, k_eq, rho, gamma, u_lim;
     double theta0, amp, dur_s;
+    double last_ref_rad;
     uint32_t n, tick;
     int32_t prev;
     bool primed;
@@ -211,9 +256,21 @@ static void dref_tick(sim_dref_t *r, int32_t counts, double *u_v)
         w = 0.5 * r->amp * (2.0 * SIM_PI / r->dur_s) * sin(ph);
     }
     r->tick++;
+    r->last_ref_rad = th;
     const double s = r->lambda * ((double)counts * r->rpc - th) + (r->omega - w);
     const double u = r->k_eq * r->omega - r->rho * s / (fabs(s) + r->gamma);
     *u_v = u > r->u_lim ? r->u_lim : (u < -r->u_lim ? -r->u_lim : u);
+}
+
+static void dref_segment(sim_dref_t *r, uint32_t k, double target_rad, double dur_s)
+{
+    const double from = (k == 0u) ? 0.0 : r->last_ref_rad;
+    r->kind = MC_TRAJ_MOVE;
+    r->theta0 = from;
+    r->amp = target_rad - from;
+    r->n = (uint32_t)llround(dur_s * 1e3);
+    r->dur_s = (double)r->n * 1e-3;
+    r->tick = 0u;
 }
 
 static void set_err(char *err, size_t errlen, const char *msg)
@@ -263,23 +320,35 @@ static int make_config(const sim_opts_t *o, bool need_fixed, mc_config_t *cfg,
         return -1;
     }
 
+    const double scales[4] = {o->plant_j_scale, o->plant_v_scale, o->plant_xi_scale,
+                              o->plant_k_scale};
+    for (int i = 0; i < 4; ++i) {
+        if (!(isfinite(scales[i]) && scales[i] > 0.0 && scales[i] <= 1.0e3)) {
+            set_err(err, errlen, "plant scales must be finite, > 0 and <= 1000");
+            return -1;
+        }
+    }
+
     mc_config_default(cfg);
     plant_params_default(pp);
-    const double j_nom = pp->j_kg_m2;
     pp->substeps = o->plant_substeps;
+    /* Applied before --vary so the design model stays the nominal J. */
+    const double j_nom = pp->j_kg_m2;
+    pp->j_kg_m2 *= o->plant_j_scale;
+    pp->v_nm_s *= o->plant_v_scale;
+    pp->xi_nm *= o->plant_xi_scale;
+    pp->k_nm_per_v *= o->plant_k_scale;
     if (o->vary == SIM_VARY_DESIGN) {
-        cfg->design_j_kg_m2 = (float)(o->delta * pp->j_kg_m2);
+        cfg->design_j_kg_m2 = (float)(o->delta * j_nom);
     } else {
         pp->j_kg_m2 = pp->j_kg_m2 / o->delta;
     }
-    if (!(isfinite(o->plant_j_scale) && o->plant_j_scale > 0.5 && o->plant_j_scale < 2.0)) {
-        set_err(err, errlen, "plant inertia scale must be within (0.5, 2)");
-        return -1;
-    }
-    pp->j_kg_m2 *= o->plant_j_scale;
     cfg->ctrl_mode = (mc_ctrl_mode_t)o->controller;
-    cfg->traj_kind = (o->trajectory == SIM_TRAJ_SINE) ? MC_TRAJ_SINE : MC_TRAJ_MOVE;
     cfg->traj_amplitude_rad = (float)o->amplitude_rad;
+    cfg->traj_kind = (o->trajectory == SIM_TRAJ_SINE) ? MC_TRAJ_SINE : MC_TRAJ_MOVE;
+    if (o->trajectory == SIM_TRAJ_MULTI) {
+        cfg->traj_amplitude_rad = 0.0f; /* segments are commanded below */
+    }
     cfg->traj_duration_s = (float)o->move_s;
     cfg->enc_counts_per_rev = o->counts_per_rev;
 
@@ -294,6 +363,12 @@ static int make_config(const sim_opts_t *o, bool need_fixed, mc_config_t *cfg,
     if (!need_fixed) {
         mcq_config_default(qcfg); /* unused */
         return 0;
+    }
+    if (cfg->ctrl_mode != MC_CTRL_PAPER) {
+        set_err(err, errlen,
+                "the fixed-point path implements the paper controller only (--controller "
+                "paper)");
+        return -1;
     }
     if (sim_config_to_fixed(cfg, qcfg) != 0) {
         set_err(err, errlen,
@@ -387,7 +462,20 @@ static int run_loop(const sim_opts_t *o, sim_result_t *r, sim_lockstep_t *ls, FI
     bool finite_bounded = true;
     double last_err = 0.0;
 
+    size_t next_seg = 0u;
     for (uint32_t k = 0; k < n; ++k) {
+        if (o->trajectory == SIM_TRAJ_MULTI &&
+            next_seg < sizeof multi_segments / sizeof multi_segments[0] &&
+            multi_segments[next_seg].start_tick == k) {
+            const sim_segment_t *sg = &multi_segments[next_seg++];
+            const double target_rad = sg->target * o->amplitude_rad;
+            const double dur_s = sg->duration * o->move_s;
+            drive_segment(&drive, k, target_rad, dur_s);
+            if (ls != NULL) {
+                drive_segment(&shadow, k, target_rad, dur_s);
+                dref_segment(&dref, k, target_rad, dur_s);
+            }
+        }
         const double theta = plant.theta_rad;
         hal_host_set_encoder_counts(encoder_read(&enc, theta));
         if (ls != NULL) {

@@ -13,7 +13,7 @@
 #include "mcq_config.h"
 
 typedef enum { SIM_VARY_DESIGN = 0, SIM_VARY_PAYLOAD = 1 } sim_vary_t;
-typedef enum { SIM_TRAJ_MOVE = 0, SIM_TRAJ_SINE = 1 } sim_traj_t;
+typedef enum { SIM_TRAJ_MOVE = 0, SIM_TRAJ_SINE = 1, SIM_TRAJ_MULTI = 2 } sim_traj_t;
 /* Which controller pipeline runs: mc_app (float32) or mcq_app (integer). */
 typedef enum { SIM_ARITH_FLOAT = 0, SIM_ARITH_FIXED = 1 } sim_arith_t;
 
@@ -29,8 +29,14 @@ typedef struct {
     uint64_t noise_seed;
     uint32_t counts_per_rev;
     uint32_t plant_substeps;
+    /* Real-plant parameter multipliers on the paper's values (1 = nominal).
+     * They change the simulated plant only; the controller's design model
+     * stays nominal (J_a = delta*J as --vary says), as with a payload. */
+    double plant_j_scale;
+    double plant_v_scale;
+    double plant_xi_scale;
+    double plant_k_scale;
     sim_arith_t arith;
-    double plant_j_scale;       /* real inertia multiplier (1): sensitivity probes */
 } sim_opts_t;
 
 typedef struct {
@@ -44,7 +50,8 @@ typedef struct {
 } sim_result_t;
 
 /* Defaults: delta 1, design, paper, move of 1 rad in 1 s, 8 s run, no
- * noise, 90,000 counts/rev, one plant sub-step, float arithmetic. */
+ * noise, 90,000 counts/rev, one plant sub-step, plant scales 1, float
+ * arithmetic. */
 void sim_opts_default(sim_opts_t *o);
 
 /* Names for JSON and tables. */
