@@ -60,6 +60,9 @@ mc_status_t mc_drive_config_to_float(const mcq_config_t *q, mc_config_t *f)
     f->enc_counts_per_rev = q->enc_counts_per_rev;
     f->u_limit_v = (float)q->u_limit_mv * 1e-3f;
     f->ctrl_mode = q->ctrl_mode;
+    f->pid_pos_kp_1_s = (float)q->pid_pos_kp_milli_1_s * 1e-3f;
+    f->pid_vel_bw_rad_s = (float)q->pid_vel_bw_mrad_s * 1e-3f;
+    f->pid_vel_ti_s = (float)q->pid_vel_ti_us * 1e-6f;
     return mc_config_validate(f);
 }
 

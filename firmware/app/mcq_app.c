@@ -23,6 +23,9 @@ mc_status_t mcq_app_init(mcq_app_t *app, const mcq_config_t *cfg)
     if (st == MC_OK) {
         st = mcq_smc_init(&fresh.smc, cfg);
     }
+    if (st == MC_OK) {
+        st = mcq_pid_init(&fresh.pid, cfg);
+    }
     if (st != MC_OK) {
         return st;
     }
@@ -44,6 +47,7 @@ mc_status_t mcq_app_start(mcq_app_t *app)
     }
     mcq_vel_reset(&app->vel);
     mcq_smc_reset(&app->smc);
+    mcq_pid_reset(&app->pid);
     app->running = true;
     hal_amp_enable(true);
     return MC_OK;
@@ -84,10 +88,14 @@ void mcq_app_tick(void *ctx)
     const mcq_ctrl_in_t in = {
         .theta_ref_q16 = ref.theta_q16,
         .omega_ref_q8 = ref.omega_q8,
+        .alpha_ref_q4 = ref.alpha_q4,
         .theta_meas_counts = tel->enc_counts,
         .omega_est_q8 = tel->omega_est_q8,
     };
-    const mcq_ctrl_out_t out = mcq_smc_step(&app->smc, &in);
+    /* mcq_config_validate admits PAPER and PID only. */
+    const mcq_ctrl_out_t out = (app->cfg.ctrl_mode == MC_CTRL_PID)
+                                   ? mcq_pid_step(&app->pid, &in)
+                                   : mcq_smc_step(&app->smc, &in);
     tel->u_cmd_q24 = out.u_q24;
     tel->s_q16 = out.s_q16;
     tel->u_q24 = mcq_out_clamp_q24(out.u_q24, app->u_limit_q24);

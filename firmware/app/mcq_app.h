@@ -13,6 +13,7 @@
 #include <stdbool.h>
 #include <stdint.h>
 #include "mcq_config.h"
+#include "mcq_pid.h"
 #include "mcq_smc.h"
 #include "mcq_traj.h"
 #include "mcq_vel.h"
@@ -32,7 +33,8 @@ typedef struct {
     mcq_config_t cfg;
     mcq_vel_t vel;
     mcq_traj_t traj;
-    mcq_smc_t smc;
+    mcq_smc_t smc;          /* paper mode */
+    mcq_pid_t pid;          /* PID baseline */
     int32_t u_limit_q24;
     bool running;
     uint32_t ticks;

@@ -22,6 +22,9 @@ void mcq_config_default(mcq_config_t *cfg)
     cfg->enc_counts_per_rev = MC_ENC_COUNTS_PER_REV_DEFAULT;
     cfg->u_limit_mv = 10000u;         /* 10 V */
     cfg->ctrl_mode = MC_CTRL_PAPER;
+    cfg->pid_pos_kp_milli_1_s = 30000u; /* 30 /s */
+    cfg->pid_vel_bw_mrad_s = 150000u;   /* 150 rad/s */
+    cfg->pid_vel_ti_us = 27000u;        /* 27 ms */
 }
 
 static int in_range(uint32_t x, uint32_t lo, uint32_t hi)
@@ -45,11 +48,14 @@ mc_status_t mcq_config_validate(const mcq_config_t *cfg)
                    cfg->vel_tau_us <= 1000000u && a >= -1000000000 && a <= 1000000000 &&
                    in_range(cfg->traj_duration_ms, 1u, 3600000u) &&
                    in_range(cfg->enc_counts_per_rev, 4u, 524288u) &&
-                   in_range(cfg->u_limit_mv, 1u, 10000u);
+                   in_range(cfg->u_limit_mv, 1u, 10000u) &&
+                   in_range(cfg->pid_pos_kp_milli_1_s, 1u, 10000000u) &&
+                   in_range(cfg->pid_vel_bw_mrad_s, 1u, 1000000u) &&
+                   in_range(cfg->pid_vel_ti_us, 1000u, 100000000u);
     if (!ok) {
         return MC_ERR_RANGE;
     }
-    if (cfg->ctrl_mode != MC_CTRL_PAPER) {
+    if (cfg->ctrl_mode != MC_CTRL_PAPER && cfg->ctrl_mode != MC_CTRL_PID) {
         return MC_ERR_RANGE;
     }
     if (cfg->traj_kind != MC_TRAJ_MOVE && cfg->traj_kind != MC_TRAJ_SINE &&

@@ -35,14 +35,19 @@ typedef struct {
     uint32_t traj_duration_ms;     /* move duration / sine period [1, 3.6e6] */
     uint32_t enc_counts_per_rev;   /* [4, 524288]: velocity Q format range */
     uint32_t u_limit_mv;           /* |u| clamp, mV      [1, 10000] */
-    mc_ctrl_mode_t ctrl_mode;
+    mc_ctrl_mode_t ctrl_mode;      /* MC_CTRL_PAPER or MC_CTRL_PID */
+    /* PID baseline (mc_pid.h / mcq_pid.h). */
+    uint32_t pid_pos_kp_milli_1_s; /* position gain, 1e-3 /s      [1, 1e7] */
+    uint32_t pid_vel_bw_mrad_s;    /* velocity bandwidth, 1e-3 rad/s [1, 1e6] */
+    uint32_t pid_vel_ti_us;        /* velocity integral time, us   [1000, 1e8] */
 } mcq_config_t;
 
 /* The defaults of mc_config_default() in these units. */
 void mcq_config_default(mcq_config_t *cfg);
 
 /* MC_OK, MC_ERR_NULL, or MC_ERR_RANGE for the first field outside the
- * range listed above (or an unknown enum value). */
+ * range listed above (or an unknown enum value; the robust mode has no
+ * fixed-point implementation and is rejected). */
 mc_status_t mcq_config_validate(const mcq_config_t *cfg);
 
 #endif /* MCQ_CONFIG_H */

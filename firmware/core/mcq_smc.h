@@ -39,6 +39,7 @@
 typedef struct {
     int64_t theta_ref_q16;  /* counts Q16 */
     int32_t omega_ref_q8;   /* counts/s Q8 */
+    int32_t alpha_ref_q4;   /* counts/s^2 Q4 (PID feed-forward; paper mode ignores it) */
     int32_t theta_meas_counts;
     int32_t omega_est_q8;   /* counts/s Q8 */
 } mcq_ctrl_in_t;

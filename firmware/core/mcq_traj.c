@@ -57,6 +57,12 @@ mc_status_t mcq_traj_start_q16(mcq_traj_t *tr, mc_traj_kind_t kind, int64_t thet
     } else {
         ok = mcq_muldiv_u64(amp_m, 1000u, n, gain_max, &vel_gain);
     }
+    uint64_t acc_gain = 0u;
+    if (ok && kind == MC_TRAJ_SINE) {
+        ok = mcq_muldiv_u64(vel_gain, MCQ_TWO_PI_Q40 * 1000u, n << 40, 1ull << 62, &acc_gain);
+    } else if (ok) {
+        ok = mcq_muldiv_u64(amp_m, 1000000u, n * n, 1ull << 62, &acc_gain);
+    }
     if (!ok) {
         return MC_ERR_RANGE;
     }
@@ -65,6 +71,7 @@ mc_status_t mcq_traj_start_q16(mcq_traj_t *tr, mc_traj_kind_t kind, int64_t thet
     tr->amp_q16 = amp_q16;
     tr->half_amp_q16 = apply_sign((amp_m + 1u) >> 1, neg);
     tr->vel_gain_q16 = apply_sign(vel_gain, neg);
+    tr->acc_gain_q16 = apply_sign(acc_gain, neg);
     tr->duration_ticks = (uint32_t)n;
     tr->inv_n_q52 = ((1ull << 52) + n / 2u) / n;
     tr->tick = 0u;
@@ -114,6 +121,7 @@ static mcq_ref_t quintic(const mcq_traj_t *tr)
     if (tr->tick >= tr->duration_ticks) {
         r.theta_q16 = tr->theta0_q16 + tr->amp_q16;
         r.omega_q8 = 0;
+        r.alpha_q4 = 0;
         return r;
     }
     /* tick < N <= 3.6e6 and inv_n <= 2^52: the product is below 2^53. */
@@ -133,11 +141,15 @@ static mcq_ref_t quintic(const mcq_traj_t *tr)
     /* p in [0, 1], p' in [0, 1.875]: both fit int32 in Q30. */
     int64_t p = mcq_rshift_round_s64(10 * x3 - 15 * x4 + 6 * x5, 10);
     int64_t dp = mcq_rshift_round_s64(30 * x2 - 60 * x3 + 30 * x4, 10);
+    /* p'' = 60 x - 180 x^2 + 120 x^3 in [-5.78, 5.78]: Q28 fits int32. */
+    int64_t ddp = mcq_rshift_round_s64(60 * (x << 10) - 180 * x2 + 120 * x3, 12);
+    ddp = mirror ? -ddp : ddp;
     p = (p < 0) ? 0 : ((p > Q30_ONE) ? Q30_ONE : p);
     p = mirror ? Q30_ONE - p : p;
     dp = (dp < 0) ? 0 : dp;
     r.theta_q16 = tr->theta0_q16 + mul_q30(tr->amp_q16, p);
     r.omega_q8 = mcq_sat_s32(mcq_mul_s64_s32_rshift(tr->vel_gain_q16, (int32_t)dp, 38));
+    r.alpha_q4 = mcq_sat_s32(mcq_mul_s64_s32_rshift(tr->acc_gain_q16, (int32_t)ddp, 40));
     return r;
 }
 
@@ -153,6 +165,7 @@ static mcq_ref_t raised_cosine(const mcq_traj_t *tr)
     /* (A/2)(1 - c) = A/2 - (A/2) c: 1 - c reaches 2^31, beyond int32. */
     r.theta_q16 = tr->theta0_q16 + tr->half_amp_q16 - mul_q30(tr->half_amp_q16, c);
     r.omega_q8 = mcq_sat_s32(mcq_mul_s64_s32_rshift(tr->vel_gain_q16, (int32_t)s, 38));
+    r.alpha_q4 = mcq_sat_s32(mcq_mul_s64_s32_rshift(tr->acc_gain_q16, (int32_t)c, 42));
     return r;
 }
 
@@ -170,6 +183,7 @@ mcq_ref_t mcq_traj_step(mcq_traj_t *tr)
     default:
         r.theta_q16 = tr->theta0_q16;
         r.omega_q8 = 0;
+        r.alpha_q4 = 0;
         break;
     }
     if (tr->tick < UINT32_MAX) {

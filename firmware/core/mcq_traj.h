@@ -18,6 +18,10 @@
  *        Q30 (1.4e-9); theta* = theta0 + A p, omega* = (A/D) p'.
  * SINE:  theta* = theta0 + (A/2)(1 - cos), omega* = (A/2)(2 pi/D) sin, with
  *        mcq_sin_q30 (<= 8 LSB of Q30, 7.5e-9).
+ * alpha* (used by the PID's feed-forward only): MOVE (A/D^2) p'' with p''
+ *        in Q28 (mirrored: p''(x) = -p''(1-x)), SINE (A/2)(2 pi/D)^2 cos;
+ *        counts/s^2 in Q4 (int32), saturated at +/-1.3e8 counts/s^2, where
+ *        the feed-forward alone is far beyond the 10 V limit.
  * Every product is the exactly rounded mcq_mul_s64_s32_rshift; the gains
  * A (Q16 counts), A/D and pi A/D (Q16 counts/s) are derived once, in
  * integers, and rejected (MC_ERR_RANGE) if the peak omega* would not fit
@@ -32,6 +36,7 @@
 typedef struct {
     int64_t theta_q16;      /* counts, Q16 */
     int32_t omega_q8;       /* counts/s, Q8 */
+    int32_t alpha_q4;       /* counts/s^2, Q4, saturated (PID feed-forward only) */
 } mcq_ref_t;
 
 typedef struct {
@@ -40,6 +45,7 @@ typedef struct {
     int64_t amp_q16;        /* A in counts, Q16 */
     int64_t half_amp_q16;   /* A/2 */
     int64_t vel_gain_q16;   /* MOVE: A/D; SINE: (A/2)(2 pi / D); counts/s Q16 */
+    int64_t acc_gain_q16;   /* MOVE: A/D^2; SINE: (A/2)(2 pi / D)^2; counts/s^2 Q16 */
     uint32_t duration_ticks;
     uint64_t inv_n_q52;     /* round(2^52 / N) */
     uint32_t tick;          /* ticks since start, saturates */

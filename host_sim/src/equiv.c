@@ -6,6 +6,7 @@
 #include <string.h>
 
 #include "cli.h"
+#include "mc_config.h"
 #include "sim.h"
 #include "sweep.h"
 
@@ -83,8 +84,27 @@ static bool ill_conditioned(const equiv_row_t *r)
     return false;
 }
 
+/* Fraction of ticks within 2 LSB and the largest |du|, worst of both
+ * lockstep runs: fixed against float, or (ref_double) fixed against the
+ * double evaluation of the same equations. */
+static double lockstep_frac(const equiv_row_t *r, bool ref_double)
+{
+    const sim_lockstep_t *a = &r->by_float, *b = &r->by_fixed;
+    const uint32_t oa = ref_double ? a->ticks_fixed_ref_over_2lsb : a->ticks_over_2lsb;
+    const uint32_t ob = ref_double ? b->ticks_fixed_ref_over_2lsb : b->ticks_over_2lsb;
+    const double fa = a->ticks > 0u ? 1.0 - (double)oa / (double)a->ticks : 0.0;
+    const double fb = b->ticks > 0u ? 1.0 - (double)ob / (double)b->ticks : 0.0;
+    return fmin(fa, fb);
+}
+
+static double lockstep_max(const equiv_row_t *r, bool ref_double)
+{
+    return ref_double ? fmax(r->by_float.max_du_fixed_ref_lsb, r->by_fixed.max_du_fixed_ref_lsb)
+                      : fmax(r->by_float.max_du_lsb, r->by_fixed.max_du_lsb);
+}
+
 static void check_row(const char *vary, const char *label, const equiv_row_t *r,
-                      equiv_sum_t *sum)
+                      bool ref_double, equiv_sum_t *sum)
 {
     const bool ill = ill_conditioned(r);
     bool spreads_apart = false;
@@ -118,8 +138,8 @@ static void check_row(const char *vary, const char *label, const equiv_row_t *r,
         sum->max_de_pct = fmax(sum->max_de_pct, de);
         sum->max_dfinal = fmax(sum->max_dfinal, dfin);
     }
-    const double du = fmax(r->by_float.max_du_lsb, r->by_fixed.max_du_lsb);
-    const double frac = fmin(r->by_float.frac_within_2lsb, r->by_fixed.frac_within_2lsb);
+    const double du = lockstep_max(r, ref_double);
+    const double frac = lockstep_frac(r, ref_double);
     sum->max_du_lsb = fmax(sum->max_du_lsb, du);
     sum->min_frac = fmin(sum->min_frac, frac);
     sum->max_float_ref = fmax(sum->max_float_ref, r->by_float.max_du_float_ref_lsb);
@@ -137,7 +157,8 @@ static void check_row(const char *vary, const char *label, const equiv_row_t *r,
     } else if (!ill && dfin > EQUIV_MAX_DFINAL_COUNTS) {
         what = "final errors more than 1 count apart";
     } else if (frac < EQUIV_MIN_FRAC) {
-        what = "|du| > 2 LSB on more than 0.1 % of ticks";
+        what = ref_double ? "|u_fixed - u_double| > 2 LSB on more than 0.1 % of ticks"
+                          : "|du| > 2 LSB on more than 0.1 % of ticks";
     }
     if (what != NULL) {
         printf("  FAIL vary %s delta %s: %s\n", vary, label, what);
@@ -150,6 +171,7 @@ int equiv_main(int argc, char **argv)
     sim_opts_t o;
     sim_opts_default(&o);
     bool vary_design = true, vary_payload = true;
+    bool ref_double = false;
     for (int i = 0; i < argc; ++i) {
         const char *a = argv[i];
         const char *val = (i + 1 < argc) ? argv[i + 1] : NULL;
@@ -175,6 +197,24 @@ int equiv_main(int argc, char **argv)
                 cli_error("--noise-counts must be >= 0");
                 rc = -1;
             }
+        } else if (strcmp(a, "--lockstep-ref") == 0) {
+            if (val != NULL && strcmp(val, "float") == 0) {
+                ref_double = false;
+            } else if (val != NULL && strcmp(val, "double") == 0) {
+                ref_double = true;
+            } else {
+                cli_error("--lockstep-ref takes float or double");
+                return 2;
+            }
+        } else if (strcmp(a, "--controller") == 0) {
+            if (val != NULL && strcmp(val, "paper") == 0) {
+                o.controller = (int)MC_CTRL_PAPER;
+            } else if (val != NULL && strcmp(val, "pid") == 0) {
+                o.controller = (int)MC_CTRL_PID;
+            } else {
+                cli_error("--controller: the fixed-point path has paper and pid");
+                return 2;
+            }
         } else if (strcmp(a, "--trajectory") == 0) {
             if (val != NULL && strcmp(val, "move") == 0) {
                 o.trajectory = SIM_TRAJ_MOVE;
@@ -182,15 +222,19 @@ int equiv_main(int argc, char **argv)
             } else if (val != NULL && strcmp(val, "sine") == 0) {
                 o.trajectory = SIM_TRAJ_SINE;
                 o.move_s = 2.0; /* the period run uses for sine */
+            } else if (val != NULL && strcmp(val, "multi") == 0) {
+                o.trajectory = SIM_TRAJ_MULTI;
+                o.move_s = 1.0;
             } else {
-                cli_error("--trajectory takes move or sine");
+                cli_error("--trajectory takes move, sine or multi");
                 return 2;
             }
         } else if (strcmp(a, "--noise-seed") == 0) {
             rc = cli_parse_u64(a, val, &o.noise_seed);
         } else if (strcmp(a, "--help") == 0 || strcmp(a, "-h") == 0) {
             puts("usage: host_sim equiv [--vary design|payload|both] [--duration S]\n"
-                 "                      [--trajectory move|sine] [--noise-counts RMS]\n"
+                 "                      [--controller paper|pid] [--trajectory move|sine|multi]\n"
+                 "                      [--lockstep-ref float|double] [--noise-counts RMS]\n"
                  "                      [--noise-seed N]\n"
                  "see host_sim --help");
             return 0;
@@ -218,14 +262,13 @@ int equiv_main(int argc, char **argv)
                o.noise_counts > 0.0 ? ", with encoder noise" : "");
         printf("  %-5s %8s %8s %7s %8s %8s %6s %5s | %8s %8s %6s | %8s %8s\n", "delta",
                "E%flt", "E%fix", "|dE%|", "fin flt", "fin fix", "|dfin|", "stab",
-               "max|du|", ">2LSB %", "dcode", "flt-dbl", "fix-dbl");
+               ref_double ? "|du|dbl" : "max|du|", ">2LSB %", "dcode", "flt-dbl", "fix-dbl");
         for (int k = 0; k < SWEEP_ROWS; ++k) {
             equiv_row_t r;
             if (run_row(&o, sweep_rows[k].delta, &r) != 0) {
                 return 2;
             }
-            const double over =
-                100.0 * fmax(1.0 - r.by_float.frac_within_2lsb, 1.0 - r.by_fixed.frac_within_2lsb);
+            const double over = 100.0 * (1.0 - lockstep_frac(&r, ref_double));
             const unsigned dc = r.by_float.max_dcode > r.by_fixed.max_dcode
                                     ? r.by_float.max_dcode
                                     : r.by_fixed.max_dcode;
@@ -236,12 +279,12 @@ int equiv_main(int argc, char **argv)
                    r.fix.final_error_counts,
                    fabs(r.fix.final_error_counts - r.flt.final_error_counts),
                    r.flt.stable ? "y" : "n", r.fix.stable ? "y" : "n",
-                   fmax(r.by_float.max_du_lsb, r.by_fixed.max_du_lsb), over, dc,
+                   lockstep_max(&r, ref_double), over, dc,
                    r.by_float.max_du_float_ref_lsb, r.by_float.max_du_fixed_ref_lsb);
             raw_de = fmax(raw_de, fabs(r.fix.max_error_pct - r.flt.max_error_pct));
             raw_dfin =
                 fmax(raw_dfin, fabs(r.fix.final_error_counts - r.flt.final_error_counts));
-            check_row(vn, sweep_rows[k].label, &r, &sum);
+            check_row(vn, sweep_rows[k].label, &r, ref_double, &sum);
         }
     }
     printf("\nequiv summary: closed loop, every row: max |dE%%| = %.4f pp, max |d final| = "
@@ -251,9 +294,9 @@ int equiv_main(int argc, char **argv)
            "%.2f), max |d final| = %.3f counts (limit %.0f)\n",
            sum.ill_conditioned, sum.max_de_pct, EQUIV_MAX_DE_PCT, sum.max_dfinal,
            EQUIV_MAX_DFINAL_COUNTS);
-    printf("equiv summary: lockstep max |u_fixed - u_float| = %.3f DAC LSB, max DAC code "
-           "difference %u, ticks within 2 LSB >= %.4f %% (limit %.1f %%)\n",
-           sum.max_du_lsb, sum.max_dcode, 100.0 * sum.min_frac, 100.0 * EQUIV_MIN_FRAC);
+    printf("equiv summary: lockstep max |u_fixed - u_%s| = %.3f DAC LSB, max DAC code "
+           "difference (fixed vs float) %u, ticks within 2 LSB >= %.4f %% (limit %.1f %%)\n",
+           ref_double ? "double" : "float", sum.max_du_lsb, sum.max_dcode, 100.0 * sum.min_frac, 100.0 * EQUIV_MIN_FRAC);
     printf("equiv summary: against a double evaluation on the same counts: float max %.3f "
            "LSB, fixed max %.3f LSB\n",
            sum.max_float_ref, sum.max_fixed_ref);

@@ -114,6 +114,9 @@ int sim_config_to_fixed(const mc_config_t *f, mcq_config_t *q)
     } else {
         q->traj_amplitude_urad = (int32_t)llround(a);
     }
+    rc |= to_u32((double)f->pid_pos_kp_1_s, 1e3, 1u, 10000000u, &q->pid_pos_kp_milli_1_s);
+    rc |= to_u32((double)f->pid_vel_bw_rad_s, 1e3, 1u, 1000000u, &q->pid_vel_bw_mrad_s);
+    rc |= to_u32((double)f->pid_vel_ti_s, 1e6, 1000u, 100000000u, &q->pid_vel_ti_us);
     q->traj_kind = f->traj_kind;
     q->enc_counts_per_rev = f->enc_counts_per_rev;
     q->ctrl_mode = f->ctrl_mode;
@@ -209,6 +212,8 @@ typedef struct {
     double rpc, alpha, omega, lambda, k_eq, rho, gamma, u_lim;
     double theta0, amp, dur_s;
     double last_ref_rad;
+    bool pid;
+    double kp_pos, kffa, kffv, kpvel, kit, integ;
     uint32_t n, tick;
     int32_t prev;
     bool primed;
@@ -229,6 +234,12 @@ static void dref_init(sim_dref_t *r, const mcq_config_t *q, int32_t counts0)
     r->rho = (double)q->rho_mv * 1e-3;
     r->gamma = (double)q->gamma_urad_s * 1e-6;
     r->u_lim = (double)q->u_limit_mv * 1e-3;
+    r->pid = q->ctrl_mode == MC_CTRL_PID;
+    r->kp_pos = (double)q->pid_pos_kp_milli_1_s * 1e-3;
+    r->kffa = j * n / k;
+    r->kffv = v * n / k;
+    r->kpvel = (double)q->pid_vel_bw_mrad_s * 1e-3 * r->kffa;
+    r->kit = r->kpvel * 1e-3 / ((double)q->pid_vel_ti_us * 1e-6);
     r->kind = q->traj_kind;
     r->theta0 = (double)counts0 * r->rpc;
     r->amp = (double)q->traj_amplitude_urad * 1e-6;
@@ -245,20 +256,42 @@ static void dref_tick(sim_dref_t *r, int32_t counts, double *u_v)
         r->omega += r->alpha * ((double)dc * r->rpc * 1e3 - r->omega);
     }
     r->prev = counts;
-    double th = r->theta0, w = 0.0;
+    double th = r->theta0, w = 0.0, acc = 0.0;
     if (r->kind == MC_TRAJ_MOVE) {
         const double x = r->tick >= r->n ? 1.0 : (double)r->tick / (double)r->n;
         th += r->amp * x * x * x * (10.0 + x * (-15.0 + 6.0 * x));
         w = r->amp * x * x * (30.0 + x * (-60.0 + 30.0 * x)) / r->dur_s;
+        if (r->tick < r->n) {
+            acc = r->amp * x * (60.0 + x * (-180.0 + 120.0 * x)) / (r->dur_s * r->dur_s);
+        }
     } else if (r->kind == MC_TRAJ_SINE) {
         const double ph = 2.0 * SIM_PI * (double)(r->tick % r->n) / (double)r->n;
+        const double wn = 2.0 * SIM_PI / r->dur_s;
         th += 0.5 * r->amp * (1.0 - cos(ph));
-        w = 0.5 * r->amp * (2.0 * SIM_PI / r->dur_s) * sin(ph);
+        w = 0.5 * r->amp * wn * sin(ph);
+        acc = 0.5 * r->amp * wn * wn * cos(ph);
     }
     r->tick++;
     r->last_ref_rad = th;
-    const double s = r->lambda * ((double)counts * r->rpc - th) + (r->omega - w);
-    const double u = r->k_eq * r->omega - r->rho * s / (fabs(s) + r->gamma);
+    const double theta = (double)counts * r->rpc;
+    double u;
+    if (r->pid) {
+        /* mc_pid.h in double, anti-windup included */
+        const double ew = w + r->kp_pos * (th - theta) - r->omega;
+        const double pre = r->kffa * acc + r->kffv * w + r->kpvel * ew;
+        double integ = r->integ + r->kit * ew;
+        const double hi = r->u_lim - pre, lo = -r->u_lim - pre;
+        if (integ > hi) {
+            integ = hi > 0.0 ? hi : 0.0;
+        } else if (integ < lo) {
+            integ = lo < 0.0 ? lo : 0.0;
+        }
+        r->integ = integ;
+        u = pre + integ;
+    } else {
+        const double s = r->lambda * (theta - th) + (r->omega - w);
+        u = r->k_eq * r->omega - r->rho * s / (fabs(s) + r->gamma);
+    }
     *u_v = u > r->u_lim ? r->u_lim : (u < -r->u_lim ? -r->u_lim : u);
 }
 
@@ -364,10 +397,9 @@ static int make_config(const sim_opts_t *o, bool need_fixed, mc_config_t *cfg,
         mcq_config_default(qcfg); /* unused */
         return 0;
     }
-    if (cfg->ctrl_mode != MC_CTRL_PAPER) {
+    if (cfg->ctrl_mode != MC_CTRL_PAPER && cfg->ctrl_mode != MC_CTRL_PID) {
         set_err(err, errlen,
-                "the fixed-point path implements the paper controller only (--controller "
-                "paper)");
+                "the fixed-point path implements the paper and pid controllers only");
         return -1;
     }
     if (sim_config_to_fixed(cfg, qcfg) != 0) {
@@ -509,6 +541,12 @@ static int run_loop(const sim_opts_t *o, sim_result_t *r, sim_lockstep_t *ls, FI
                 fmax(ls->max_dref_rad, fabs(tq->theta_ref_rad - tf->theta_ref_rad));
             if (du > 2.0) {
                 ls->ticks_over_2lsb++;
+            }
+            if (df > 2.0) {
+                ls->ticks_float_ref_over_2lsb++;
+            }
+            if (dq > 2.0) {
+                ls->ticks_fixed_ref_over_2lsb++;
             }
             ls->ticks++;
         }

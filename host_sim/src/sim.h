@@ -80,6 +80,8 @@ typedef struct {
     double max_ds_rad_s;        /* max |s_fixed - s_float| */
     double max_domega_rad_s;    /* max |omega_fixed - omega_float| */
     double max_dref_rad;        /* max |theta*_fixed - theta*_float| */
+    uint32_t ticks_float_ref_over_2lsb; /* |u_float - u_double| > 2 LSB */
+    uint32_t ticks_fixed_ref_over_2lsb; /* |u_fixed - u_double| > 2 LSB */
 } sim_lockstep_t;
 
 int sim_lockstep(const sim_opts_t *o, sim_lockstep_t *ls, char *err, size_t errlen);

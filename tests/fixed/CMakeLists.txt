@@ -30,3 +30,15 @@ foreach(arith float fixed)
     mc_add_cmocka_test(test_mc_drive_${arith} SOURCES test_mc_drive.c
                        LIBS mc_drive_${arith} hal_port LABELS fixed)
 endforeach()
+
+# Multi-segment moves (commanded from where the reference stands).
+add_test(NAME equiv_multi COMMAND host_sim equiv --trajectory multi)
+set_tests_properties(equiv_multi PROPERTIES LABELS "sil;fixed;equiv")
+# PID baseline: closed-loop limits against float; the per-tick limit against
+# the double evaluation, because the float PID's integrator integrates the
+# float32 angle's rounding at a standstill (docs/fixed_point.md).
+foreach(vary design payload)
+    add_test(NAME equiv_pid_${vary}
+             COMMAND host_sim equiv --controller pid --vary ${vary} --lockstep-ref double)
+    set_tests_properties(equiv_pid_${vary} PROPERTIES LABELS "sil;fixed;equiv")
+endforeach()

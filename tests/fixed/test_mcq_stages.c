@@ -11,6 +11,7 @@
 
 #include "mc_vel.h"
 #include "mcq_config.h"
+#include "mcq_pid.h"
 #include "mcq_smc.h"
 #include "mcq_traj.h"
 #include "mcq_vel.h"
@@ -144,7 +145,7 @@ static void test_traj_move(void **state)
     const int32_t c0 = 2000000000; /* multi-turn start: 22,000 turns */
     assert_int_equal(mcq_traj_start(&t, MC_TRAJ_MOVE, c0, 1000000, 1000u, 90000u), MC_OK);
     const double a_counts = 1.0 / (2.0 * TEST_PI / 90000.0);
-    double worst_th = 0.0, worst_w = 0.0;
+    double worst_th = 0.0, worst_w = 0.0, worst_a = 0.0;
     for (uint32_t k = 0; k <= 1100u; ++k) {
         const mcq_ref_t r = mcq_traj_step(&t);
         const double x = k >= 1000u ? 1.0 : k / 1000.0;
@@ -153,7 +154,11 @@ static void test_traj_move(void **state)
         const double th = ((double)c0 + a_counts * p) * 65536.0;
         worst_th = fmax(worst_th, fabs((double)r.theta_q16 - th));
         worst_w = fmax(worst_w, fabs(r.omega_q8 - a_counts * dp * 256.0));
+        const double ddp = k >= 1000u ? 0.0 : x * (60.0 + x * (-180.0 + 120.0 * x));
+        worst_a = fmax(worst_a, fabs(r.alpha_q4 - a_counts * ddp * 16.0));
     }
+    print_message("traj move: max alpha* err %.3f Q4 LSB\n", worst_a);
+    assert_true(worst_a <= 1.0);
     print_message("traj move: max err %.3f Q16 LSB (theta*), %.3f Q8 LSB (omega*)\n", worst_th,
                   worst_w);
     /* documented |p error| < 1.5 LSB of Q30, plus 0.5 LSB rounding of A
@@ -184,6 +189,60 @@ static void test_traj_start_q16(void **state)
     assert_int_equal(mcq_traj_start_q16(&t, MC_TRAJ_MOVE, 0, 0, 0u), MC_ERR_RANGE);
 }
 
+/* PID gains against double, and steps against a double mc_pid model. */
+static void test_pid(void **state)
+{
+    (void)state;
+    mcq_config_t c;
+    mcq_config_default(&c);
+    c.ctrl_mode = MC_CTRL_PID;
+    c.design_j_nkgm2 = 687000u; /* delta = 10 */
+    mcq_pid_t p;
+    assert_int_equal(mcq_pid_init(&p, &c), MC_OK);
+    const double rpc = 2.0 * TEST_PI / 90000.0;
+    const double jnk = 687000e-9 * 50.0 / 0.21, vnk = 1.041e-3 * 50.0 / 0.21;
+    const double kpv = 150.0 * jnk, kit = kpv * 1e-3 / 0.027;
+    const double q48 = 281474976710656.0;
+    /* Each gain is exactly rounded in 1e-9 units first (kp_vel and ki T
+     * from already rounded ones: < 1 unit), then to Q48 (1 LSB). */
+    const double tol = 1.0 + 1e-9 * rpc * q48;
+    assert_true(fabs((double)p.kff_a_q48 - jnk * rpc * q48) <= tol);
+    assert_true(fabs((double)p.kff_v_q48 - vnk * rpc * q48) <= tol);
+    assert_true(fabs((double)p.kp_vel_q48 - kpv * rpc * q48) <= 150.0 * tol);
+    assert_true(fabs((double)p.ki_t_q48 - kit * rpc * q48) <= 150.0 * tol);
+    /* 3000 steps: a slow ramp of the reference against a sticking shaft,
+     * through saturation and back (anti-windup), against double. */
+    double integ = 0.0, worst = 0.0;
+    for (int k = 0; k < 3000; ++k) {
+        const double thr = 0.002 * k * (k < 1500 ? 1.0 : -1.0) + (k < 1500 ? 0.0 : 6.0);
+        const double wr = (k < 1500 ? 2.0 : -2.0), ar = 0.0;
+        const int32_t meas = (int32_t)(k / 3);
+        const int32_t w_q8 = (k % 7) * 256;
+        mcq_ctrl_in_t in;
+        in.theta_ref_q16 = llround(thr / rpc * 65536.0);
+        in.omega_ref_q8 = (int32_t)llround(wr / rpc * 256.0);
+        in.alpha_ref_q4 = 0;
+        in.theta_meas_counts = meas;
+        in.omega_est_q8 = w_q8;
+        const mcq_ctrl_out_t o = mcq_pid_step(&p, &in);
+        const double th = in.theta_ref_q16 / 65536.0 * rpc, wrq = in.omega_ref_q8 / 256.0 * rpc;
+        const double ew = wrq + 30.0 * (th - meas * rpc) - w_q8 / 256.0 * rpc;
+        const double pre = jnk * ar + vnk * wrq + kpv * ew;
+        integ += kit * ew;
+        const double hi = 10.0 - pre, lo = -10.0 - pre;
+        if (integ > hi) {
+            integ = hi > 0.0 ? hi : 0.0;
+        } else if (integ < lo) {
+            integ = lo < 0.0 ? lo : 0.0;
+        }
+        double u = pre + integ;
+        u = u > 10.0 ? 10.0 : (u < -10.0 ? -10.0 : u);
+        worst = fmax(worst, fabs(o.u_q24 / 16777216.0 - u));
+    }
+    print_message("pid: max |u_fixed - u_double| = %.3g V over 3000 steps\n", worst);
+    assert_true(worst <= 0.05 * 20.0 / 65536.0); /* 0.05 DAC LSB */
+}
+
 static void test_traj_sine(void **state)
 {
     (void)state;
@@ -196,6 +255,8 @@ static void test_traj_sine(void **state)
         const double ph = 2.0 * TEST_PI * (double)(k % 2000u) / 2000.0;
         const double th = (-5.0 + half * (1.0 - cos(ph))) * 65536.0;
         const double w = half * (2.0 * TEST_PI / 2.0) * sin(ph) * 256.0;
+        const double acc = half * TEST_PI * TEST_PI * cos(ph) * 16.0;
+        assert_true(fabs(r.alpha_q4 - acc) <= 1.0);
         worst_th = fmax(worst_th, fabs((double)r.theta_q16 - th));
         worst_w = fmax(worst_w, fabs(r.omega_q8 - w));
     }
@@ -212,7 +273,7 @@ int main(void)
         cmocka_unit_test(test_config_ranges), cmocka_unit_test(test_smc_gains),
         cmocka_unit_test(test_smc_rejects_overflow), cmocka_unit_test(test_vel),
         cmocka_unit_test(test_traj_move), cmocka_unit_test(test_traj_start_q16),
-        cmocka_unit_test(test_traj_sine),
+        cmocka_unit_test(test_traj_sine), cmocka_unit_test(test_pid),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
