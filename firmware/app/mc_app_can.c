@@ -1,0 +1,432 @@
+#include "mc_app_can.h"
+
+#include <math.h>
+#include <stddef.h>
+#include "mc_out.h"
+
+static void send(mc_app_can_t *ac, const hal_can_frame_t *f)
+{
+    if (hal_can_send(f) != HAL_OK) {
+        ac->tx_dropped++;
+    }
+}
+
+static void reject(mc_app_can_t *ac, mc_can_err_t code, uint32_t msg, uint32_t param)
+{
+    ac->rx_errors++;
+    ac->last_error = (uint8_t)code;
+    const mc_can_error_t e = {(uint8_t)code, (uint8_t)msg, (uint8_t)param,
+                              (uint8_t)(ac->rx_errors & 0xFFu)};
+    hal_can_frame_t f;
+    mc_can_enc_error(&f, ac->node, &e);
+    send(ac, &f);
+}
+
+static void accept(mc_app_can_t *ac, uint32_t msg, bool ack)
+{
+    ac->rx_ok++;
+    ac->ticks_since_host = 0u;
+    if (ack) {
+        hal_can_frame_t f;
+        mc_can_enc_ack(&f, ac->node, (uint8_t)msg);
+        send(ac, &f);
+    }
+}
+
+static uint32_t tel_div_for(float rate_hz)
+{
+    if (!(rate_hz >= 1.0f)) {
+        return 0u;
+    }
+    const long d = lroundf(1000.0f / rate_hz);
+    return d < 1 ? 1u : (uint32_t)d;
+}
+
+static bool is_running(const mc_app_can_t *ac)
+{
+    return ac->state == MC_CAN_STATE_ENABLED || ac->state == MC_CAN_STATE_RAMPING;
+}
+
+mc_status_t mc_app_can_init(mc_app_can_t *ac, mc_app_t *app, const mc_config_t *cfg,
+                            const mc_store_t *store)
+{
+    if (ac == NULL || app == NULL || cfg == NULL) {
+        return MC_ERR_NULL;
+    }
+    mc_app_can_t fresh = {0};
+    fresh.app = app;
+    fresh.store = store;
+    fresh.param_src = mc_params_load(store, &fresh.params);
+    mc_config_t c = *cfg;
+    mc_params_to_config(&fresh.params, &c);
+    mc_status_t st = mc_app_init(app, &c);
+    if (st != MC_OK && fresh.param_src == MC_CAN_PSRC_STORED) {
+        /* A stored set the core refuses (cannot happen with in-range values,
+         * but the core's rules may tighten): fall back, and say so. */
+        mc_params_default(&fresh.params);
+        fresh.param_src = MC_CAN_PSRC_CORRUPT;
+        c = *cfg;
+        mc_params_to_config(&fresh.params, &c);
+        st = mc_app_init(app, &c);
+    }
+    if (st != MC_OK) {
+        return st;
+    }
+    fresh.node = (uint32_t)fresh.params.v[MC_CAN_P_NODE_ID];
+    fresh.state = MC_CAN_STATE_DISABLED;
+    fresh.tel_div = tel_div_for(fresh.params.v[MC_CAN_P_TEL_RATE]);
+    fresh.hb_count = MC_APP_CAN_HB_PERIOD_TICKS; /* first heartbeat at once */
+    *ac = fresh;
+    return MC_OK;
+}
+
+/* The reference the trajectory would give this tick, without advancing it. */
+static float current_ref_rad(const mc_app_t *app)
+{
+    mc_traj_t copy = app->traj;
+    return mc_traj_step(&copy).theta_rad;
+}
+
+static void do_enable(mc_app_can_t *ac, uint32_t msg)
+{
+    if (ac->state == MC_CAN_STATE_ENABLED) {
+        accept(ac, msg, true);
+        return;
+    }
+    if (ac->state != MC_CAN_STATE_DISABLED || hal_amp_fault()) {
+        reject(ac, MC_CAN_ERR_STATE, msg, 0u);
+        return;
+    }
+    if (mc_app_start(ac->app) != MC_OK) {
+        reject(ac, MC_CAN_ERR_STATE, msg, 0u);
+        return;
+    }
+    /* mc_app_start runs the configured trajectory; over CAN the drive holds
+     * where it is until a MOVE or SETPOINT arrives. */
+    (void)mc_traj_start(&ac->app->traj, MC_TRAJ_HOLD, ac->app->traj.theta0_rad, 0.0f, MC_TICK_S);
+    ac->state = MC_CAN_STATE_ENABLED;
+    accept(ac, msg, true);
+}
+
+static void do_disable(mc_app_can_t *ac, uint32_t msg)
+{
+    mc_app_stop(ac->app);
+    if (ac->state == MC_CAN_STATE_RAMPING) {
+        ac->state = MC_CAN_STATE_FAULT;
+    } else if (ac->state == MC_CAN_STATE_ENABLED) {
+        ac->state = MC_CAN_STATE_DISABLED;
+    }
+    accept(ac, msg, true);
+}
+
+static void do_clear(mc_app_can_t *ac, uint32_t msg)
+{
+    if (ac->state == MC_CAN_STATE_RAMPING || hal_amp_fault()) {
+        reject(ac, MC_CAN_ERR_STATE, msg, 0u);
+        return;
+    }
+    if (ac->state == MC_CAN_STATE_FAULT) {
+        ac->state = MC_CAN_STATE_DISABLED;
+    }
+    ac->faults = 0u;
+    accept(ac, msg, true);
+}
+
+static void do_move(mc_app_can_t *ac, const hal_can_frame_t *f, uint32_t msg)
+{
+    mc_can_move_t m;
+    if (mc_can_dec_move(f, &m) != MC_CAN_ERR_NONE) {
+        reject(ac, MC_CAN_ERR_DLC, msg, 0u);
+        return;
+    }
+    /* Division, not a multiply by 1e-6f: 1000000 urad gives exactly 1 rad. */
+    const float target_rad = (float)m.target_urad / 1.0e6f;
+    const float dur_s = (float)m.duration_ms / 1000.0f;
+    if (fabsf(target_rad) > ac->params.v[MC_CAN_P_POS_LIMIT] || m.duration_ms == 0u) {
+        reject(ac, MC_CAN_ERR_RANGE, msg, 0u);
+        return;
+    }
+    if (ac->state != MC_CAN_STATE_ENABLED) {
+        reject(ac, MC_CAN_ERR_STATE, msg, 0u);
+        return;
+    }
+    const float from_rad = current_ref_rad(ac->app);
+    if (mc_traj_start(&ac->app->traj, MC_TRAJ_MOVE, from_rad, target_rad - from_rad, dur_s) !=
+        MC_OK) {
+        reject(ac, MC_CAN_ERR_RANGE, msg, 0u);
+        return;
+    }
+    accept(ac, msg, true);
+}
+
+static void do_setpoint(mc_app_can_t *ac, const hal_can_frame_t *f, uint32_t msg)
+{
+    mc_can_setpoint_t m;
+    if (mc_can_dec_setpoint(f, &m) != MC_CAN_ERR_NONE) {
+        reject(ac, MC_CAN_ERR_DLC, msg, 0u);
+        return;
+    }
+    const float theta_rad = (float)m.theta_urad / 1.0e6f;
+    if (fabsf(theta_rad) > ac->params.v[MC_CAN_P_POS_LIMIT]) {
+        reject(ac, MC_CAN_ERR_RANGE, msg, 0u);
+        return;
+    }
+    if (ac->state != MC_CAN_STATE_ENABLED) {
+        reject(ac, MC_CAN_ERR_STATE, msg, 0u);
+        return;
+    }
+    (void)mc_traj_start(&ac->app->traj, MC_TRAJ_HOLD, theta_rad, 0.0f, MC_TICK_S);
+    accept(ac, msg, false);
+}
+
+static void reply_param(mc_app_can_t *ac, uint32_t id)
+{
+    const mc_can_param_val_t p = {(uint8_t)id, ac->params.v[id]};
+    hal_can_frame_t f;
+    mc_can_enc_param(&f, MC_CAN_MSG_PARAM_VALUE, ac->node, &p);
+    send(ac, &f);
+}
+
+static void do_param_get(mc_app_can_t *ac, const hal_can_frame_t *f, uint32_t msg)
+{
+    uint8_t id;
+    if (mc_can_dec_param_get(f, &id) != MC_CAN_ERR_NONE) {
+        reject(ac, MC_CAN_ERR_DLC, msg, 0u);
+        return;
+    }
+    if (mc_can_param_info(id) == NULL) {
+        reject(ac, MC_CAN_ERR_UNKNOWN_PARAM, msg, id);
+        return;
+    }
+    accept(ac, msg, false);
+    reply_param(ac, id);
+}
+
+static void do_param_set(mc_app_can_t *ac, const hal_can_frame_t *f, uint32_t msg)
+{
+    mc_can_param_val_t p;
+    if (mc_can_dec_param(f, &p) != MC_CAN_ERR_NONE) {
+        reject(ac, MC_CAN_ERR_DLC, msg, 0u);
+        return;
+    }
+    const mc_can_err_t chk = mc_params_check(p.id, p.value);
+    if (chk != MC_CAN_ERR_NONE) {
+        reject(ac, chk, msg, p.id);
+        return;
+    }
+    if (is_running(ac) && !mc_can_param_info(p.id)->live) {
+        reject(ac, MC_CAN_ERR_NOT_LIVE, msg, p.id);
+        return;
+    }
+    mc_params_t np = ac->params;
+    np.v[p.id] = p.value;
+    mc_config_t cfg = ac->app->cfg;
+    mc_params_to_config(&np, &cfg);
+    mc_smc_t smc;
+    mc_vel_t vel;
+    if (mc_smc_init(&smc, &cfg) != MC_OK || mc_vel_init(&vel, &cfg) != MC_OK) {
+        reject(ac, MC_CAN_ERR_RANGE, msg, p.id);
+        return;
+    }
+    /* The controller is memoryless, so new gains take effect next tick
+     * without a transient beyond the gain change itself. */
+    ac->app->cfg = cfg;
+    ac->app->smc = smc;
+    if (p.id == (uint8_t)MC_CAN_P_VEL_TAU) {
+        ac->app->vel = vel; /* stopped only (not live) */
+    }
+    ac->params = np;
+    ac->node = (uint32_t)np.v[MC_CAN_P_NODE_ID];
+    ac->tel_div = tel_div_for(np.v[MC_CAN_P_TEL_RATE]);
+    accept(ac, msg, false);
+    reply_param(ac, p.id);
+}
+
+static void do_save(mc_app_can_t *ac, uint32_t msg)
+{
+    if (is_running(ac)) {
+        reject(ac, MC_CAN_ERR_STATE, msg, 0u);
+        return;
+    }
+    ac->save_pending = true;
+    ac->ticks_since_host = 0u; /* ACK or ERROR follows from the background */
+}
+
+void mc_app_can_handle_frame(mc_app_can_t *ac, const hal_can_frame_t *f)
+{
+    if (mc_can_id_node(f->id) != ac->node || f->id > 0x7FFu) {
+        return;
+    }
+    const uint32_t msg = mc_can_id_msg(f->id);
+    const int dlc = mc_can_msg_dlc(msg);
+    switch (msg) {
+    case MC_CAN_MSG_ENABLE:
+    case MC_CAN_MSG_DISABLE:
+    case MC_CAN_MSG_CLEAR_FAULT:
+    case MC_CAN_MSG_HOST_HB:
+    case MC_CAN_MSG_SAVE:
+        if ((int)f->dlc != dlc) {
+            reject(ac, MC_CAN_ERR_DLC, msg, 0u);
+            return;
+        }
+        break;
+    default:
+        break;
+    }
+    switch (msg) {
+    case MC_CAN_MSG_ENABLE:
+        do_enable(ac, msg);
+        break;
+    case MC_CAN_MSG_DISABLE:
+        do_disable(ac, msg);
+        break;
+    case MC_CAN_MSG_CLEAR_FAULT:
+        do_clear(ac, msg);
+        break;
+    case MC_CAN_MSG_HOST_HB:
+        accept(ac, msg, false);
+        break;
+    case MC_CAN_MSG_SAVE:
+        do_save(ac, msg);
+        break;
+    case MC_CAN_MSG_MOVE:
+        do_move(ac, f, msg);
+        break;
+    case MC_CAN_MSG_SETPOINT:
+        do_setpoint(ac, f, msg);
+        break;
+    case MC_CAN_MSG_PARAM_GET:
+        do_param_get(ac, f, msg);
+        break;
+    case MC_CAN_MSG_PARAM_SET:
+        do_param_set(ac, f, msg);
+        break;
+    case MC_CAN_MSG_HIL_ENC:
+    case MC_CAN_MSG_HIL_DAC:
+    case MC_CAN_MSG_ERROR:
+    case MC_CAN_MSG_HEARTBEAT:
+    case MC_CAN_MSG_ACK:
+    case MC_CAN_MSG_PARAM_VALUE:
+    case MC_CAN_MSG_TEL_REF:
+    case MC_CAN_MSG_TEL_MEAS:
+    case MC_CAN_MSG_TEL_EST:
+        break; /* sent by drives and plants, not commands: never answered */
+    default:
+        reject(ac, MC_CAN_ERR_UNKNOWN_MSG, msg, 0u);
+        break;
+    }
+}
+
+static void supervise(mc_app_can_t *ac)
+{
+    if (ac->ticks_since_host < UINT32_MAX) {
+        ac->ticks_since_host++;
+    }
+    if (!is_running(ac)) {
+        return;
+    }
+    if (hal_amp_fault()) {
+        /* A faulted amplifier cannot follow a ramp: off now. */
+        mc_app_stop(ac->app);
+        ac->faults |= MC_CAN_FAULT_AMP;
+        ac->state = MC_CAN_STATE_FAULT;
+        return;
+    }
+    const uint32_t timeout = (uint32_t)ac->params.v[MC_CAN_P_CMD_TIMEOUT];
+    if (ac->state == MC_CAN_STATE_ENABLED && timeout > 0u &&
+        ac->ticks_since_host >= timeout * (1000u / MC_TICK_US)) {
+        ac->faults |= MC_CAN_FAULT_TIMEOUT;
+        ac->state = MC_CAN_STATE_RAMPING;
+        ac->ramp_u_v = ac->app->tel.u_v;
+    }
+}
+
+/* One tick of the fault ramp: the estimator keeps running so telemetry
+ * stays true; the output steps toward 0 V, then the amplifier goes off. */
+static void ramp_tick(mc_app_can_t *ac)
+{
+    mc_app_t *app = ac->app;
+    mc_app_telemetry_t *tel = &app->tel;
+    tel->enc_counts = hal_enc_read_counts();
+    tel->theta_meas_rad = (float)tel->enc_counts * app->rad_per_count;
+    tel->omega_est_rad_s = mc_vel_step(&app->vel, tel->enc_counts);
+    const float u = ac->ramp_u_v;
+    if (fabsf(u) <= MC_APP_CAN_RAMP_V_PER_TICK) {
+        ac->ramp_u_v = 0.0f;
+    } else {
+        ac->ramp_u_v = (u > 0.0f) ? u - MC_APP_CAN_RAMP_V_PER_TICK : u + MC_APP_CAN_RAMP_V_PER_TICK;
+    }
+    tel->u_cmd_v = ac->ramp_u_v;
+    tel->u_v = ac->ramp_u_v;
+    tel->dac_code = mc_out_dac_code(ac->ramp_u_v);
+    hal_dac_write_code(tel->dac_code);
+    app->ticks++;
+    if (fabsf(ac->ramp_u_v) <= 0.0f) {
+        mc_app_stop(app);
+        ac->state = MC_CAN_STATE_FAULT;
+    }
+}
+
+static void publish(mc_app_can_t *ac)
+{
+    const mc_app_telemetry_t *t = &ac->app->tel;
+    if (ac->tel_div > 0u && ++ac->tel_count >= ac->tel_div) {
+        ac->tel_count = 0u;
+        const mc_can_tel_t m = {
+            .seq = (uint16_t)(ac->tick & 0xFFFFu),
+            .theta_ref_urad = mc_can_rad_to_urad(t->theta_ref_rad),
+            .u_mv = mc_can_v_to_mv(t->u_v),
+            .theta_urad = mc_can_rad_to_urad(t->theta_meas_rad),
+            .overruns = (uint16_t)(hal_tick_overruns() & 0xFFFFu),
+            .omega_e4 = mc_can_to_i24_e4(t->omega_est_rad_s),
+            .s_e4 = mc_can_to_i24_e4(t->s_rad_s),
+        };
+        hal_can_frame_t fr[3];
+        mc_can_enc_tel(fr, ac->node, &m);
+        for (uint32_t i = 0; i < 3u; ++i) {
+            send(ac, &fr[i]);
+        }
+    }
+    ac->hb_count++;
+    if (ac->hb_count >= MC_APP_CAN_HB_PERIOD_TICKS || ac->hb_state != (uint8_t)ac->state ||
+        ac->hb_faults != ac->faults) {
+        ac->hb_count = 0u;
+        ac->hb_state = (uint8_t)ac->state;
+        ac->hb_faults = ac->faults;
+        const mc_can_heartbeat_t h = {(uint8_t)ac->state, ac->faults, (uint8_t)ac->param_src,
+                                      ac->last_error,     ac->rx_errors, ac->rx_ok};
+        hal_can_frame_t f;
+        mc_can_enc_heartbeat(&f, ac->node, &h);
+        send(ac, &f);
+    }
+}
+
+void mc_app_can_tick(void *ctx)
+{
+    mc_app_can_t *ac = (mc_app_can_t *)ctx;
+    hal_can_frame_t f;
+    for (uint32_t i = 0; i < MC_APP_CAN_RX_PER_TICK && hal_can_recv(&f); ++i) {
+        mc_app_can_handle_frame(ac, &f);
+    }
+    supervise(ac);
+    if (ac->state == MC_CAN_STATE_RAMPING) {
+        ramp_tick(ac);
+    } else {
+        mc_app_tick(ac->app);
+    }
+    publish(ac);
+    ac->tick++;
+}
+
+void mc_app_can_background(mc_app_can_t *ac)
+{
+    if (!ac->save_pending) {
+        return;
+    }
+    ac->save_pending = false;
+    if (mc_params_save(ac->store, &ac->params) != 0) {
+        reject(ac, MC_CAN_ERR_STORAGE, MC_CAN_MSG_SAVE, 0u);
+        return;
+    }
+    accept(ac, MC_CAN_MSG_SAVE, true);
+}

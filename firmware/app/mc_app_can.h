@@ -1,0 +1,75 @@
+/*
+ * mc_app_can.h - the drive's CAN service around the control tick.
+ *
+ * Wraps an mc_app_t (it does not change mc_app_tick): each 1 ms tick
+ *     1. takes at most MC_APP_CAN_RX_PER_TICK frames from hal_can_recv and
+ *        dispatches them (mc_app_can_handle_frame),
+ *     2. supervises: command timeout, amplifier fault line,
+ *     3. runs mc_app_tick (or, after a timeout, the ramp to 0 V),
+ *     4. sends telemetry at the configured rate and the heartbeat on change
+ *        and at least every MC_APP_CAN_HB_PERIOD_TICKS.
+ * Without CAN traffic the control output is that of mc_app_tick alone.
+ *
+ * Every frame addressed to this node is either accepted (ACK, PARAM_VALUE,
+ * or silently for the streaming SETPOINT and HOST_HB) or rejected with an
+ * ERROR frame and counted; a rejected frame changes nothing else.
+ * Frames for other nodes and frames a drive or plant sends (heartbeat,
+ * telemetry, HIL) are ignored, so two drives never answer each other.
+ *
+ * Saving parameters writes flash, which is too slow for the tick: SAVE
+ * only sets a flag, mc_app_can_background() (main loop) does the write.
+ */
+#ifndef MC_APP_CAN_H
+#define MC_APP_CAN_H
+
+#include <stdbool.h>
+#include <stdint.h>
+#include "hal.h"
+#include "mc_app.h"
+#include "mc_can.h"
+#include "mc_params.h"
+
+#define MC_APP_CAN_RX_PER_TICK 8u
+#define MC_APP_CAN_HB_PERIOD_TICKS 100u
+/* Fault ramp: 0.1 V per tick = 100 V/s, so full scale reaches 0 in 100 ms. */
+#define MC_APP_CAN_RAMP_V_PER_TICK 0.1f
+
+typedef struct {
+    mc_app_t *app;
+    const mc_store_t *store;
+    mc_params_t params;
+    mc_can_psrc_t param_src;
+    uint32_t node;
+    mc_can_state_t state;
+    uint8_t faults;
+    uint8_t last_error;
+    uint16_t rx_errors;
+    uint16_t rx_ok;
+    uint32_t tick;
+    uint32_t ticks_since_host;
+    uint32_t tel_div;           /* ticks per telemetry set, 0 = off */
+    uint32_t tel_count;
+    uint32_t hb_count;
+    uint8_t hb_state;
+    uint8_t hb_faults;
+    bool save_pending;
+    float ramp_u_v;
+    uint32_t tx_dropped;        /* hal_can_send refused (queue full) */
+} mc_app_can_t;
+
+/* Load parameters from store (NULL: defaults), apply them to *cfg and
+ * initialise app with the result (mc_app_init). The drive starts disabled.
+ * Returns the mc_app_init status. */
+mc_status_t mc_app_can_init(mc_app_can_t *ac, mc_app_t *app, const mc_config_t *cfg,
+                            const mc_store_t *store);
+
+/* Dispatch one received frame (normally called from mc_app_can_tick). */
+void mc_app_can_handle_frame(mc_app_can_t *ac, const hal_can_frame_t *f);
+
+/* The tick with CAN service; ctx is the mc_app_can_t (hal_tick_fn_t). */
+void mc_app_can_tick(void *ctx);
+
+/* Main-loop work: a pending parameter save. */
+void mc_app_can_background(mc_app_can_t *ac);
+
+#endif /* MC_APP_CAN_H */

@@ -1,0 +1,426 @@
+#include "mc_can.h"
+
+#include <math.h>
+#include <stddef.h>
+#include <string.h>
+
+/* Ranges checked by the application on PARAM_SET; chosen so that every
+ * value in range gives a configuration mc_config_validate accepts. */
+static const mc_can_param_info_t param_info[MC_CAN_P_COUNT] = {
+    [MC_CAN_P_J_A] = {"j_a", 1.0e-7f, 1.0e-2f, false, false},
+    [MC_CAN_P_LAMBDA] = {"lambda", 0.1f, 2000.0f, true, false},
+    [MC_CAN_P_RHO] = {"rho", 0.01f, 10.0f, true, false},
+    [MC_CAN_P_GAMMA] = {"gamma", 1.0e-4f, 1000.0f, true, false},
+    [MC_CAN_P_U_LIMIT] = {"u_limit", 0.1f, 10.0f, true, false},
+    [MC_CAN_P_VEL_TAU] = {"vel_tau", 0.0f, 0.1f, false, false},
+    [MC_CAN_P_TEL_RATE] = {"tel_rate", 0.0f, 1000.0f, true, true},
+    [MC_CAN_P_NODE_ID] = {"node_id", 1.0f, 15.0f, false, true},
+    [MC_CAN_P_CMD_TIMEOUT] = {"cmd_timeout", 0.0f, 60000.0f, true, true},
+    [MC_CAN_P_POS_LIMIT] = {"pos_limit", 0.001f, 2000.0f, true, false},
+};
+
+const mc_can_param_info_t *mc_can_param_info(uint32_t id)
+{
+    return (id < (uint32_t)MC_CAN_P_COUNT) ? &param_info[id] : NULL;
+}
+
+/* --- signal table -------------------------------------------------------- */
+static const mc_can_signal_t sig_hil_enc[] = {
+    {"tick", 0, 32, false, false, 1.0f, ""},
+    {"counts", 32, 32, true, false, 1.0f, "count"},
+};
+static const mc_can_signal_t sig_hil_dac[] = {
+    {"tick", 0, 32, false, false, 1.0f, ""},
+    {"dac_code", 32, 16, false, false, 1.0f, ""},
+    {"amp_on", 48, 8, false, false, 1.0f, ""},
+};
+static const mc_can_signal_t sig_error[] = {
+    {"code", 0, 8, false, false, 1.0f, ""},
+    {"msg", 8, 8, false, false, 1.0f, ""},
+    {"param", 16, 8, false, false, 1.0f, ""},
+    {"count", 24, 8, false, false, 1.0f, ""},
+};
+static const mc_can_signal_t sig_heartbeat[] = {
+    {"state", 0, 8, false, false, 1.0f, ""},
+    {"faults", 8, 8, false, false, 1.0f, ""},
+    {"param_src", 16, 8, false, false, 1.0f, ""},
+    {"last_error", 24, 8, false, false, 1.0f, ""},
+    {"rx_errors", 32, 16, false, false, 1.0f, ""},
+    {"rx_ok", 48, 16, false, false, 1.0f, ""},
+};
+static const mc_can_signal_t sig_move[] = {
+    {"target", 0, 32, true, false, 1.0e-6f, "rad"},
+    {"duration", 32, 16, false, false, 1.0e-3f, "s"},
+};
+static const mc_can_signal_t sig_setpoint[] = {
+    {"theta_ref", 0, 32, true, false, 1.0e-6f, "rad"},
+};
+static const mc_can_signal_t sig_param_get[] = {
+    {"param", 0, 8, false, false, 1.0f, ""},
+};
+static const mc_can_signal_t sig_param_val[] = {
+    {"param", 0, 8, false, false, 1.0f, ""},
+    {"value", 8, 32, false, true, 1.0f, ""},
+};
+static const mc_can_signal_t sig_ack[] = {
+    {"msg", 0, 8, false, false, 1.0f, ""},
+};
+static const mc_can_signal_t sig_tel_ref[] = {
+    {"seq", 0, 16, false, false, 1.0f, ""},
+    {"theta_ref", 16, 32, true, false, 1.0e-6f, "rad"},
+    {"u", 48, 16, true, false, 1.0e-3f, "V"},
+};
+static const mc_can_signal_t sig_tel_meas[] = {
+    {"seq", 0, 16, false, false, 1.0f, ""},
+    {"theta", 16, 32, true, false, 1.0e-6f, "rad"},
+    {"overruns", 48, 16, false, false, 1.0f, ""},
+};
+static const mc_can_signal_t sig_tel_est[] = {
+    {"seq", 0, 16, false, false, 1.0f, ""},
+    {"omega", 16, 24, true, false, 1.0e-4f, "rad/s"},
+    {"s", 40, 24, true, false, 1.0e-4f, "rad/s"},
+};
+
+#define SIGS(a) (uint8_t)(sizeof(a) / sizeof((a)[0])), (a)
+const mc_can_msg_desc_t mc_can_msg_table[] = {
+    {MC_CAN_MSG_DISABLE, "disable", 0, 0, NULL},
+    {MC_CAN_MSG_HIL_ENC, "hil_enc", 8, SIGS(sig_hil_enc)},
+    {MC_CAN_MSG_HIL_DAC, "hil_dac", 7, SIGS(sig_hil_dac)},
+    {MC_CAN_MSG_ERROR, "error", 4, SIGS(sig_error)},
+    {MC_CAN_MSG_HEARTBEAT, "heartbeat", 8, SIGS(sig_heartbeat)},
+    {MC_CAN_MSG_ENABLE, "enable", 0, 0, NULL},
+    {MC_CAN_MSG_CLEAR_FAULT, "clear_fault", 0, 0, NULL},
+    {MC_CAN_MSG_MOVE, "move", 6, SIGS(sig_move)},
+    {MC_CAN_MSG_SETPOINT, "setpoint", 4, SIGS(sig_setpoint)},
+    {MC_CAN_MSG_HOST_HB, "host_heartbeat", 0, 0, NULL},
+    {MC_CAN_MSG_PARAM_GET, "param_get", 1, SIGS(sig_param_get)},
+    {MC_CAN_MSG_PARAM_SET, "param_set", 5, SIGS(sig_param_val)},
+    {MC_CAN_MSG_SAVE, "save", 0, 0, NULL},
+    {MC_CAN_MSG_ACK, "ack", 1, SIGS(sig_ack)},
+    {MC_CAN_MSG_PARAM_VALUE, "param_value", 5, SIGS(sig_param_val)},
+    {MC_CAN_MSG_TEL_REF, "tel_ref", 8, SIGS(sig_tel_ref)},
+    {MC_CAN_MSG_TEL_MEAS, "tel_meas", 8, SIGS(sig_tel_meas)},
+    {MC_CAN_MSG_TEL_EST, "tel_est", 8, SIGS(sig_tel_est)},
+};
+const uint32_t mc_can_msg_table_len =
+    (uint32_t)(sizeof(mc_can_msg_table) / sizeof(mc_can_msg_table[0]));
+
+static const mc_can_msg_desc_t *find_msg(uint32_t msg)
+{
+    for (uint32_t i = 0; i < mc_can_msg_table_len; ++i) {
+        if (mc_can_msg_table[i].msg == msg) {
+            return &mc_can_msg_table[i];
+        }
+    }
+    return NULL;
+}
+
+int mc_can_msg_dlc(uint32_t msg)
+{
+    const mc_can_msg_desc_t *d = find_msg(msg);
+    return d != NULL ? (int)d->dlc : -1;
+}
+
+const char *mc_can_msg_name(uint32_t msg)
+{
+    const mc_can_msg_desc_t *d = find_msg(msg);
+    return d != NULL ? d->name : "unknown";
+}
+
+const char *mc_can_err_name(uint32_t err)
+{
+    static const char *const names[] = {"none",         "bad_dlc",  "unknown_msg",
+                                        "out_of_range", "nonfinite", "not_live_tunable",
+                                        "wrong_state",  "unknown_param", "storage"};
+    return err < (uint32_t)(sizeof(names) / sizeof(names[0])) ? names[err] : "unknown_error";
+}
+
+/* --- byte helpers (little-endian) ----------------------------------------- */
+static void put_u16(uint8_t *p, uint16_t v)
+{
+    p[0] = (uint8_t)(v & 0xFFu);
+    p[1] = (uint8_t)(v >> 8);
+}
+static void put_u32(uint8_t *p, uint32_t v)
+{
+    p[0] = (uint8_t)(v & 0xFFu);
+    p[1] = (uint8_t)((v >> 8) & 0xFFu);
+    p[2] = (uint8_t)((v >> 16) & 0xFFu);
+    p[3] = (uint8_t)(v >> 24);
+}
+static void put_i24(uint8_t *p, int32_t v)
+{
+    const uint32_t u = (uint32_t)v;
+    p[0] = (uint8_t)(u & 0xFFu);
+    p[1] = (uint8_t)((u >> 8) & 0xFFu);
+    p[2] = (uint8_t)((u >> 16) & 0xFFu);
+}
+static uint16_t get_u16(const uint8_t *p)
+{
+    return (uint16_t)((uint16_t)p[0] | (uint16_t)((uint16_t)p[1] << 8));
+}
+static uint32_t get_u32(const uint8_t *p)
+{
+    return (uint32_t)p[0] | ((uint32_t)p[1] << 8) | ((uint32_t)p[2] << 16) |
+           ((uint32_t)p[3] << 24);
+}
+/* Two's-complement reinterpretation without implementation-defined casts. */
+static int32_t u32_to_i32(uint32_t u)
+{
+    return (u <= 0x7FFFFFFFu) ? (int32_t)u : -(int32_t)(~u) - 1;
+}
+static int32_t get_i24(const uint8_t *p)
+{
+    const uint32_t u = (uint32_t)p[0] | ((uint32_t)p[1] << 8) | ((uint32_t)p[2] << 16);
+    return (u & 0x800000u) ? (int32_t)u - 0x1000000 : (int32_t)u;
+}
+static void put_f32(uint8_t *p, float v)
+{
+    uint32_t u;
+    memcpy(&u, &v, sizeof u);
+    put_u32(p, u);
+}
+static float get_f32(const uint8_t *p)
+{
+    const uint32_t u = get_u32(p);
+    float v;
+    memcpy(&v, &u, sizeof v);
+    return v;
+}
+
+static void frame_init(hal_can_frame_t *f, mc_can_msg_t msg, uint32_t node, uint8_t dlc)
+{
+    memset(f, 0, sizeof *f);
+    f->id = mc_can_id(msg, node);
+    f->dlc = dlc;
+}
+
+/* --- conversions ----------------------------------------------------------- */
+static int32_t sat_round_i32(float x, float lo, float hi)
+{
+    if (isnan(x)) { /* the safe zero */
+        return 0;
+    }
+    if (x <= lo) {
+        return (int32_t)lo;
+    }
+    if (x >= hi) {
+        return (int32_t)hi;
+    }
+    return (int32_t)lroundf(x);
+}
+
+int32_t mc_can_rad_to_urad(float rad)
+{
+    /* +/-2147 rad: float 2147483647 rounds up to 2^31, so clamp below it. */
+    return sat_round_i32(rad * 1.0e6f, -2147483520.0f, 2147483520.0f);
+}
+
+int16_t mc_can_v_to_mv(float v)
+{
+    return (int16_t)sat_round_i32(v * 1000.0f, -32768.0f, 32767.0f);
+}
+
+int32_t mc_can_to_i24_e4(float x)
+{
+    return sat_round_i32(x * 1.0e4f, -8388608.0f, 8388607.0f);
+}
+
+/* --- encoders ---------------------------------------------------------------- */
+void mc_can_enc_empty(hal_can_frame_t *f, mc_can_msg_t msg, uint32_t node)
+{
+    frame_init(f, msg, node, 0u);
+}
+
+void mc_can_enc_move(hal_can_frame_t *f, uint32_t node, const mc_can_move_t *m)
+{
+    frame_init(f, MC_CAN_MSG_MOVE, node, 6u);
+    put_u32(&f->data[0], (uint32_t)m->target_urad);
+    put_u16(&f->data[4], m->duration_ms);
+}
+
+void mc_can_enc_setpoint(hal_can_frame_t *f, uint32_t node, const mc_can_setpoint_t *m)
+{
+    frame_init(f, MC_CAN_MSG_SETPOINT, node, 4u);
+    put_u32(&f->data[0], (uint32_t)m->theta_urad);
+}
+
+void mc_can_enc_param_get(hal_can_frame_t *f, uint32_t node, uint8_t id)
+{
+    frame_init(f, MC_CAN_MSG_PARAM_GET, node, 1u);
+    f->data[0] = id;
+}
+
+void mc_can_enc_param(hal_can_frame_t *f, mc_can_msg_t msg, uint32_t node,
+                      const mc_can_param_val_t *p)
+{
+    frame_init(f, msg, node, 5u);
+    f->data[0] = p->id;
+    put_f32(&f->data[1], p->value);
+}
+
+void mc_can_enc_ack(hal_can_frame_t *f, uint32_t node, uint8_t msg)
+{
+    frame_init(f, MC_CAN_MSG_ACK, node, 1u);
+    f->data[0] = msg;
+}
+
+void mc_can_enc_error(hal_can_frame_t *f, uint32_t node, const mc_can_error_t *e)
+{
+    frame_init(f, MC_CAN_MSG_ERROR, node, 4u);
+    f->data[0] = e->code;
+    f->data[1] = e->msg;
+    f->data[2] = e->param;
+    f->data[3] = e->count;
+}
+
+void mc_can_enc_heartbeat(hal_can_frame_t *f, uint32_t node, const mc_can_heartbeat_t *h)
+{
+    frame_init(f, MC_CAN_MSG_HEARTBEAT, node, 8u);
+    f->data[0] = h->state;
+    f->data[1] = h->faults;
+    f->data[2] = h->param_src;
+    f->data[3] = h->last_error;
+    put_u16(&f->data[4], h->rx_errors);
+    put_u16(&f->data[6], h->rx_ok);
+}
+
+void mc_can_enc_tel(hal_can_frame_t out[3], uint32_t node, const mc_can_tel_t *t)
+{
+    frame_init(&out[0], MC_CAN_MSG_TEL_REF, node, 8u);
+    put_u16(&out[0].data[0], t->seq);
+    put_u32(&out[0].data[2], (uint32_t)t->theta_ref_urad);
+    put_u16(&out[0].data[6], (uint16_t)t->u_mv);
+    frame_init(&out[1], MC_CAN_MSG_TEL_MEAS, node, 8u);
+    put_u16(&out[1].data[0], t->seq);
+    put_u32(&out[1].data[2], (uint32_t)t->theta_urad);
+    put_u16(&out[1].data[6], t->overruns);
+    frame_init(&out[2], MC_CAN_MSG_TEL_EST, node, 8u);
+    put_u16(&out[2].data[0], t->seq);
+    put_i24(&out[2].data[2], t->omega_e4);
+    put_i24(&out[2].data[5], t->s_e4);
+}
+
+void mc_can_enc_hil_enc(hal_can_frame_t *f, uint32_t node, const mc_can_hil_enc_t *e)
+{
+    frame_init(f, MC_CAN_MSG_HIL_ENC, node, 8u);
+    put_u32(&f->data[0], e->tick);
+    put_u32(&f->data[4], (uint32_t)e->counts);
+}
+
+void mc_can_enc_hil_dac(hal_can_frame_t *f, uint32_t node, const mc_can_hil_dac_t *d)
+{
+    frame_init(f, MC_CAN_MSG_HIL_DAC, node, 7u);
+    put_u32(&f->data[0], d->tick);
+    put_u16(&f->data[4], d->dac_code);
+    f->data[6] = d->amp_on;
+}
+
+/* --- decoders ---------------------------------------------------------------- */
+mc_can_err_t mc_can_dec_move(const hal_can_frame_t *f, mc_can_move_t *m)
+{
+    if (f->dlc != 6u) {
+        return MC_CAN_ERR_DLC;
+    }
+    m->target_urad = u32_to_i32(get_u32(&f->data[0]));
+    m->duration_ms = get_u16(&f->data[4]);
+    return MC_CAN_ERR_NONE;
+}
+
+mc_can_err_t mc_can_dec_setpoint(const hal_can_frame_t *f, mc_can_setpoint_t *m)
+{
+    if (f->dlc != 4u) {
+        return MC_CAN_ERR_DLC;
+    }
+    m->theta_urad = u32_to_i32(get_u32(&f->data[0]));
+    return MC_CAN_ERR_NONE;
+}
+
+mc_can_err_t mc_can_dec_param_get(const hal_can_frame_t *f, uint8_t *id)
+{
+    if (f->dlc != 1u) {
+        return MC_CAN_ERR_DLC;
+    }
+    *id = f->data[0];
+    return MC_CAN_ERR_NONE;
+}
+
+mc_can_err_t mc_can_dec_param(const hal_can_frame_t *f, mc_can_param_val_t *p)
+{
+    if (f->dlc != 5u) {
+        return MC_CAN_ERR_DLC;
+    }
+    p->id = f->data[0];
+    p->value = get_f32(&f->data[1]);
+    return MC_CAN_ERR_NONE;
+}
+
+mc_can_err_t mc_can_dec_error(const hal_can_frame_t *f, mc_can_error_t *e)
+{
+    if (f->dlc != 4u) {
+        return MC_CAN_ERR_DLC;
+    }
+    e->code = f->data[0];
+    e->msg = f->data[1];
+    e->param = f->data[2];
+    e->count = f->data[3];
+    return MC_CAN_ERR_NONE;
+}
+
+mc_can_err_t mc_can_dec_heartbeat(const hal_can_frame_t *f, mc_can_heartbeat_t *h)
+{
+    if (f->dlc != 8u) {
+        return MC_CAN_ERR_DLC;
+    }
+    h->state = f->data[0];
+    h->faults = f->data[1];
+    h->param_src = f->data[2];
+    h->last_error = f->data[3];
+    h->rx_errors = get_u16(&f->data[4]);
+    h->rx_ok = get_u16(&f->data[6]);
+    return MC_CAN_ERR_NONE;
+}
+
+mc_can_err_t mc_can_dec_hil_enc(const hal_can_frame_t *f, mc_can_hil_enc_t *e)
+{
+    if (f->dlc != 8u) {
+        return MC_CAN_ERR_DLC;
+    }
+    e->tick = get_u32(&f->data[0]);
+    e->counts = u32_to_i32(get_u32(&f->data[4]));
+    return MC_CAN_ERR_NONE;
+}
+
+mc_can_err_t mc_can_dec_hil_dac(const hal_can_frame_t *f, mc_can_hil_dac_t *d)
+{
+    if (f->dlc != 7u) {
+        return MC_CAN_ERR_DLC;
+    }
+    d->tick = get_u32(&f->data[0]);
+    d->dac_code = get_u16(&f->data[4]);
+    d->amp_on = f->data[6];
+    return MC_CAN_ERR_NONE;
+}
+
+mc_can_err_t mc_can_dec_tel(const hal_can_frame_t *f, mc_can_tel_t *t)
+{
+    if (f->dlc != 8u) {
+        return MC_CAN_ERR_DLC;
+    }
+    const uint32_t msg = mc_can_id_msg(f->id);
+    t->seq = get_u16(&f->data[0]);
+    if (msg == (uint32_t)MC_CAN_MSG_TEL_REF) {
+        t->theta_ref_urad = u32_to_i32(get_u32(&f->data[2]));
+        const uint16_t u = get_u16(&f->data[6]);
+        t->u_mv = (u <= 0x7FFFu) ? (int16_t)u : (int16_t)((int32_t)u - 0x10000);
+    } else if (msg == (uint32_t)MC_CAN_MSG_TEL_MEAS) {
+        t->theta_urad = u32_to_i32(get_u32(&f->data[2]));
+        t->overruns = get_u16(&f->data[6]);
+    } else if (msg == (uint32_t)MC_CAN_MSG_TEL_EST) {
+        t->omega_e4 = get_i24(&f->data[2]);
+        t->s_e4 = get_i24(&f->data[5]);
+    } else {
+        return MC_CAN_ERR_UNKNOWN_MSG;
+    }
+    return MC_CAN_ERR_NONE;
+}

@@ -1,0 +1,364 @@
+/* The application's CAN service on the host HAL port: commands, rejection
+ * of malformed frames, command timeout, telemetry, heartbeat, persistence. */
+#include <math.h>
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <string.h>
+#include <cmocka.h>
+
+#include "hal_host.h"
+#include "mc_app_can.h"
+#include "mc_out.h"
+
+#define NODE 1u
+
+typedef struct {
+    uint8_t buf[MC_PARAMS_RECORD_BYTES + 8u];
+    uint32_t len;
+    int fail_write;
+} ram_store_t;
+
+static int32_t ram_read(void *ctx, uint8_t *b, uint32_t len)
+{
+    ram_store_t *r = ctx;
+    const uint32_t n = r->len < len ? r->len : len;
+    memcpy(b, r->buf, n);
+    return (int32_t)n;
+}
+
+static int32_t ram_write(void *ctx, const uint8_t *b, uint32_t len)
+{
+    ram_store_t *r = ctx;
+    if (r->fail_write || len > sizeof r->buf) {
+        return -1;
+    }
+    memcpy(r->buf, b, len);
+    r->len = len;
+    return 0;
+}
+
+static mc_app_t app;
+static mc_app_can_t ac;
+
+static void boot(const mc_store_t *st)
+{
+    hal_host_reset();
+    (void)hal_init();
+    mc_config_t cfg;
+    mc_config_default(&cfg);
+    assert_int_equal(mc_app_can_init(&ac, &app, &cfg, st), MC_OK);
+}
+
+static void inject(const hal_can_frame_t *f)
+{
+    assert_true(hal_host_can_inject(f));
+}
+
+static void inject_empty(mc_can_msg_t m)
+{
+    hal_can_frame_t f;
+    mc_can_enc_empty(&f, m, NODE);
+    inject(&f);
+}
+
+/* Run n ticks, keep the last frame of message msg (if any) in *out;
+ * returns how many such frames were sent. */
+static int run_ticks(uint32_t n, mc_can_msg_t msg, hal_can_frame_t *out)
+{
+    int count = 0;
+    for (uint32_t i = 0; i < n; ++i) {
+        mc_app_can_tick(&ac);
+        hal_can_frame_t f;
+        while (hal_host_can_take(&f)) {
+            if (mc_can_id_msg(f.id) == (uint32_t)msg) {
+                count++;
+                if (out != NULL) {
+                    *out = f;
+                }
+            }
+        }
+    }
+    return count;
+}
+
+static mc_can_error_t expect_error(void)
+{
+    hal_can_frame_t f;
+    assert_int_equal(run_ticks(1, MC_CAN_MSG_ERROR, &f), 1);
+    mc_can_error_t e;
+    assert_int_equal(mc_can_dec_error(&f, &e), MC_CAN_ERR_NONE);
+    return e;
+}
+
+static void expect_ack(mc_can_msg_t m)
+{
+    hal_can_frame_t f;
+    assert_int_equal(run_ticks(1, MC_CAN_MSG_ACK, &f), 1);
+    assert_int_equal(f.data[0], m);
+}
+
+static void set_param(mc_can_param_t id, float v)
+{
+    hal_can_frame_t f;
+    const mc_can_param_val_t p = {(uint8_t)id, v};
+    mc_can_enc_param(&f, MC_CAN_MSG_PARAM_SET, NODE, &p);
+    inject(&f);
+}
+
+static void test_no_traffic_matches_plain_tick(void **s)
+{
+    (void)s;
+    uint16_t codes[300];
+    /* Plain application. */
+    hal_host_reset();
+    (void)hal_init();
+    mc_config_t cfg;
+    mc_config_default(&cfg);
+    assert_int_equal(mc_app_init(&app, &cfg), MC_OK);
+    assert_int_equal(mc_app_start(&app), MC_OK);
+    for (int k = 0; k < 300; ++k) {
+        hal_host_set_encoder_counts(k * 7);
+        mc_app_tick(&app);
+        codes[k] = hal_host_dac_code();
+    }
+    /* Same application inside the CAN service, started the same way. */
+    boot(NULL);
+    assert_int_equal(mc_app_start(&app), MC_OK);
+    for (int k = 0; k < 300; ++k) {
+        hal_host_set_encoder_counts(k * 7);
+        mc_app_can_tick(&ac);
+        assert_int_equal(hal_host_dac_code(), codes[k]);
+    }
+    assert_int_not_equal(codes[299], MC_DAC_CODE_ZERO);
+}
+
+static void test_enable_move_disable(void **s)
+{
+    (void)s;
+    boot(NULL);
+    hal_can_frame_t hb;
+    inject_empty(MC_CAN_MSG_ENABLE);
+    expect_ack(MC_CAN_MSG_ENABLE);
+    assert_int_equal(ac.state, MC_CAN_STATE_ENABLED);
+    assert_true(hal_host_amp_enabled());
+    /* Enable holds: the configured 1 rad move does not start by itself. */
+    run_ticks(50, MC_CAN_MSG_ACK, NULL);
+    assert_true(fabsf(app.tel.theta_ref_rad) < 1e-6f);
+
+    hal_can_frame_t f;
+    const mc_can_move_t m = {500000, 200u};
+    mc_can_enc_move(&f, NODE, &m);
+    inject(&f);
+    expect_ack(MC_CAN_MSG_MOVE);
+    run_ticks(99, MC_CAN_MSG_ACK, NULL);
+    assert_true(app.tel.theta_ref_rad > 0.2f && app.tel.theta_ref_rad < 0.3f); /* mid-move */
+    run_ticks(150, MC_CAN_MSG_ACK, NULL);
+    assert_true(fabsf(app.tel.theta_ref_rad - 0.5f) < 1e-6f);
+
+    inject_empty(MC_CAN_MSG_DISABLE);
+    assert_true(run_ticks(1, MC_CAN_MSG_HEARTBEAT, &hb) == 1); /* state change */
+    assert_int_equal(hb.data[0], MC_CAN_STATE_DISABLED);
+    assert_false(hal_host_amp_enabled());
+    assert_int_equal(hal_host_dac_code(), MC_DAC_CODE_ZERO);
+}
+
+static void test_malformed_frames_change_nothing(void **s)
+{
+    (void)s;
+    boot(NULL);
+    hal_can_frame_t f;
+    /* Wrong DLC on enable. */
+    mc_can_enc_empty(&f, MC_CAN_MSG_ENABLE, NODE);
+    f.dlc = 1;
+    inject(&f);
+    mc_can_error_t e = expect_error();
+    assert_int_equal(e.code, MC_CAN_ERR_DLC);
+    assert_int_equal(e.msg, MC_CAN_MSG_ENABLE);
+    assert_int_equal(ac.state, MC_CAN_STATE_DISABLED);
+    /* Unknown message. */
+    f.id = mc_can_id((mc_can_msg_t)0x7E, NODE);
+    f.dlc = 0;
+    inject(&f);
+    assert_int_equal(expect_error().code, MC_CAN_ERR_UNKNOWN_MSG);
+    /* Move while disabled. */
+    const mc_can_move_t m = {100000, 100u};
+    mc_can_enc_move(&f, NODE, &m);
+    inject(&f);
+    assert_int_equal(expect_error().code, MC_CAN_ERR_STATE);
+    /* Non-finite and out-of-range parameter values. */
+    const mc_params_t before = ac.params;
+    set_param(MC_CAN_P_RHO, NAN);
+    assert_int_equal(expect_error().code, MC_CAN_ERR_NONFINITE);
+    set_param(MC_CAN_P_RHO, INFINITY);
+    assert_int_equal(expect_error().code, MC_CAN_ERR_NONFINITE);
+    set_param(MC_CAN_P_LAMBDA, -1.0f);
+    e = expect_error();
+    assert_int_equal(e.code, MC_CAN_ERR_RANGE);
+    assert_int_equal(e.param, MC_CAN_P_LAMBDA);
+    set_param((mc_can_param_t)200, 1.0f);
+    assert_int_equal(expect_error().code, MC_CAN_ERR_UNKNOWN_PARAM);
+    assert_memory_equal(&before, &ac.params, sizeof before);
+    /* Not live-tunable while enabled. */
+    inject_empty(MC_CAN_MSG_ENABLE);
+    expect_ack(MC_CAN_MSG_ENABLE);
+    set_param(MC_CAN_P_VEL_TAU, 0.005f);
+    assert_int_equal(expect_error().code, MC_CAN_ERR_NOT_LIVE);
+    set_param(MC_CAN_P_J_A, 1e-4f);
+    assert_int_equal(expect_error().code, MC_CAN_ERR_NOT_LIVE);
+    assert_memory_equal(&before, &ac.params, sizeof before);
+    /* Move target beyond the position limit. */
+    const mc_can_move_t far = {200000000, 100u};
+    mc_can_enc_move(&f, NODE, &far);
+    inject(&f);
+    assert_int_equal(expect_error().code, MC_CAN_ERR_RANGE);
+    assert_int_equal(ac.rx_errors, 10);
+    assert_int_equal(ac.state, MC_CAN_STATE_ENABLED);
+    /* Frames for another node: ignored, not counted, not answered. */
+    mc_can_enc_empty(&f, MC_CAN_MSG_DISABLE, NODE + 1u);
+    inject(&f);
+    assert_int_equal(run_ticks(1, MC_CAN_MSG_ERROR, NULL), 0);
+    assert_int_equal(run_ticks(1, MC_CAN_MSG_ACK, NULL), 0);
+    assert_int_equal(ac.state, MC_CAN_STATE_ENABLED);
+    /* A live parameter changes while enabled and is echoed. */
+    set_param(MC_CAN_P_RHO, 3.0f);
+    hal_can_frame_t pv;
+    assert_int_equal(run_ticks(1, MC_CAN_MSG_PARAM_VALUE, &pv), 1);
+    mc_can_param_val_t p;
+    assert_int_equal(mc_can_dec_param(&pv, &p), MC_CAN_ERR_NONE);
+    assert_true(p.value == 3.0f);
+    assert_true(app.smc.rho_v == 3.0f);
+}
+
+static void test_command_timeout_ramps_and_faults(void **s)
+{
+    (void)s;
+    boot(NULL);
+    set_param(MC_CAN_P_CMD_TIMEOUT, 50.0f);
+    inject_empty(MC_CAN_MSG_ENABLE);
+    run_ticks(1, MC_CAN_MSG_ACK, NULL);
+    /* Host heartbeats keep it alive. */
+    for (int i = 0; i < 20; ++i) {
+        inject_empty(MC_CAN_MSG_HOST_HB);
+        run_ticks(40, MC_CAN_MSG_ACK, NULL);
+    }
+    assert_int_equal(ac.state, MC_CAN_STATE_ENABLED);
+    /* Put a large output on the DAC: the encoder says we are far behind. */
+    hal_host_set_encoder_counts(-20000);
+    run_ticks(10, MC_CAN_MSG_ACK, NULL);
+    assert_true(app.tel.u_v > 5.0f);
+    hal_can_frame_t hb;
+    memset(&hb, 0, sizeof hb);
+    run_ticks(40, MC_CAN_MSG_HEARTBEAT, &hb);
+    assert_int_equal(ac.state, MC_CAN_STATE_RAMPING);
+    assert_true(hal_host_amp_enabled());
+    /* The ramp is monotone toward 0 and ends with the amplifier off. */
+    float prev = app.tel.u_v;
+    int ticks = 0;
+    while (ac.state == MC_CAN_STATE_RAMPING && ticks < 200) {
+        run_ticks(1, MC_CAN_MSG_HEARTBEAT, &hb);
+        assert_true(app.tel.u_v <= prev);
+        prev = app.tel.u_v;
+        ticks++;
+    }
+    assert_true(ticks > 10 && ticks <= 101);
+    assert_int_equal(ac.state, MC_CAN_STATE_FAULT);
+    assert_false(hal_host_amp_enabled());
+    assert_int_equal(hal_host_dac_code(), MC_DAC_CODE_ZERO);
+    assert_int_equal(hb.data[0], MC_CAN_STATE_FAULT);
+    assert_true((hb.data[1] & MC_CAN_FAULT_TIMEOUT) != 0u);
+    /* Enable refused until the fault is cleared. */
+    inject_empty(MC_CAN_MSG_ENABLE);
+    assert_int_equal(expect_error().code, MC_CAN_ERR_STATE);
+    inject_empty(MC_CAN_MSG_CLEAR_FAULT);
+    expect_ack(MC_CAN_MSG_CLEAR_FAULT);
+    inject_empty(MC_CAN_MSG_ENABLE);
+    expect_ack(MC_CAN_MSG_ENABLE);
+}
+
+static void test_heartbeat_and_telemetry_rates(void **s)
+{
+    (void)s;
+    boot(NULL);
+    /* At least every 100 ms, also with nothing changing. */
+    assert_int_equal(run_ticks(1000, MC_CAN_MSG_HEARTBEAT, NULL), 10);
+    assert_int_equal(run_ticks(100, MC_CAN_MSG_TEL_REF, NULL), 0);
+    set_param(MC_CAN_P_TEL_RATE, 1000.0f);
+    run_ticks(1, MC_CAN_MSG_TEL_REF, NULL);
+    assert_int_equal(run_ticks(100, MC_CAN_MSG_TEL_EST, NULL), 100);
+    set_param(MC_CAN_P_TEL_RATE, 250.0f);
+    run_ticks(1, MC_CAN_MSG_TEL_REF, NULL);
+    assert_int_equal(run_ticks(100, MC_CAN_MSG_TEL_MEAS, NULL), 25);
+}
+
+static void test_save_and_load(void **s)
+{
+    (void)s;
+    ram_store_t ram = {.len = 0};
+    const mc_store_t st = {ram_read, ram_write, &ram};
+    boot(&st);
+    assert_int_equal(ac.param_src, MC_CAN_PSRC_EMPTY);
+    set_param(MC_CAN_P_LAMBDA, 40.0f);
+    run_ticks(1, MC_CAN_MSG_ACK, NULL);
+    inject_empty(MC_CAN_MSG_SAVE);
+    run_ticks(1, MC_CAN_MSG_ACK, NULL);
+    mc_app_can_background(&ac);
+    hal_can_frame_t f;
+    assert_true(hal_host_can_take(&f));
+    assert_int_equal(mc_can_id_msg(f.id), MC_CAN_MSG_ACK);
+    assert_int_equal(f.data[0], MC_CAN_MSG_SAVE);
+    assert_int_equal(ram.len, MC_PARAMS_RECORD_BYTES);
+
+    boot(&st);
+    assert_int_equal(ac.param_src, MC_CAN_PSRC_STORED);
+    assert_true(ac.params.v[MC_CAN_P_LAMBDA] == 40.0f);
+    assert_true(app.cfg.lambda_rad_s == 40.0f);
+
+    ram.buf[10] ^= 0x40u;
+    boot(&st);
+    assert_int_equal(ac.param_src, MC_CAN_PSRC_CORRUPT);
+    assert_true(ac.params.v[MC_CAN_P_LAMBDA] == 30.0f);
+    hal_can_frame_t hb;
+    run_ticks(1, MC_CAN_MSG_HEARTBEAT, &hb);
+    assert_int_equal(hb.data[2], MC_CAN_PSRC_CORRUPT);
+
+    ram.fail_write = 1;
+    inject_empty(MC_CAN_MSG_SAVE);
+    run_ticks(1, MC_CAN_MSG_ACK, NULL);
+    mc_app_can_background(&ac);
+    assert_true(hal_host_can_take(&f));
+    assert_int_equal(mc_can_id_msg(f.id), MC_CAN_MSG_ERROR);
+    assert_int_equal(f.data[0], MC_CAN_ERR_STORAGE);
+
+    /* Saving while enabled is refused (flash writes stall the tick). */
+    inject_empty(MC_CAN_MSG_ENABLE);
+    run_ticks(1, MC_CAN_MSG_ACK, NULL);
+    inject_empty(MC_CAN_MSG_SAVE);
+    assert_int_equal(expect_error().code, MC_CAN_ERR_STATE);
+}
+
+static void test_rx_bounded_per_tick(void **s)
+{
+    (void)s;
+    boot(NULL);
+    for (int i = 0; i < 20; ++i) {
+        inject_empty(MC_CAN_MSG_HOST_HB);
+    }
+    mc_app_can_tick(&ac);
+    assert_int_equal(ac.rx_ok, MC_APP_CAN_RX_PER_TICK);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_no_traffic_matches_plain_tick),
+        cmocka_unit_test(test_enable_move_disable),
+        cmocka_unit_test(test_malformed_frames_change_nothing),
+        cmocka_unit_test(test_command_timeout_ramps_and_faults),
+        cmocka_unit_test(test_heartbeat_and_telemetry_rates),
+        cmocka_unit_test(test_save_and_load),
+        cmocka_unit_test(test_rx_bounded_per_tick),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}

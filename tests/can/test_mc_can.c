@@ -1,0 +1,187 @@
+/* Protocol encode/decode and the parameter record. */
+#include <math.h>
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <string.h>
+#include <cmocka.h>
+
+#include "mc_can.h"
+#include "mc_params.h"
+
+static void test_id_scheme(void **s)
+{
+    (void)s;
+    assert_int_equal(mc_can_id(MC_CAN_MSG_MOVE, 3u), (0x08u << 4) | 3u);
+    assert_int_equal(mc_can_id_msg(0x083u), MC_CAN_MSG_MOVE);
+    assert_int_equal(mc_can_id_node(0x083u), 3u);
+    /* Every defined message fits the 11-bit identifier with any node. */
+    for (uint32_t i = 0; i < mc_can_msg_table_len; ++i) {
+        assert_true(mc_can_id((mc_can_msg_t)mc_can_msg_table[i].msg, 15u) <= 0x7FFu);
+        assert_int_equal(mc_can_msg_dlc(mc_can_msg_table[i].msg), mc_can_msg_table[i].dlc);
+    }
+    assert_int_equal(mc_can_msg_dlc(0x7Fu), -1);
+}
+
+static void test_move_roundtrip_and_dlc(void **s)
+{
+    (void)s;
+    hal_can_frame_t f;
+    const mc_can_move_t m = {-1234567, 1500u};
+    mc_can_enc_move(&f, 2u, &m);
+    assert_int_equal(f.id, mc_can_id(MC_CAN_MSG_MOVE, 2u));
+    assert_int_equal(f.dlc, 6);
+    /* little-endian on the wire */
+    assert_int_equal(f.data[4], 1500u & 0xFFu);
+    assert_int_equal(f.data[5], 1500u >> 8);
+    mc_can_move_t d = {0, 0};
+    assert_int_equal(mc_can_dec_move(&f, &d), MC_CAN_ERR_NONE);
+    assert_int_equal(d.target_urad, -1234567);
+    assert_int_equal(d.duration_ms, 1500);
+    f.dlc = 5;
+    d.target_urad = 42;
+    assert_int_equal(mc_can_dec_move(&f, &d), MC_CAN_ERR_DLC);
+    assert_int_equal(d.target_urad, 42);
+}
+
+static void test_tel_roundtrip(void **s)
+{
+    (void)s;
+    const mc_can_tel_t t = {0xBEEFu, -2000000, -9876, 1999999, 7u, -8388608, 8388607};
+    hal_can_frame_t fr[3];
+    mc_can_enc_tel(fr, 5u, &t);
+    mc_can_tel_t d;
+    memset(&d, 0, sizeof d);
+    for (int i = 0; i < 3; ++i) {
+        assert_int_equal(fr[i].dlc, 8);
+        assert_int_equal(mc_can_dec_tel(&fr[i], &d), MC_CAN_ERR_NONE);
+    }
+    assert_int_equal(d.seq, 0xBEEFu);
+    assert_int_equal(d.theta_ref_urad, -2000000);
+    assert_int_equal(d.u_mv, -9876);
+    assert_int_equal(d.theta_urad, 1999999);
+    assert_int_equal(d.overruns, 7);
+    assert_int_equal(d.omega_e4, -8388608);
+    assert_int_equal(d.s_e4, 8388607);
+}
+
+static void test_conversions_saturate(void **s)
+{
+    (void)s;
+    assert_int_equal(mc_can_rad_to_urad(1.0f), 1000000);
+    assert_true(mc_can_rad_to_urad(1.0e9f) > 2147000000);
+    assert_true(mc_can_rad_to_urad(-1.0e9f) < -2147000000);
+    assert_int_equal(mc_can_rad_to_urad(NAN), 0);
+    assert_int_equal(mc_can_v_to_mv(-10.0f), -10000);
+    assert_int_equal(mc_can_v_to_mv(100.0f), 32767);
+    assert_int_equal(mc_can_to_i24_e4(-1.0e6f), -8388608);
+}
+
+static void test_param_float_and_hil(void **s)
+{
+    (void)s;
+    hal_can_frame_t f;
+    const mc_can_param_val_t p = {MC_CAN_P_RHO, 2.5f};
+    mc_can_enc_param(&f, MC_CAN_MSG_PARAM_SET, 1u, &p);
+    mc_can_param_val_t d;
+    assert_int_equal(mc_can_dec_param(&f, &d), MC_CAN_ERR_NONE);
+    assert_int_equal(d.id, MC_CAN_P_RHO);
+    assert_true(d.value == 2.5f);
+    const mc_can_hil_dac_t dac = {123456u, 0x8001u, 1u};
+    mc_can_enc_hil_dac(&f, 1u, &dac);
+    mc_can_hil_dac_t dd;
+    assert_int_equal(mc_can_dec_hil_dac(&f, &dd), MC_CAN_ERR_NONE);
+    assert_int_equal(dd.tick, 123456u);
+    assert_int_equal(dd.dac_code, 0x8001u);
+    const mc_can_hil_enc_t enc = {9u, -90000};
+    mc_can_enc_hil_enc(&f, 1u, &enc);
+    mc_can_hil_enc_t de;
+    assert_int_equal(mc_can_dec_hil_enc(&f, &de), MC_CAN_ERR_NONE);
+    assert_int_equal(de.counts, -90000);
+}
+
+static void test_crc32_check_value(void **s)
+{
+    (void)s;
+    const uint8_t msg[] = "123456789";
+    assert_int_equal(mc_crc32(msg, 9u), 0xCBF43926u);
+    assert_int_equal(mc_crc32(msg, 0u), 0u);
+}
+
+static void test_param_check(void **s)
+{
+    (void)s;
+    assert_int_equal(mc_params_check(MC_CAN_P_RHO, 2.0f), MC_CAN_ERR_NONE);
+    assert_int_equal(mc_params_check(MC_CAN_P_RHO, NAN), MC_CAN_ERR_NONFINITE);
+    assert_int_equal(mc_params_check(MC_CAN_P_RHO, 11.0f), MC_CAN_ERR_RANGE);
+    assert_int_equal(mc_params_check(MC_CAN_P_NODE_ID, 2.5f), MC_CAN_ERR_RANGE);
+    assert_int_equal(mc_params_check(MC_CAN_P_NODE_ID, 0.0f), MC_CAN_ERR_RANGE);
+    assert_int_equal(mc_params_check(MC_CAN_P_COUNT, 1.0f), MC_CAN_ERR_UNKNOWN_PARAM);
+    mc_params_t p;
+    mc_params_default(&p);
+    for (uint32_t i = 0; i < (uint32_t)MC_CAN_P_COUNT; ++i) {
+        assert_int_equal(mc_params_check(i, p.v[i]), MC_CAN_ERR_NONE);
+    }
+}
+
+static void test_record(void **s)
+{
+    (void)s;
+    mc_params_t p, q;
+    mc_params_default(&p);
+    p.v[MC_CAN_P_LAMBDA] = 45.0f;
+    uint8_t buf[MC_PARAMS_RECORD_BYTES];
+    mc_params_pack(&p, buf);
+    mc_params_default(&q);
+    assert_int_equal(mc_params_unpack(buf, sizeof buf, &q), MC_CAN_PSRC_STORED);
+    assert_memory_equal(&p, &q, sizeof p);
+
+    mc_params_default(&q);
+    assert_int_equal(mc_params_unpack(buf, 0u, &q), MC_CAN_PSRC_EMPTY);
+    assert_int_equal(mc_params_unpack(buf, sizeof buf - 1u, &q), MC_CAN_PSRC_CORRUPT);
+    /* Any single flipped bit is caught (by magic, length or CRC). */
+    for (uint32_t bit = 0; bit < 8u * sizeof buf; ++bit) {
+        uint8_t b2[MC_PARAMS_RECORD_BYTES];
+        memcpy(b2, buf, sizeof b2);
+        b2[bit / 8u] ^= (uint8_t)(1u << (bit % 8u));
+        const mc_can_psrc_t src = mc_params_unpack(b2, sizeof b2, &q);
+        assert_true(src == MC_CAN_PSRC_CORRUPT || src == MC_CAN_PSRC_OLD);
+    }
+    mc_params_t d;
+    mc_params_default(&d);
+    assert_memory_equal(&q, &d, sizeof q); /* untouched by failures */
+
+    /* Another version, valid CRC: reported as old. */
+    uint8_t b3[MC_PARAMS_RECORD_BYTES];
+    memcpy(b3, buf, sizeof b3);
+    b3[4] = 2u;
+    const uint32_t n = MC_PARAMS_RECORD_BYTES - 4u;
+    const uint32_t c = mc_crc32(b3, n);
+    b3[n] = (uint8_t)c;
+    b3[n + 1u] = (uint8_t)(c >> 8);
+    b3[n + 2u] = (uint8_t)(c >> 16);
+    b3[n + 3u] = (uint8_t)(c >> 24);
+    assert_int_equal(mc_params_unpack(b3, sizeof b3, &q), MC_CAN_PSRC_OLD);
+
+    /* In-CRC but out-of-range value: corrupt. */
+    mc_params_t bad = p;
+    bad.v[MC_CAN_P_RHO] = 1000.0f;
+    mc_params_pack(&bad, buf);
+    assert_int_equal(mc_params_unpack(buf, sizeof buf, &q), MC_CAN_PSRC_CORRUPT);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_id_scheme),
+        cmocka_unit_test(test_move_roundtrip_and_dlc),
+        cmocka_unit_test(test_tel_roundtrip),
+        cmocka_unit_test(test_conversions_saturate),
+        cmocka_unit_test(test_param_float_and_hil),
+        cmocka_unit_test(test_crc32_check_value),
+        cmocka_unit_test(test_param_check),
+        cmocka_unit_test(test_record),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
