@@ -10,3 +10,10 @@ if(MC_PORT STREQUAL "host")
 else()
     message(FATAL_ERROR "unknown MC_PORT '${MC_PORT}'")
 endif()
+
+# HIL-over-CAN port (hal/can_hil): portable, so it is built beside the
+# selected port; the host virtual drive links it instead of hal_port.
+add_library(hal_port_can_hil STATIC can_hil/hal_can_hil.c)
+target_include_directories(hal_port_can_hil PUBLIC can_hil)
+target_link_libraries(hal_port_can_hil PUBLIC hal_api mc_can)
+target_compile_options(hal_port_can_hil PRIVATE ${MC_FW_WARNINGS})

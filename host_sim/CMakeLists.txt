@@ -14,3 +14,21 @@ target_link_libraries(sim PUBLIC mc_app hal_port rh8d_plant)
 add_executable(host_sim src/main.c)
 target_compile_options(host_sim PRIVATE ${MC_WARNINGS})
 target_link_libraries(host_sim PRIVATE sim)
+
+# CAN on the host (docs/can.md): transports (SocketCAN, UDP loopback bus),
+# the file parameter store, the HIL plant (host_sim hil) and the virtual
+# drive (the firmware on the HIL-over-CAN HAL port).
+add_library(mc_transport STATIC can/mc_tp.c can/store_file.c)
+target_include_directories(mc_transport PUBLIC can)
+target_compile_options(mc_transport PRIVATE ${MC_WARNINGS})
+target_compile_definitions(mc_transport PUBLIC _GNU_SOURCE)
+target_link_libraries(mc_transport PUBLIC hal_api mc_can)
+
+add_library(hil STATIC can/hil.c)
+target_compile_options(hil PRIVATE ${MC_WARNINGS})
+target_link_libraries(hil PUBLIC sim mc_transport)
+target_link_libraries(host_sim PRIVATE hil)
+
+add_executable(virtual_drive can/virtual_drive.c)
+target_compile_options(virtual_drive PRIVATE ${MC_WARNINGS})
+target_link_libraries(virtual_drive PRIVATE mc_app_can hal_port_can_hil mc_transport)

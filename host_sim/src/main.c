@@ -13,6 +13,7 @@
 #include <unistd.h>
 
 #include "cli.h"
+#include "hil.h"
 #include "plant_csv.h"
 #include "sim.h"
 #include "sweep.h"
@@ -31,6 +32,8 @@ static void usage(FILE *f)
         "  sweep    the 13 rows of the paper's Tables 1 and 2\n"
         "  plant    open-loop plant: voltage profile in, true state out\n"
         "  bench    simulation speed: simulated seconds per wall second\n"
+        "  hil      play the plant over CAN for a drive (docs/can.md)\n"
+        "  busload  CAN bus load of HIL and telemetry at 1 kHz\n"
         "  help     this text\n"
         "\n"
         "run options:\n"
@@ -76,6 +79,7 @@ static void usage(FILE *f)
         "\n"
         "Exit status: 0 success, 1 runtime failure (I/O), 2 bad usage or input.\n",
         f);
+    hil_usage(f);
 }
 
 static int parse_vary(const char *v, sim_vary_t *out)
@@ -544,6 +548,12 @@ int main(int argc, char **argv)
     if (strcmp(cmd, "bench") == 0) {
         return cmd_bench(argc - 2, argv + 2);
     }
-    cli_error("unknown command '%s' (commands: run, sweep, plant, bench, help)", cmd);
+    if (strcmp(cmd, "hil") == 0) {
+        return hil_main(argc - 2, argv + 2);
+    }
+    if (strcmp(cmd, "busload") == 0) {
+        return busload_main(argc - 2, argv + 2);
+    }
+    cli_error("unknown command '%s' (commands: run, sweep, plant, bench, hil, busload, help)", cmd);
     return 2;
 }

@@ -1,0 +1,177 @@
+#include "hal_can_hil.h"
+
+#include <stddef.h>
+#include <string.h>
+#include "mc_can.h"
+
+/* The port is a singleton like the hardware it replaces. */
+typedef struct {
+    hal_can_hil_bus_t bus;
+    uint32_t node;
+    hal_can_frame_t rx[HAL_CAN_HIL_QUEUE];
+    uint32_t rx_head;
+    uint32_t rx_count;
+    int32_t enc_counts;
+    bool have_enc;
+    uint16_t dac_code;
+    bool amp_on;
+    bool amp_fault;
+    hal_tick_fn_t tick_fn;
+    void *tick_ctx;
+    uint32_t overruns;
+    hal_can_frame_t last_dac;
+    bool have_dac;
+    hal_can_hil_stats_t st;
+} hil_hw_t;
+static hil_hw_t hw;
+
+void hal_can_hil_setup(const hal_can_hil_bus_t *bus, uint32_t node)
+{
+    const hal_can_hil_bus_t b = *bus;
+    memset(&hw, 0, sizeof hw);
+    hw.bus = b;
+    hw.node = node;
+    hw.dac_code = 0x8000u;
+}
+
+hal_status_t hal_init(void)
+{
+    hw.dac_code = 0x8000u;
+    hw.amp_on = false;
+    hw.rx_count = 0u;
+    return hw.bus.send != NULL ? HAL_OK : HAL_ERR_HW;
+}
+
+int32_t hal_enc_read_counts(void)
+{
+    return hw.enc_counts;
+}
+
+void hal_dac_write_code(uint16_t code)
+{
+    hw.dac_code = code;
+}
+
+void hal_amp_enable(bool on)
+{
+    hw.amp_on = on;
+    if (!on) {
+        hw.dac_code = 0x8000u;
+    }
+}
+
+bool hal_amp_fault(void)
+{
+    return hw.amp_fault;
+}
+
+hal_status_t hal_tick_start(uint32_t period_us, hal_tick_fn_t fn, void *ctx)
+{
+    if (fn == NULL || period_us == 0u) {
+        return HAL_ERR_PARAM;
+    }
+    if (hw.tick_fn != NULL) {
+        return HAL_ERR_BUSY;
+    }
+    hw.tick_fn = fn;
+    hw.tick_ctx = ctx;
+    return HAL_OK;
+}
+
+void hal_tick_stop(void)
+{
+    hw.tick_fn = NULL;
+    hw.tick_ctx = NULL;
+}
+
+uint32_t hal_tick_overruns(void)
+{
+    return hw.overruns;
+}
+
+uint32_t hal_time_us(void)
+{
+    return hw.bus.time_us != NULL ? hw.bus.time_us(hw.bus.ctx) : 0u;
+}
+
+hal_status_t hal_can_send(const hal_can_frame_t *frame)
+{
+    if (frame == NULL || frame->id > 0x7FFu || frame->dlc > 8u) {
+        return HAL_ERR_PARAM;
+    }
+    if (hw.bus.send == NULL || hw.bus.send(hw.bus.ctx, frame) != 0) {
+        hw.st.tx_dropped++;
+        return HAL_ERR_BUSY;
+    }
+    return HAL_OK;
+}
+
+bool hal_can_recv(hal_can_frame_t *frame)
+{
+    if (frame == NULL || hw.rx_count == 0u) {
+        return false;
+    }
+    *frame = hw.rx[hw.rx_head];
+    hw.rx_head = (hw.rx_head + 1u) % HAL_CAN_HIL_QUEUE;
+    hw.rx_count--;
+    return true;
+}
+
+hal_can_hil_rx_t hal_can_hil_on_frame(const hal_can_frame_t *f)
+{
+    if (mc_can_id(MC_CAN_MSG_HIL_ENC, hw.node) == f->id) {
+        mc_can_hil_enc_t e;
+        if (mc_can_dec_hil_enc(f, &e) != MC_CAN_ERR_NONE) {
+            hw.st.rx_dropped++;
+            return HAL_CAN_HIL_DROPPED;
+        }
+        if (hw.have_enc && e.tick == hw.st.last_tick) {
+            hw.st.enc_resends++;
+            if (hw.have_dac) {
+                (void)hal_can_send(&hw.last_dac);
+            }
+            return HAL_CAN_HIL_RESEND;
+        }
+        hw.enc_counts = e.counts;
+        hw.st.last_tick = e.tick;
+        hw.have_enc = true;
+        hw.st.enc_frames++;
+        return HAL_CAN_HIL_ENCODER;
+    }
+    if (hw.rx_count >= HAL_CAN_HIL_QUEUE) {
+        hw.st.rx_dropped++;
+        return HAL_CAN_HIL_DROPPED;
+    }
+    hw.rx[(hw.rx_head + hw.rx_count) % HAL_CAN_HIL_QUEUE] = *f;
+    hw.rx_count++;
+    return HAL_CAN_HIL_QUEUED;
+}
+
+bool hal_can_hil_fire_tick(void)
+{
+    if (hw.tick_fn == NULL) {
+        return false;
+    }
+    hw.tick_fn(hw.tick_ctx);
+    const mc_can_hil_dac_t d = {hw.st.last_tick, hw.amp_on ? hw.dac_code : 0x8000u,
+                                hw.amp_on ? 1u : 0u};
+    mc_can_enc_hil_dac(&hw.last_dac, hw.node, &d);
+    hw.have_dac = true;
+    (void)hal_can_send(&hw.last_dac);
+    return true;
+}
+
+void hal_can_hil_set_amp_fault(bool fault)
+{
+    hw.amp_fault = fault;
+}
+
+void hal_can_hil_note_overrun(void)
+{
+    hw.overruns++;
+}
+
+void hal_can_hil_stats(hal_can_hil_stats_t *out)
+{
+    *out = hw.st;
+}
