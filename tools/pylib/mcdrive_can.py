@@ -1,0 +1,222 @@
+"""Host side of the drive's CAN protocol, driven by firmware/can/mc_drive.dbc.
+
+- parse_dbc(): a small parser for the subset of DBC the drive uses
+  (BO_, SG_ little-endian, VAL_, SIG_VALTYPE_).
+- Protocol: encode/decode by message name for any node id
+  (identifier = (msg << 4) | node; the DBC lists node 1).
+- UdpLoopBus: python-can bus for the CI loopback transport "udp:PORT"
+  (same wire format and slot rules as host_sim/can/mc_tp.c).
+- open_bus(): "udp:PORT" -> UdpLoopBus, anything else -> python-can socketcan.
+"""
+import os
+import re
+import select
+import socket
+import struct
+import time
+
+import can
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+DEFAULT_DBC = os.path.join(HERE, "..", "..", "firmware", "can", "mc_drive.dbc")
+
+NODE_BITS = 4
+UDP_SLOTS = 8
+FRAME = struct.Struct("<IB3x8s")
+
+
+class Signal:
+    def __init__(self, name, start, length, signed, scale, offset, unit):
+        self.name, self.start, self.length = name, start, length
+        self.signed, self.scale, self.offset, self.unit = signed, scale, offset, unit
+        self.is_float = False
+        self.values = {}
+
+    def decode(self, data):
+        raw = int.from_bytes(bytes(data).ljust(8, b"\0"), "little")
+        v = (raw >> self.start) & ((1 << self.length) - 1)
+        if self.is_float:
+            return struct.unpack("<f", struct.pack("<I", v))[0]
+        if self.signed and v & (1 << (self.length - 1)):
+            v -= 1 << self.length
+        return v * self.scale + self.offset
+
+    def encode_raw(self, value):
+        if self.is_float:
+            return struct.unpack("<I", struct.pack("<f", value))[0]
+        v = int(round((value - self.offset) / self.scale))
+        lo = -(1 << (self.length - 1)) if self.signed else 0
+        hi = (1 << (self.length - 1)) - 1 if self.signed else (1 << self.length) - 1
+        if not lo <= v <= hi:
+            raise ValueError("%s: %r does not fit %d bits" % (self.name, value, self.length))
+        return v & ((1 << self.length) - 1)
+
+
+class Message:
+    def __init__(self, can_id, name, dlc, sender):
+        self.id, self.name, self.dlc, self.sender = can_id, name, dlc, sender
+        self.code = can_id >> NODE_BITS
+        self.signals = []
+
+    def signal(self, name):
+        for s in self.signals:
+            if s.name == name:
+                return s
+        raise KeyError(name)
+
+
+_BO = re.compile(r"^BO_\s+(\d+)\s+(\w+)\s*:\s*(\d+)\s+(\w+)")
+_SG = re.compile(r"^\s+SG_\s+(\w+)\s*:\s*(\d+)\|(\d+)@([01])([+-])\s*\(([^,]+),([^)]+)\)"
+                 r"\s*\[[^]]*\]\s*\"([^\"]*)\"")
+_VAL = re.compile(r"^VAL_\s+(\d+)\s+(\w+)\s+(.*);")
+_VT = re.compile(r"^SIG_VALTYPE_\s+(\d+)\s+(\w+)\s*:\s*(\d)\s*;")
+
+
+def parse_dbc(path=DEFAULT_DBC):
+    msgs = {}
+    cur = None
+    with open(path, encoding="ascii") as f:
+        for line in f:
+            m = _BO.match(line)
+            if m:
+                cur = Message(int(m[1]), m[2], int(m[3]), m[4])
+                msgs[cur.id] = cur
+                continue
+            m = _SG.match(line)
+            if m and cur is not None:
+                if m[4] != "1":
+                    raise ValueError("only Intel (little-endian) signals are used: " + line)
+                cur.signals.append(Signal(m[1], int(m[2]), int(m[3]), m[5] == "-",
+                                          float(m[6]), float(m[7]), m[8]))
+                continue
+            if not line.strip():
+                cur = None
+            m = _VT.match(line)
+            if m:
+                msgs[int(m[1])].signal(m[2]).is_float = m[3] == "1"
+                continue
+            m = _VAL.match(line)
+            if m:
+                pairs = re.findall(r"(-?\d+)\s+\"([^\"]*)\"", m[3])
+                msgs[int(m[1])].signal(m[2]).values = {int(k): v for k, v in pairs}
+    return msgs
+
+
+class Protocol:
+    """Encode/decode by message name for one node."""
+
+    def __init__(self, node=1, dbc=DEFAULT_DBC):
+        if not 1 <= node <= 15:
+            raise ValueError("node id must be 1..15")
+        self.node = node
+        self.by_name = {m.name: m for m in parse_dbc(dbc).values()}
+        self.by_code = {m.code: m for m in self.by_name.values()}
+        self.errors = self.by_name["error"].signal("code").values
+        self.states = self.by_name["heartbeat"].signal("state").values
+        self.param_src = self.by_name["heartbeat"].signal("param_src").values
+        self.params = {v: k for k, v in self.by_name["param_set"].signal("param").values.items()}
+
+    def can_id(self, name):
+        return (self.by_name[name].code << NODE_BITS) | self.node
+
+    def encode(self, name, **values):
+        m = self.by_name[name]
+        raw = 0
+        for s in m.signals:
+            raw |= s.encode_raw(values.pop(s.name)) << s.start
+        if values:
+            raise KeyError("unknown signals for %s: %s" % (name, ", ".join(values)))
+        data = raw.to_bytes(8, "little")[:m.dlc]
+        return can.Message(arbitration_id=self.can_id(name), data=data, is_extended_id=False)
+
+    def decode(self, msg):
+        """(name, {signal: value}) for a frame of this node, else None."""
+        if msg.is_extended_id or (msg.arbitration_id & 0xF) != self.node:
+            return None
+        m = self.by_code.get(msg.arbitration_id >> NODE_BITS)
+        if m is None or len(msg.data) != m.dlc:
+            return None
+        return m.name, {s.name: s.decode(msg.data) for s in m.signals}
+
+    def param_id(self, name_or_id):
+        if str(name_or_id).isdigit():
+            pid = int(name_or_id)
+            if pid in self.params.values():
+                return pid
+        elif name_or_id in self.params:
+            return self.params[name_or_id]
+        raise KeyError("unknown parameter '%s' (known: %s)" % (name_or_id, ", ".join(self.params)))
+
+    def param_name(self, pid):
+        for k, v in self.params.items():
+            if v == pid:
+                return k
+        return str(pid)
+
+
+class UdpLoopBus(can.BusABC):
+    """python-can bus on the loopback "udp:PORT" bus of host_sim/can/mc_tp.c."""
+
+    def __init__(self, channel, **kwargs):
+        if not channel.startswith("udp:"):
+            raise ValueError("UdpLoopBus channel is udp:PORT")
+        self.base = int(channel[4:])
+        if not 1024 <= self.base <= 65535 - UDP_SLOTS:
+            raise ValueError("udp bus port out of range")
+        self.sock = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
+        self.sock.setsockopt(socket.SOL_SOCKET, socket.SO_RCVBUF, 1 << 20)
+        self.own = None
+        for i in range(UDP_SLOTS):
+            try:
+                self.sock.bind(("127.0.0.1", self.base + i))
+                self.own = self.base + i
+                break
+            except OSError:
+                continue
+        if self.own is None:
+            self.sock.close()
+            raise OSError("no free slot on udp bus %s" % channel)
+        self.sock.setblocking(False)
+        self.channel_info = "udp loopback bus %s (slot port %d)" % (channel, self.own)
+        super().__init__(channel=channel, **kwargs)
+
+    def send(self, msg, timeout=None):
+        w = FRAME.pack(msg.arbitration_id, len(msg.data), bytes(msg.data).ljust(8, b"\0"))
+        for i in range(UDP_SLOTS):
+            port = self.base + i
+            if port != self.own:
+                try:
+                    self.sock.sendto(w, ("127.0.0.1", port))
+                except OSError:
+                    pass  # an empty slot: like a bus with fewer nodes
+
+    def _recv_internal(self, timeout):
+        end = None if timeout is None else time.monotonic() + timeout
+        while True:
+            try:
+                w = self.sock.recv(64)
+            except (BlockingIOError, ConnectionRefusedError):
+                left = None if end is None else end - time.monotonic()
+                if left is not None and left <= 0:
+                    return None, False
+                select.select([self.sock], [], [], left)
+                continue
+            if len(w) < FRAME.size:
+                continue
+            cid, dlc, data = FRAME.unpack(w[:FRAME.size])
+            if cid > 0x7FF or dlc > 8:
+                continue
+            return can.Message(arbitration_id=cid, data=data[:dlc], is_extended_id=False,
+                               timestamp=time.time(), channel=self.channel_info), False
+
+    def shutdown(self):
+        self.sock.close()
+        super().shutdown()
+
+
+def open_bus(iface, node):
+    """Bus for iface with a receive filter on the node id."""
+    filters = [{"can_id": node, "can_mask": 0xF, "extended": False}]
+    if iface.startswith("udp:"):
+        return UdpLoopBus(iface, can_filters=filters)
+    return can.Bus(interface="socketcan", channel=iface, can_filters=filters)
