@@ -27,7 +27,7 @@ int main(void)
         for (uint32_t k = 0; k < m->n_signals; ++k) {
             const mc_can_signal_t *s = &m->signals[k];
             printf("%s{\"name\": \"%s\", \"start\": %u, \"length\": %u, \"signed\": %s, "
-                   "\"float\": %s, \"scale\": %.9g, \"unit\": \"%s\"}",
+                   "\"float\": %s, \"scale\": %.7g, \"unit\": \"%s\"}",
                    k ? ", " : "", s->name, s->start_bit, s->length, s->is_signed ? "true" : "false",
                    s->is_float ? "true" : "false", (double)s->scale, s->unit);
         }

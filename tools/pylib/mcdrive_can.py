@@ -15,7 +15,10 @@ import socket
 import struct
 import time
 
-import can
+try:
+    import can  # Debian python3-can; only the DBC parser works without it
+except ImportError:  # pragma: no cover
+    can = None
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 DEFAULT_DBC = os.path.join(HERE, "..", "..", "firmware", "can", "mc_drive.dbc")
@@ -154,7 +157,11 @@ class Protocol:
         return str(pid)
 
 
-class UdpLoopBus(can.BusABC):
+class _NoCan:
+    BusABC = object
+
+
+class UdpLoopBus((can or _NoCan).BusABC):
     """python-can bus on the loopback "udp:PORT" bus of host_sim/can/mc_tp.c."""
 
     def __init__(self, channel, **kwargs):

@@ -1,0 +1,9 @@
+# Hardware-in-the-loop on one machine: tools/mcdrive -> virtual_drive ->
+# host_sim hil over the loopback CAN bus, compared with SIL (docs/can.md).
+set(MC_HIL_RUN /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/hil_match.py
+    $<TARGET_FILE_DIR:host_sim> ${PROJECT_SOURCE_DIR}/tools/mcdrive)
+add_test(NAME hil_match_nominal COMMAND ${MC_HIL_RUN})
+add_test(NAME hil_match_design_delta4 COMMAND ${MC_HIL_RUN} --delta 4)
+add_test(NAME hil_match_payload_half COMMAND ${MC_HIL_RUN} --vary payload --delta 1/2)
+set_tests_properties(hil_match_nominal hil_match_design_delta4 hil_match_payload_half
+    PROPERTIES LABELS "hil;can" TIMEOUT 180 SKIP_RETURN_CODE 77)

@@ -1,0 +1,80 @@
+"""Helpers for tests that run the virtual drive and the HIL plant on a
+private loopback bus (udp:PORT). Every process started here is stopped by
+its own handle; every wait has a timeout."""
+import os
+import random
+import socket
+import subprocess
+import sys
+import time
+
+SLOTS = 8
+
+
+def free_udp_base(tries=50):
+    """A base port whose 8 loopback UDP ports are all free right now."""
+    rng = random.Random(os.getpid() ^ int(time.time() * 1000))
+    for _ in range(tries):
+        base = rng.randrange(40000, 60000 - SLOTS)
+        socks = []
+        try:
+            for i in range(SLOTS):
+                s = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
+                socks.append(s)
+                s.bind(("127.0.0.1", base + i))
+            return base
+        except OSError:
+            continue
+        finally:
+            for s in socks:
+                s.close()
+    raise RuntimeError("no free UDP port range on 127.0.0.1")
+
+
+class Chain:
+    """virtual_drive + host_sim hil on one bus; tool() runs tools/mcdrive."""
+
+    def __init__(self, bindir, tool, plant_args=(), duration=60.0, store=None, node=1):
+        self.bindir, self.tool_path = bindir, tool
+        self.iface = "udp:%d" % free_udp_base()
+        self.node = node
+        drive = [os.path.join(bindir, "virtual_drive"), "--can", self.iface, "--node", str(node),
+                 "--idle-exit", "5", "--max-s", str(duration + 60)]
+        if store:
+            drive += ["--store", store]
+        self.drive = subprocess.Popen(drive, stderr=subprocess.PIPE, text=True)
+        time.sleep(0.2)
+        plant = [os.path.join(bindir, "host_sim"), "hil", "--can", self.iface, "--node", str(node),
+                 "--duration", str(duration), "--json"] + list(plant_args)
+        self.plant = subprocess.Popen(plant, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                                      text=True)
+        self.t_start = time.monotonic()
+        self.plant_out = None
+
+    def tool(self, *args, check=True, timeout=30):
+        cmd = [sys.executable, self.tool_path, "--can", self.iface, "--node", str(self.node)]
+        r = subprocess.run(cmd + [str(a) for a in args], capture_output=True, text=True,
+                           timeout=timeout)
+        if check and r.returncode != 0:
+            raise AssertionError("mcdrive %s failed (%d): %s%s" % (
+                " ".join(map(str, args)), r.returncode, r.stdout, r.stderr))
+        return r
+
+    def wait_plant(self, timeout):
+        out, err = self.plant.communicate(timeout=timeout)
+        self.plant_out = (self.plant.returncode, out, err)
+        return self.plant_out
+
+    def close(self):
+        for p in (self.plant, self.drive):
+            if p.poll() is None:
+                p.terminate()
+                try:
+                    p.wait(timeout=5)
+                except subprocess.TimeoutExpired:
+                    p.kill()
+                    p.wait(timeout=5)
+        drive_err = self.drive.stderr.read() if self.drive.stderr else ""
+        if self.drive.stderr:
+            self.drive.stderr.close()
+        return drive_err

@@ -1,0 +1,86 @@
+#!/usr/bin/python3
+"""HIL case: tool -> virtual drive -> plant over the loopback CAN bus must
+match the SIL result of the same case (same stable outcome, |dE%| <= 0.1 pp).
+
+usage: hil_match.py BINDIR TOOL [plant options as for host_sim run/hil]
+Noise-free cases only: the move starts at a tick the tool decides, so a
+noise sequence would be sampled at other instants than in SIL.
+"""
+import json
+import os
+import subprocess
+import sys
+import time
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from canbus_util import Chain  # noqa: E402
+
+J_NOMINAL = 6.87e-5
+PLANT_S = 7.0
+
+
+def frac(text):
+    if "/" in text:
+        a, b = text.split("/")
+        return float(a) / float(b)
+    return float(text)
+
+
+def main():
+    try:
+        import can  # noqa: F401  (tools/mcdrive needs Debian python3-can)
+    except ImportError:
+        print("SKIP: python3-can is not installed (tools/check.d/40-can.sh installs it)")
+        return 77
+    bindir, tool, opts = sys.argv[1], sys.argv[2], sys.argv[3:]
+    sil = subprocess.run([os.path.join(bindir, "host_sim"), "run", "--json", "--duration", "3"]
+                         + opts, capture_output=True, text=True, timeout=120)
+    if sil.returncode != 0:
+        print("SIL run failed:", sil.stderr)
+        return 1
+    sil = json.loads(sil.stdout)
+    delta = frac(opts[opts.index("--delta") + 1]) if "--delta" in opts else 1.0
+    design = "payload" not in opts
+    chain = Chain(bindir, tool, plant_args=opts, duration=PLANT_S)
+    try:
+        chain.tool("status")
+        chain.tool("set", "cmd_timeout", 20000)
+        chain.tool("set", "tel_rate", 1000)
+        if design and delta != 1.0:
+            chain.tool("set", "j_a", "%.9g" % (delta * J_NOMINAL))
+        chain.tool("enable")
+        chain.tool("move", "1.0", "--duration", "1.0")
+        left = PLANT_S - (time.monotonic() - chain.t_start)
+        if chain.plant.poll() is not None:
+            print("plant finished before the move was accepted")
+            return 1
+        rc, out, err = chain.wait_plant(timeout=PLANT_S + 60)
+    finally:
+        drive_err = chain.close()
+    sys.stderr.write(err + drive_err)
+    if rc != 0:
+        print("host_sim hil failed with %d" % rc)
+        return 1
+    hil = json.loads(out)
+    h = hil["hil"]
+    print("SIL: E%% = %.6f, stable %s" % (sil["max_error_pct"], sil["stable"]))
+    print("HIL: E%% = %.6f, stable %s (%d ticks with reference, %d re-sends, %d stale, "
+          "latency p50 %d us p99 %d us max %d us, period jitter std %.1f us)"
+          % (hil["max_error_pct"], hil["stable"], h["ref_samples"], h["resends"], h["stale"],
+             h["latency_us"]["p50"], h["latency_us"]["p99"], h["latency_us"]["max"],
+             h["period_jitter_us"]["std"]))
+    ok = True
+    if h["ref_samples"] < 2500 or left < 2.0:
+        print("move did not get enough plant time after it started (%.1f s left)" % left)
+        ok = False
+    if hil["stable"] != sil["stable"]:
+        print("stable differs")
+        ok = False
+    if abs(hil["max_error_pct"] - sil["max_error_pct"]) > 0.1:
+        print("|dE%%| = %.4f > 0.1 pp" % abs(hil["max_error_pct"] - sil["max_error_pct"]))
+        ok = False
+    return 0 if ok else 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())
