@@ -51,8 +51,12 @@ class Chain:
         self.t_start = time.monotonic()
         self.plant_out = None
 
+    def tool_cmd(self, *args):
+        return [sys.executable, self.tool_path, "--can", self.iface, "--node",
+                str(self.node)] + [str(a) for a in args]
+
     def tool(self, *args, check=True, timeout=30):
-        cmd = [sys.executable, self.tool_path, "--can", self.iface, "--node", str(self.node)]
+        cmd = self.tool_cmd()
         r = subprocess.run(cmd + [str(a) for a in args], capture_output=True, text=True,
                            timeout=timeout)
         if check and r.returncode != 0:
@@ -66,6 +70,8 @@ class Chain:
         return self.plant_out
 
     def close(self):
+        if self.drive.stderr is None or self.drive.stderr.closed:
+            return ""
         for p in (self.plant, self.drive):
             if p.poll() is None:
                 p.terminate()
@@ -74,7 +80,9 @@ class Chain:
                 except subprocess.TimeoutExpired:
                     p.kill()
                     p.wait(timeout=5)
-        drive_err = self.drive.stderr.read() if self.drive.stderr else ""
-        if self.drive.stderr:
-            self.drive.stderr.close()
+        drive_err = self.drive.stderr.read()
+        self.drive.stderr.close()
+        for f in (self.plant.stdout, self.plant.stderr):
+            if f is not None and not f.closed:
+                f.close()
         return drive_err

@@ -1,0 +1,157 @@
+"""tools/mcdrive against the virtual drive (firmware on the HIL-over-CAN
+port) with the plant running, on a private loopback CAN bus."""
+import os
+import subprocess
+import sys
+import time
+
+import pytest
+
+ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
+sys.path.insert(0, os.path.join(ROOT, "tests", "hil"))
+from canbus_util import Chain  # noqa: E402
+
+BIN = os.environ.get("MC_BIN", os.path.join(ROOT, "build", "host", "bin"))
+TOOL = os.path.join(ROOT, "tools", "mcdrive")
+J = 6.87e-5
+
+
+@pytest.fixture
+def chain(tmp_path):
+    chains = []
+
+    def make(**kw):
+        c = Chain(BIN, TOOL, duration=kw.pop("duration", 40.0), **kw)
+        chains.append(c)
+        return c
+
+    yield make
+    for c in chains:
+        c.close()
+
+
+def test_status_enable_disable(chain):
+    c = chain()
+    r = c.tool("status")
+    assert "node 1: disabled, faults: none, parameters: empty_defaults" in r.stdout
+    c.tool("set", "cmd_timeout", 20000)
+    assert "enable: ok" in c.tool("enable").stdout
+    assert "node 1: enabled" in c.tool("status").stdout
+    assert "disable: ok" in c.tool("disable").stdout
+    assert "node 1: disabled" in c.tool("status").stdout
+
+
+def test_drive_errors_printed_by_name(chain):
+    c = chain()
+    r = c.tool("move", "0.5", "--duration", "1", check=False)
+    assert r.returncode == 1 and "error: wrong_state (move)" in r.stderr
+    r = c.tool("set", "rho", "50", check=False)
+    assert r.returncode == 1 and "error: out_of_range (param_set, param rho)" in r.stderr
+    r = c.tool("set", "node_id", "2.5", check=False)
+    assert r.returncode == 1 and "out_of_range" in r.stderr
+    c.tool("set", "cmd_timeout", 20000)
+    c.tool("enable")
+    r = c.tool("set", "vel_tau", "0.005", check=False)
+    assert r.returncode == 1 and "error: not_live_tunable (param_set, param vel_tau)" in r.stderr
+    r = c.tool("save", check=False)
+    assert r.returncode == 1 and "error: wrong_state (save)" in r.stderr
+    r = c.tool("move", "1000", "--duration", "1", check=False)
+    assert r.returncode == 1 and "error: out_of_range (move)" in r.stderr
+    # Live-tunable gains do change while enabled.
+    assert "rho = 3" in c.tool("set", "rho", "3").stdout
+    assert "rho = 3" in c.tool("get", "rho").stdout
+    # Rejections are counted in the heartbeat.
+    assert "rejected frames 6, last error out_of_range" in c.tool("status").stdout
+    # Unknown parameter names are caught by the tool itself.
+    r = c.tool("get", "no_such_param", check=False)
+    assert r.returncode == 2 and "unknown parameter" in r.stderr
+
+
+def test_parameters_persist_and_fall_back(chain, tmp_path):
+    store = str(tmp_path / "params.bin")
+    c = chain(store=store)
+    assert "lambda = 40" in c.tool("set", "lambda", "40").stdout
+    assert "j_a = 0.0001374" in c.tool("set", "j_a", "%.9g" % (2 * J)).stdout
+    assert "save: parameters stored" in c.tool("save").stdout
+    c.close()
+    assert os.path.getsize(store) == 52
+
+    c = chain(store=store)
+    assert "parameters: stored" in c.tool("status").stdout
+    assert "lambda = 40" in c.tool("get", "lambda").stdout
+    c.close()
+
+    raw = bytearray(open(store, "rb").read())
+    raw[12] ^= 0x01  # a bit of a value: CRC no longer matches
+    open(store, "wb").write(raw)
+    c = chain(store=store)
+    assert "parameters: corrupt_defaults" in c.tool("status").stdout
+    assert "lambda = 30" in c.tool("get", "lambda").stdout
+    c.close()
+
+    raw[12] ^= 0x01
+    raw[4] = 0  # record version 0
+    open(store, "wb").write(raw)
+    c = chain(store=store)
+    assert "parameters: old_version_defaults" in c.tool("status").stdout
+
+
+def test_command_timeout_faults_the_drive(chain):
+    c = chain()
+    c.tool("set", "cmd_timeout", 300)
+    c.tool("enable")
+    time.sleep(1.0)
+    r = c.tool("status")
+    assert "node 1: fault, faults: timeout" in r.stdout
+    r = c.tool("enable", check=False)
+    assert r.returncode == 1 and "wrong_state (enable)" in r.stderr
+    c.tool("clear")
+    assert "node 1: disabled, faults: none" in c.tool("status").stdout
+
+
+def test_move_wait_keeps_the_drive_alive(chain):
+    c = chain()
+    c.tool("set", "cmd_timeout", 1000)  # longer than a tool's start-up on a busy machine
+    c.tool("enable")
+    mover = subprocess.Popen(c.tool_cmd("move", "0.3", "--duration", "2.0", "--wait",
+                                        "--settle", "1.0"),
+                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    try:
+        time.sleep(2.0)  # > cmd_timeout: only the mover's heartbeats keep it enabled
+        assert "node 1: enabled, faults: none" in c.tool("status").stdout
+        out, err = mover.communicate(timeout=30)
+        assert mover.returncode == 0, err
+    finally:
+        if mover.poll() is None:
+            mover.kill()
+            mover.wait(timeout=5)
+    time.sleep(1.6)  # the mover has gone: now the timeout fires
+    assert "faults: timeout" in c.tool("status").stdout
+
+
+def test_log_csv_and_plot(chain, tmp_path):
+    c = chain()
+    c.tool("set", "cmd_timeout", 20000)
+    c.tool("enable")
+    c.tool("move", "0.5", "--duration", "0.5")
+    csv_path = str(tmp_path / "run.csv")
+    r = c.tool("log", "--csv", csv_path, "--seconds", "1.5", "--rate", "1000", "--progress")
+    assert r.stderr.count(" samples") >= 3  # the live count (\r-updated line)
+    n = int(r.stdout.split("log: ")[1].split()[0])
+    assert n >= 700  # 1 kHz for 1.5 s, minus start-up and a loaded machine
+    lines = open(csv_path).read().splitlines()
+    assert lines[0] == "seq,t_s,theta_ref_rad,theta_rad,omega_rad_s,u_v,s_rad_s,overruns"
+    assert len(lines) == n + 1
+    last = lines[-1].split(",")
+    assert abs(float(last[2]) - 0.5) < 1e-6  # the move has ended at the target
+    assert abs(float(last[3]) - 0.5) < 1e-3
+    png = str(tmp_path / "run.png")
+    r = c.tool("plot", csv_path, "-o", png)
+    assert open(png, "rb").read(8) == b"\x89PNG\r\n\x1a\n"
+
+
+def test_socketcan_interface_error_is_reported(chain):
+    c = chain()
+    c.iface = "mc_no_such_can9"
+    r = c.tool("status", check=False)
+    assert r.returncode == 3 and "cannot open CAN interface 'mc_no_such_can9'" in r.stderr
