@@ -40,6 +40,8 @@ void hil_usage(FILE *f)
           "  --duration S         plant time to run (8)\n"
           "  --amplitude RAD      Theta that E% is relative to (1)\n"
           "  --start-timeout S    wait this long for the drive's first answer (10)\n"
+          "  --inject-loss N      fault injection: lose the encoder frame of every N-th\n"
+          "                       tick and a DAC frame in between (0 = off)\n"
           "  --json               print the result as one JSON object on stdout\n"
           "busload options: --bitrate BPS (1000000) --tel-rate HZ (1000)\n",
           f);
@@ -99,6 +101,7 @@ typedef struct {
     uint32_t node;
     hil_sync_t sync;
     double start_timeout_s;
+    uint32_t inject_loss;   /* 0 off; else lose frames of every N-th tick */
     bool json;
 } hil_cfg_t;
 
@@ -174,6 +177,12 @@ static int parse(int argc, char **argv, hil_cfg_t *h, sim_opts_t *o)
             }
         } else if (strcmp(a, "--amplitude") == 0) {
             rc = cli_parse_double(a, v, &o->amplitude_rad);
+        } else if (strcmp(a, "--inject-loss") == 0) {
+            rc = cli_parse_u32(a, v, &h->inject_loss);
+            if (rc == 0 && h->inject_loss == 1u) {
+                cli_error("--inject-loss must be 0 (off) or >= 2");
+                rc = -1;
+            }
         } else if (strcmp(a, "--start-timeout") == 0) {
             rc = cli_parse_double(a, v, &h->start_timeout_s);
             if (rc == 0 && !(h->start_timeout_s > 0.0 && h->start_timeout_s <= 600.0)) {
@@ -201,6 +210,7 @@ typedef struct {
     uint32_t stale;         /* DAC frames for an older tick, discarded */
     uint32_t resends;       /* lockstep: encoder frames sent again */
     uint32_t ref_samples;   /* ticks with a TEL_REF frame from the drive */
+    uint32_t injected;      /* frames lost on purpose (--inject-loss) */
     uint32_t n_lat;
     uint32_t *lat_us;       /* encoder sent -> DAC received (kernel timestamp) */
     double period_sum, period_sq, period_max_abs;
@@ -210,7 +220,7 @@ typedef struct {
 
 int hil_main(int argc, char **argv)
 {
-    hil_cfg_t h = {NULL, 1u, HIL_LOCKSTEP, 10.0, false};
+    hil_cfg_t h = {NULL, 1u, HIL_LOCKSTEP, 10.0, 0u, false};
     sim_opts_t o;
     sim_opts_default(&o);
     if (parse(argc, argv, &h, &o) != 0) {
@@ -284,7 +294,15 @@ int hil_main(int argc, char **argv)
             s.n_period++;
         }
         prev_send = sent_mono;
-        (void)mc_tp_send(&tp, &ef);
+        /* Fault injection: on every N-th tick lose the encoder frame, and
+         * half a cycle later the drive's DAC frame (first copies only). */
+        const bool lose_enc = h.inject_loss > 0u && k % h.inject_loss == h.inject_loss - 1u;
+        bool lose_dac = h.inject_loss > 0u && k % h.inject_loss == h.inject_loss / 2u - 1u;
+        if (lose_enc) {
+            s.injected++;
+        } else {
+            (void)mc_tp_send(&tp, &ef);
+        }
         s.enc_sent++;
 
         bool got = false, have_ref = false;
@@ -338,6 +356,11 @@ int hil_main(int argc, char **argv)
                     mc_can_hil_dac_t d;
                     if (mc_can_dec_hil_dac(&f, &d) != MC_CAN_ERR_NONE || d.tick != k) {
                         s.stale++;
+                        continue;
+                    }
+                    if (lose_dac) {
+                        lose_dac = false;
+                        s.injected++;
                         continue;
                     }
                     got = true;
@@ -411,10 +434,11 @@ int hil_main(int argc, char **argv)
     (void)snprintf(extra, sizeof extra,
                    ", \"hil\": {\"iface\": \"%.64s\", \"sync\": \"%s\", \"ticks\": %u, "
                    "\"ref_samples\": %u, \"late\": %u, \"stale\": %u, \"resends\": %u, "
+                   "\"injected_losses\": %u, "
                    "\"latency_us\": {\"min\": %u, \"mean\": %.1f, \"p50\": %u, \"p99\": %u, "
                    "\"max\": %u}, \"period_jitter_us\": {\"std\": %.1f, \"max_abs\": %.1f}}",
                    h.iface, h.sync == HIL_FREE ? "free" : "lockstep", n, s.ref_samples, s.late,
-                   s.stale, s.resends, lmin, lmean, lp50, lp99, lmax, pstd, s.period_max_abs);
+                   s.stale, s.resends, s.injected, lmin, lmean, lp50, lp99, lmax, pstd, s.period_max_abs);
     if (h.json) {
         sim_print_json(stdout, &o, &r, extra);
         fputc('\n', stdout);
@@ -430,8 +454,8 @@ int hil_main(int argc, char **argv)
         printf("  loop latency        min %u, mean %.1f, p50 %u, p99 %u, max %u us\n", lmin,
                lmean, lp50, lp99, lmax);
         printf("  1 ms period jitter  std %.1f us, max |dev| %.1f us\n", pstd, s.period_max_abs);
-        printf("  late (held) %u, stale discarded %u, encoder re-sends %u\n", s.late, s.stale,
-               s.resends);
+        printf("  late (held) %u, stale discarded %u, encoder re-sends %u, injected losses %u\n",
+               s.late, s.stale, s.resends, s.injected);
     }
     free(u_hist);
     free(s.lat_us);

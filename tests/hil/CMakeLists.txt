@@ -7,3 +7,7 @@ add_test(NAME hil_match_design_delta4 COMMAND ${MC_HIL_RUN} --delta 4)
 add_test(NAME hil_match_payload_half COMMAND ${MC_HIL_RUN} --vary payload --delta 1/2)
 set_tests_properties(hil_match_nominal hil_match_design_delta4 hil_match_payload_half
     PROPERTIES LABELS "hil;can" TIMEOUT 180 SKIP_RETURN_CODE 77)
+# Lost encoder and DAC frames (1 in 100 ticks each): lockstep re-sends
+# recover them, so the result must still match SIL.
+add_test(NAME hil_match_lossy COMMAND ${MC_HIL_RUN} --inject-loss 100)
+set_tests_properties(hil_match_lossy PROPERTIES LABELS "hil;can" TIMEOUT 180 SKIP_RETURN_CODE 77)

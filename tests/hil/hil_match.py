@@ -33,8 +33,12 @@ def main():
         print("SKIP: python3-can is not installed (tools/check.d/40-can.sh installs it)")
         return 77
     bindir, tool, opts = sys.argv[1], sys.argv[2], sys.argv[3:]
+    sil_opts = [o for o in opts]
+    if "--inject-loss" in sil_opts:  # a HIL-only option
+        i = sil_opts.index("--inject-loss")
+        del sil_opts[i:i + 2]
     sil = subprocess.run([os.path.join(bindir, "host_sim"), "run", "--json", "--duration", "3"]
-                         + opts, capture_output=True, text=True, timeout=120)
+                         + sil_opts, capture_output=True, text=True, timeout=120)
     if sil.returncode != 0:
         print("SIL run failed:", sil.stderr)
         return 1
@@ -64,14 +68,19 @@ def main():
     hil = json.loads(out)
     h = hil["hil"]
     print("SIL: E%% = %.6f, stable %s" % (sil["max_error_pct"], sil["stable"]))
-    print("HIL: E%% = %.6f, stable %s (%d ticks with reference, %d re-sends, %d stale, "
+    print("HIL: E%% = %.6f, stable %s (%d ticks with reference, %d injected losses, "
+          "%d re-sends, %d stale, "
           "latency p50 %d us p99 %d us max %d us, period jitter std %.1f us)"
-          % (hil["max_error_pct"], hil["stable"], h["ref_samples"], h["resends"], h["stale"],
+          % (hil["max_error_pct"], hil["stable"], h["ref_samples"], h["injected_losses"],
+             h["resends"], h["stale"],
              h["latency_us"]["p50"], h["latency_us"]["p99"], h["latency_us"]["max"],
              h["period_jitter_us"]["std"]))
     ok = True
     if h["ref_samples"] < 2500 or left < 2.0:
         print("move did not get enough plant time after it started (%.1f s left)" % left)
+        ok = False
+    if "--inject-loss" in opts and h["injected_losses"] < 50:
+        print("fault injection did not happen")
         ok = False
     if hil["stable"] != sil["stable"]:
         print("stable differs")
