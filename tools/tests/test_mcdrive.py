@@ -62,7 +62,10 @@ def test_drive_errors_printed_by_name(chain):
     assert "rho = 3" in c.tool("get", "rho").stdout
     # Rejections are counted in the heartbeat.
     assert "rejected frames 6, last error out_of_range" in c.tool("status").stdout
-    # Unknown parameter names are caught by the tool itself.
+    # Values the frame cannot carry are caught by the tool itself...
+    r = c.tool("move", "1e9", "--duration", "1", check=False)
+    assert r.returncode == 2 and "does not fit" in r.stderr
+    # ...and so are unknown parameter names.
     r = c.tool("get", "no_such_param", check=False)
     assert r.returncode == 2 and "unknown parameter" in r.stderr
 
