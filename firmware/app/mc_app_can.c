@@ -97,6 +97,14 @@ static void do_enable(mc_app_can_t *ac, uint32_t msg)
         reject(ac, MC_CAN_ERR_STATE, msg, 0u);
         return;
     }
+    if (ac->rebuild_pending) {
+        const mc_config_t cfg = ac->app->cfg;
+        if (mc_app_init(ac->app, &cfg) != MC_OK) {
+            reject(ac, MC_CAN_ERR_STATE, msg, 0u);
+            return;
+        }
+        ac->rebuild_pending = false;
+    }
     if (mc_app_start(ac->app) != MC_OK) {
         reject(ac, MC_CAN_ERR_STATE, msg, 0u);
         return;
@@ -223,17 +231,20 @@ static void do_param_set(mc_app_can_t *ac, const hal_can_frame_t *f, uint32_t ms
     mc_config_t cfg = ac->app->cfg;
     mc_params_to_config(&np, &cfg);
     mc_smc_t smc;
-    mc_vel_t vel;
-    if (mc_smc_init(&smc, &cfg) != MC_OK || mc_vel_init(&vel, &cfg) != MC_OK) {
+    if (mc_config_validate(&cfg) != MC_OK || mc_smc_init(&smc, &cfg) != MC_OK) {
         reject(ac, MC_CAN_ERR_RANGE, msg, p.id);
         return;
     }
-    /* The controller is memoryless, so new gains take effect next tick
-     * without a transient beyond the gain change itself. */
-    ac->app->cfg = cfg;
-    ac->app->smc = smc;
-    if (p.id == (uint8_t)MC_CAN_P_VEL_TAU) {
-        ac->app->vel = vel; /* stopped only (not live) */
+    if (is_running(ac)) {
+        /* Live: the paper controller is memoryless, so its new gains act
+         * from the next tick; the clamp reads cfg every tick. Stages with
+         * state are rebuilt from cfg at the next enable. */
+        ac->app->cfg = cfg;
+        ac->app->smc = smc;
+        ac->rebuild_pending = true;
+    } else if (mc_app_init(ac->app, &cfg) != MC_OK) {
+        reject(ac, MC_CAN_ERR_RANGE, msg, p.id);
+        return;
     }
     ac->params = np;
     ac->node = (uint32_t)np.v[MC_CAN_P_NODE_ID];

@@ -53,6 +53,7 @@ typedef struct {
     uint8_t hb_state;
     uint8_t hb_faults;
     bool save_pending;
+    bool rebuild_pending;       /* live change: rebuild all stages at next enable */
     float ramp_u_v;
     uint32_t tx_dropped;        /* hal_can_send refused (queue full) */
 } mc_app_can_t;
