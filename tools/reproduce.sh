@@ -1,0 +1,42 @@
+#!/usr/bin/env bash
+# tools/reproduce.sh - reproduce the paper's experiment (Tables 1 and 2,
+# Figs. 1 and 2) with the firmware's control code on the simulated RH-8D.
+# Installs missing Debian packages, builds the host preset, runs the sweeps,
+# prints the tables and writes everything under out/. Safe to run twice.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+. tools/lib/deps.sh
+mc_need_pkgs "${MC_BASE_PKGS[@]}"
+
+echo "==> build (preset host)"
+cmake --preset host >/dev/null
+cmake --build --preset host >/dev/null
+HS=build/host/bin/host_sim
+mkdir -p out
+
+echo "==> paper controller, the paper's experiment (--vary design)"
+$HS sweep --vary design --json out/sweep.json --csv-dir out/csv
+cp out/sweep.json out/sweep_paper_design.json
+for ctrl in paper robust pid; do
+    for vary in design payload; do
+        [ "$ctrl/$vary" = paper/design ] && continue
+        echo
+        echo "==> controller $ctrl, --vary $vary"
+        $HS sweep --controller $ctrl --vary $vary --json out/sweep_${ctrl}_${vary}.json \
+            --csv-dir out/csv
+    done
+done
+
+echo
+echo "==> figures and report"
+/usr/bin/python3 tools/plot_sweep.py out/sweep.json out
+/usr/bin/python3 tools/plot_sweep.py out/sweep_paper_payload.json out --prefix fig_payload
+/usr/bin/python3 tools/plot_sweep.py out/sweep_robust_design.json out --prefix fig_robust
+/usr/bin/python3 tools/plot_sweep.py out/sweep_pid_design.json out --prefix fig_pid
+/usr/bin/python3 tools/report.py out
+
+echo
+echo "==> benchmark"
+$HS bench
+echo
+echo "reproduce.sh: done; results in out/ (report.md, sweep*.json, csv/, *.png)"
