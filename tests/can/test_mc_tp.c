@@ -5,9 +5,12 @@
  * usage: test_mc_tp IFACE   (udp:PORT, or vcan0: exits 77 = skipped when
  * the kernel has no AF_CAN or the interface is not up)
  */
+#include <arpa/inet.h>
+#include <netinet/in.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/socket.h>
 #include <unistd.h>
 
 #include "mc_can.h"
@@ -21,6 +24,37 @@ static int fails;
             fails++;                                                   \
         }                                                              \
     } while (0)
+
+/* A base port whose MC_TP_UDP_SLOTS loopback ports are all free now, so
+ * parallel tests (and the HIL cases) never share a bus with this one. */
+static int free_base(void)
+{
+    for (int attempt = 0; attempt < 200; ++attempt) {
+        const int base = 40000 + (int)(((unsigned)getpid() + (unsigned)attempt * 7919u) % 2400u) * 8;
+        int fds[MC_TP_UDP_SLOTS];
+        unsigned ok = 0;
+        for (unsigned i = 0; i < MC_TP_UDP_SLOTS; ++i) {
+            fds[i] = socket(AF_INET, SOCK_DGRAM, 0);
+            struct sockaddr_in a;
+            memset(&a, 0, sizeof a);
+            a.sin_family = AF_INET;
+            a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+            a.sin_port = htons((uint16_t)(base + (int)i));
+            if (fds[i] >= 0 && bind(fds[i], (struct sockaddr *)&a, sizeof a) == 0) {
+                ok++;
+            }
+        }
+        for (unsigned i = 0; i < MC_TP_UDP_SLOTS; ++i) {
+            if (fds[i] >= 0) {
+                close(fds[i]);
+            }
+        }
+        if (ok == MC_TP_UDP_SLOTS) {
+            return base;
+        }
+    }
+    return -1;
+}
 
 static int recv_wait(mc_tp_t *tp, hal_can_frame_t *f, uint64_t *ts, int64_t us)
 {
@@ -43,8 +77,12 @@ int main(int argc, char **argv)
     const char *iface = argv[1];
     char iface_buf[32];
     if (strcmp(iface, "udp:auto") == 0) {
-        /* Spread parallel runs over the port space; a taken range fails bind. */
-        (void)snprintf(iface_buf, sizeof iface_buf, "udp:%d", 40000 + (int)(getpid() % 2000) * 8);
+        const int base = free_base();
+        if (base < 0) {
+            fprintf(stderr, "no free loopback port range\n");
+            return 1;
+        }
+        (void)snprintf(iface_buf, sizeof iface_buf, "udp:%d", base);
         iface = iface_buf;
     }
     mc_tp_t a, b;
