@@ -29,3 +29,6 @@ add_test(NAME identify.accuracy
 set_tests_properties(identify.accuracy PROPERTIES LABELS "cli;identify"
                      ENVIRONMENT "HOST_SIM=$<TARGET_FILE:host_sim>")
 add_subdirectory(pil)
+
+add_subdirectory(can)
+add_subdirectory(hil)
