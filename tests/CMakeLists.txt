@@ -28,6 +28,10 @@ add_test(NAME identify.accuracy
                  ${CMAKE_SOURCE_DIR}/tests/identify/test_identify.py)
 set_tests_properties(identify.accuracy PROPERTIES LABELS "cli;identify"
                      ENVIRONMENT "HOST_SIM=$<TARGET_FILE:host_sim>")
+add_subdirectory(pil)
+
+add_subdirectory(can)
+add_subdirectory(hil)
 
 add_subdirectory(fixed)
 add_subdirectory(eigen)

@@ -13,6 +13,7 @@
 #include <unistd.h>
 
 #include "cli.h"
+#include "hil.h"
 #include "montecarlo.h"
 #include "plant_csv.h"
 #include "sim.h"
@@ -34,6 +35,8 @@ static void usage(FILE *f)
         "  plant    open-loop plant: voltage profile in, true state out\n"
         "  bench    simulation speed: simulated seconds per wall second\n"
         "  montecarlo  random plants and moves, percentiles (host_sim montecarlo --help)\n"
+        "  hil      play the plant over CAN for a drive (docs/can.md)\n"
+        "  busload  CAN bus load of HIL and telemetry at 1 kHz\n"
         "  equiv    fixed vs float over the 13 rows: closed-loop metrics and a\n"
         "           lockstep per-tick |u_fixed - u_float| (exit 1 if a limit fails)\n"
         "  help     this text\n"
@@ -96,6 +99,7 @@ static void usage(FILE *f)
         "\n"
         "Exit status: 0 success, 1 runtime failure (I/O), 2 bad usage or input.\n",
         f);
+    hil_usage(f);
 }
 
 static int parse_vary(const char *v, sim_vary_t *out)
@@ -612,11 +616,17 @@ int main(int argc, char **argv)
     if (strcmp(cmd, "montecarlo") == 0) {
         return montecarlo_main(argc - 2, argv + 2);
     }
+    if (strcmp(cmd, "hil") == 0) {
+        return hil_main(argc - 2, argv + 2);
+    }
+    if (strcmp(cmd, "busload") == 0) {
+        return busload_main(argc - 2, argv + 2);
+    }
     if (strcmp(cmd, "equiv") == 0) {
         return equiv_main(argc - 2, argv + 2);
     }
-    cli_error("unknown command '%s' (commands: run, sweep, plant, bench, montecarlo, equiv, "
-              "help)",
+    cli_error("unknown command '%s' (commands: run, sweep, plant, bench, montecarlo, hil, "
+              "busload, equiv, help)",
               cmd);
     return 2;
 }
