@@ -5,6 +5,11 @@
 
 /* Below this estimated speed the shaft counts as stuck for adaptation. */
 #define MC_RSMC_ADAPT_MIN_RAD_S 0.02f
+/* Gain guard (see mc_rsmc_step): reversals beyond 30 % of the limit,
+ * score leak per tick, and the score that halves J^. */
+#define MC_RSMC_GUARD_LEVEL 0.3f
+#define MC_RSMC_GUARD_LEAK 0.98f
+#define MC_RSMC_GUARD_TRIP 3.0f
 
 mc_status_t mc_rsmc_init(mc_rsmc_t *c, const mc_config_t *cfg)
 {
@@ -47,6 +52,9 @@ void mc_rsmc_reset(mc_rsmc_t *c)
     c->d_hat_rad_s2 = 0.0f;
     c->j_hat_kg_m2 = c->j0_kg_m2;
     c->u_filt_v = 0.0f;
+    c->u_prev_v = 0.0f;
+    c->guard_score = 0.0f;
+    c->guard_trips = 0u;
     c->primed = 0;
 }
 
@@ -98,6 +106,26 @@ mc_ctrl_out_t mc_rsmc_step(mc_rsmc_t *c, const mc_ctrl_in_t *in)
     c->u_filt_v += (t_s / (t_s + tau)) * (u_raw - c->u_filt_v);
     c->u_filt_v = clampf(c->u_filt_v, -c->u_limit_v, c->u_limit_v);
     out.u_v = c->u_filt_v;
+
+    /* Gain guard: a voltage that keeps reversing near full scale is the
+     * signature of too much loop gain, i.e. J^ far above the real inertia
+     * (a lighter load than estimated, or an estimate misled by friction).
+     * Each such reversal scores; the score leaks away; past the threshold
+     * J^ is halved. Harmless when the loop is healthy: it never reverses
+     * at large amplitude. */
+    const float big = MC_RSMC_GUARD_LEVEL * c->u_limit_v;
+    if ((out.u_v > big && c->u_prev_v < -big) || (out.u_v < -big && c->u_prev_v > big)) {
+        c->guard_score += 1.0f;
+    }
+    c->guard_score *= MC_RSMC_GUARD_LEAK;
+    if (c->guard_score > MC_RSMC_GUARD_TRIP) {
+        c->j_hat_kg_m2 = clampf(0.5f * c->j_hat_kg_m2, c->j_min_kg_m2, c->j_max_kg_m2);
+        c->guard_score = 0.0f;
+        c->guard_trips++;
+    }
+    if (fabsf(out.u_v) > big) {
+        c->u_prev_v = out.u_v;
+    }
 
     /* Inertia adaptation on the reference acceleration (see header), only
      * while the shaft moves the way the reference does: at standstill d^

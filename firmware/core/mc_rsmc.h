@@ -37,6 +37,7 @@
 #ifndef MC_RSMC_H
 #define MC_RSMC_H
 
+#include <stdint.h>
 #include "mc_config.h"
 #include "mc_smc.h"
 
@@ -68,6 +69,9 @@ typedef struct {
     float d_hat_rad_s2;
     float j_hat_kg_m2;
     float u_filt_v;
+    float u_prev_v;         /* last output beyond the guard level */
+    float guard_score;
+    uint32_t guard_trips;   /* times the gain guard halved J^ */
     int primed;
 } mc_rsmc_t;
 

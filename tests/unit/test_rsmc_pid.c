@@ -1,0 +1,108 @@
+/* Robust mode and PID baseline through their public API. */
+#include <math.h>
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <cmocka.h>
+
+#include "mc_config.h"
+#include "mc_pid.h"
+#include "mc_rsmc.h"
+
+static mc_config_t cfg(void)
+{
+    mc_config_t c;
+    mc_config_default(&c);
+    return c;
+}
+
+static void test_rsmc_rest_and_initial_inertia(void **state)
+{
+    (void)state;
+    mc_config_t c = cfg();
+    mc_rsmc_t r;
+    assert_int_equal(mc_rsmc_init(&r, &c), MC_OK);
+    /* J^ starts below J_a, so the loop starts with less gain than designed. */
+    assert_float_equal(r.j_hat_kg_m2, 0.2f * c.design_j_kg_m2, 1e-12f);
+    mc_ctrl_in_t in = {0};
+    for (int k = 0; k < 100; ++k) {
+        const mc_ctrl_out_t o = mc_rsmc_step(&r, &in);
+        assert_float_equal(o.u_v, 0.0f, 0.0f);
+    }
+}
+
+/* A shaft moving at a constant 1 rad/s, on a reference doing the same: the
+ * observer's velocity converges to it and the output settles to what the
+ * model needs to hold that speed (viscous + Coulomb, via d^). */
+static void test_rsmc_observer_tracks_velocity(void **state)
+{
+    (void)state;
+    mc_config_t c = cfg();
+    mc_rsmc_t r;
+    assert_int_equal(mc_rsmc_init(&r, &c), MC_OK);
+    mc_ctrl_in_t in = {0};
+    for (int k = 0; k < 400; ++k) {
+        in.theta_ref_rad = 1.0e-3f * (float)k;
+        in.omega_ref_rad_s = 1.0f;
+        in.theta_meas_rad = 1.0e-3f * (float)k;
+        (void)mc_rsmc_step(&r, &in);
+    }
+    assert_float_equal(r.omega_hat_rad_s, 1.0f, 1e-3f);
+}
+
+/* A measurement that flips the voltage between large opposite values
+ * is what too much loop gain looks like: the guard halves J^. */
+static void test_rsmc_gain_guard_halves_inertia(void **state)
+{
+    (void)state;
+    mc_config_t c = cfg();
+    mc_rsmc_t r;
+    assert_int_equal(mc_rsmc_init(&r, &c), MC_OK);
+    const float j0 = r.j_hat_kg_m2;
+    mc_ctrl_in_t in = {0};
+    for (int k = 0; k < 40 && r.guard_trips == 0u; ++k) {
+        in.theta_meas_rad = ((k / 3) % 2 == 0) ? 0.05f : -0.05f; /* 6 ms period */
+        (void)mc_rsmc_step(&r, &in);
+    }
+    assert_true(r.guard_trips >= 1u);
+    assert_true(r.j_hat_kg_m2 <= 0.5f * j0 * 1.0001f);
+}
+
+static void test_pid_feedforward_and_antiwindup(void **state)
+{
+    (void)state;
+    mc_config_t c = cfg();
+    mc_pid_t p;
+    assert_int_equal(mc_pid_init(&p, &c), MC_OK);
+    /* On the reference, feed-forward only: J n/k * alpha + v n/k * omega. */
+    mc_ctrl_in_t in = {0.5f, 1.0f, 2.0f, 0.5f, 1.0f};
+    mc_ctrl_out_t o = mc_pid_step(&p, &in);
+    const float jn_k = 6.87e-5f * 50.0f / 0.21f;
+    const float ff = jn_k * 2.0f + 1.041e-3f * 50.0f / 0.21f * 1.0f;
+    assert_float_equal(o.u_v, ff, 1e-5f);
+    /* Far behind for a long time: the output saturates and the integrator
+     * does not wind up beyond what the limit leaves it. */
+    mc_pid_reset(&p);
+    mc_ctrl_in_t far = {10.0f, 0.0f, 0.0f, 0.0f, 0.0f};
+    for (int k = 0; k < 5000; ++k) {
+        o = mc_pid_step(&p, &far);
+    }
+    assert_float_equal(o.u_v, 10.0f, 0.0f);
+    assert_true(p.integ_v <= 10.0f);
+    /* Back on target: the output leaves saturation within one tick. */
+    mc_ctrl_in_t on = {0.0f, 0.0f, 0.0f, 0.0f, 0.0f};
+    o = mc_pid_step(&p, &on);
+    assert_true(o.u_v < 10.0f);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_rsmc_rest_and_initial_inertia),
+        cmocka_unit_test(test_rsmc_observer_tracks_velocity),
+        cmocka_unit_test(test_rsmc_gain_guard_halves_inertia),
+        cmocka_unit_test(test_pid_feedforward_and_antiwindup),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
