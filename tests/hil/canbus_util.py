@@ -13,7 +13,9 @@ SLOTS = 8
 
 def free_udp_base(tries=50):
     """A base port whose 8 loopback UDP ports are all free right now."""
-    rng = random.Random(os.getpid() ^ int(time.time() * 1000))
+    # OS entropy: two tests started in the same millisecond must not pick
+    # the same range (a pid/time seed can collide).
+    rng = random.SystemRandom()
     for _ in range(tries):
         base = rng.randrange(40000, 60000 - SLOTS)
         socks = []
