@@ -7,8 +7,9 @@ Reads OUTDIR/sweep_{paper,robust,pid}_{design,payload}.json (host_sim sweep
 --json, with --csv-dir), writes OUTDIR/e_vs_delta.png (E% against delta, log
 scale, all controllers), OUTDIR/u_paper_vs_robust.png (control signal of both
 sliding-mode laws at one delta) and OUTDIR/report.md (every table beside the
-paper's values). Sections other tools produce (montecarlo.md, reliability.md,
-fixed_point.md in OUTDIR) are appended when present.
+paper's values). Sections other tools produce (the fixed-point sweeps and equiv.txt,
+identification.txt, montecarlo.md, reliability.md in OUTDIR) are appended
+when present.
 """
 import json
 import os
@@ -97,6 +98,38 @@ def table(sweeps, vary):
     return "\n".join(out)
 
 
+def fixed_section(outdir, sweeps):
+    """Paper mode on the integer-only path beside the float path."""
+    out = []
+    for vary in VARIES:
+        p = os.path.join(outdir, "sweep_paper_%s_fixed.json" % vary)
+        if not os.path.exists(p):
+            continue
+        with open(p) as f:
+            fx = {r["delta_label"]: r for r in json.load(f)["runs"]}
+        fl = {r["delta_label"]: r for r in sweeps[("paper", vary)]}
+        if not out:
+            out = ["## Fixed-point path (paper mode, `host_sim sweep --arith fixed`)", "",
+                   "The integer-only controller (firmware/core/mcq_*) beside the float32 one; "
+                   "equivalence figures in `equiv.txt` (`host_sim equiv`).", ""]
+        out += ["`--vary %s`:" % vary, "",
+                "| δ | paper's E% | float E% | fixed E% | |ΔE%| | float final | fixed final | "
+                "stable f/x |", "|---|---|---|---|---|---|---|---|"]
+        for lab, r in sorted(fl.items(), key=lambda kv: -kv[1]["delta"]):
+            x = fx[lab]
+            out.append("| %s | %.2f | %.3f | %.3f | %.4f | %.2f | %.2f | %s/%s |" % (
+                lab, r["paper_e_pct"], r["max_error_pct"], x["max_error_pct"],
+                abs(r["max_error_pct"] - x["max_error_pct"]), r["final_error_counts"],
+                x["final_error_counts"], "y" if r["stable"] else "n", "y" if x["stable"] else "n"))
+        out.append("")
+    eq = os.path.join(outdir, "equiv.txt")
+    if os.path.exists(eq):
+        with open(eq) as f:
+            lines = [ln.strip() for ln in f if ln.startswith("equiv")]
+        out += ["```"] + lines + ["```", ""]
+    return out
+
+
 def main():
     if len(sys.argv) != 2:
         sys.exit(__doc__)
@@ -121,8 +154,17 @@ def main():
           "the paper's Figs. 1-2; `fig_robust1.png`, `fig_robust2.png`, `fig_pid1.png`, "
           "`fig_pid2.png` the same for the other controllers.",
           "- `e_vs_delta.png`: E% against δ for the three controllers (log-log).",
-          "- `u_paper_vs_robust.png`: the control signal of paper and robust mode at δ = 1.", ""]
-    for extra in ("fixed_point.md", "montecarlo.md", "identification.md", "reliability.md"):
+          "- `u_paper_vs_robust.png`: the control signal of paper and robust mode at δ = 1.",
+          "- `montecarlo.png`: distribution of E% and final error over 10,000 random plants.", ""]
+    md += fixed_section(outdir, sweeps)
+    ident = os.path.join(outdir, "identification.txt")
+    if os.path.exists(ident):
+        with open(ident) as f:
+            md += ["## Identification (`tools/identify.py out/ident_log.csv`)", "",
+                   "A PID-controlled multi-segment move on a plant with 3× the nominal inertia "
+                   "and 1 count RMS encoder noise (true J = 2.061e-4 kg·m², v = 1.041e-3 N·m·s, "
+                   "ξ = 0.119 N·m):", "", "```", f.read().strip(), "```", ""]
+    for extra in ("montecarlo.md", "reliability.md"):
         p = os.path.join(outdir, extra)
         if os.path.exists(p):
             with open(p) as f:

@@ -28,6 +28,29 @@ for ctrl in paper robust pid; do
 done
 
 echo
+echo "==> fixed-point path (integer-only controller), paper mode"
+for vary in design payload; do
+    $HS sweep --arith fixed --vary $vary --json out/sweep_paper_${vary}_fixed.json
+done
+echo
+echo "==> fixed vs float equivalence (host_sim equiv)"
+$HS equiv | tee out/equiv.txt | grep -E "^equiv"
+
+echo
+echo "==> Monte Carlo, 10,000 runs per controller"
+for ctrl in paper robust pid; do
+    $HS montecarlo --runs 10000 --seed 1 --controller $ctrl --jobs 2 --json out/mc_$ctrl.json |
+        sed -n '1,6p'
+done
+/usr/bin/python3 tools/plot_montecarlo.py out out/mc_paper.json out/mc_robust.json out/mc_pid.json
+
+echo
+echo "==> identification of J, v, xi from a logged move (3x payload, 1 count noise)"
+$HS run --controller pid --trajectory multi --plant-j-scale 3 --noise-counts 1 \
+    --csv out/ident_log.csv >/dev/null
+/usr/bin/python3 tools/identify.py out/ident_log.csv | tee out/identification.txt
+
+echo
 echo "==> figures and report"
 /usr/bin/python3 tools/plot_sweep.py out/sweep.json out
 /usr/bin/python3 tools/plot_sweep.py out/sweep_paper_payload.json out --prefix fig_payload
