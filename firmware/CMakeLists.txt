@@ -1,3 +1,9 @@
+# The supervisor's state machine and fault names, shared by both
+# arithmetic paths (integer only).
+add_library(mc_supsm STATIC core/mc_supsm.c)
+target_include_directories(mc_supsm PUBLIC core)
+target_compile_options(mc_supsm PRIVATE ${MC_FW_WARNINGS})
+
 # Portable control core: C99, no hardware, OS or simulator header, float32.
 add_library(mc_core STATIC
     core/mc_config.c
@@ -10,6 +16,7 @@ add_library(mc_core STATIC
     core/mc_sup.c
 )
 target_include_directories(mc_core PUBLIC core)
+target_link_libraries(mc_core PUBLIC mc_supsm)
 target_compile_options(mc_core PRIVATE ${MC_FW_WARNINGS})
 find_library(MC_LIBM m)
 if(MC_LIBM)
@@ -44,8 +51,10 @@ add_library(mcq_core STATIC
     core/mcq_smc.c
     core/mcq_pid.c
     core/mcq_out.c
+    core/mcq_sup.c
 )
 target_include_directories(mcq_core PUBLIC core)
+target_link_libraries(mcq_core PUBLIC mc_supsm)
 target_compile_options(mcq_core PRIVATE ${MC_FW_WARNINGS})
 
 add_library(mcq_app STATIC app/mcq_app.c)

@@ -25,7 +25,7 @@ static void reject(mc_app_can_t *ac, mc_can_err_t code, uint32_t msg, uint32_t p
 static void accept(mc_app_can_t *ac, uint32_t msg, bool ack)
 {
     ac->rx_ok++;
-    ac->ticks_since_host = 0u;
+    ac->app->host_alive = true;
     if (ack) {
         hal_can_frame_t f;
         mc_can_enc_ack(&f, ac->node, (uint8_t)msg);
@@ -42,9 +42,52 @@ static uint32_t tel_div_for(float rate_hz)
     return d < 1 ? 1u : (uint32_t)d;
 }
 
+/* The heartbeat view of the supervisor. */
+static void sync_state(mc_app_can_t *ac)
+{
+    const mc_app_t *app = ac->app;
+    switch (app->sup.sm.state) {
+    case MC_SUP_RUNNING:
+        ac->state = MC_CAN_STATE_ENABLED;
+        break;
+    case MC_SUP_READY:
+        ac->state = MC_CAN_STATE_READY;
+        break;
+    case MC_SUP_FAULT:
+        ac->state = app->ramping ? MC_CAN_STATE_RAMPING : MC_CAN_STATE_FAULT;
+        break;
+    case MC_SUP_DISABLED:
+    default:
+        ac->state = MC_CAN_STATE_DISABLED;
+        break;
+    }
+    ac->faults = app->sup.sm.latched;
+}
+
 static bool is_running(const mc_app_can_t *ac)
 {
-    return ac->state == MC_CAN_STATE_ENABLED || ac->state == MC_CAN_STATE_RAMPING;
+    return ac->app->sup.sm.state == MC_SUP_RUNNING || ac->app->ramping;
+}
+
+/* The parameters the supervisor takes from the CAN set. */
+static void apply_sup_params(mc_app_can_t *ac, const mc_params_t *p)
+{
+    mc_sup_limits_t lim = ac->app->sup.lim;
+    lim.cmd_timeout_ticks = (uint32_t)p->v[MC_CAN_P_CMD_TIMEOUT] * (1000u / MC_TICK_US);
+    (void)mc_app_set_sup_limits(ac->app, &lim);
+    ac->app->ramp_v_per_tick = MC_APP_CAN_RAMP_V_PER_TICK;
+}
+
+/* mc_app_init for new parameters, keeping the supervisor (state, latched
+ * faults, limits): a parameter write must not clear a fault. */
+static mc_status_t rebuild(mc_app_can_t *ac, const mc_config_t *cfg)
+{
+    const mc_sup_t keep = ac->app->sup;
+    const mc_status_t st = mc_app_init(ac->app, cfg);
+    if (st == MC_OK) {
+        ac->app->sup = keep;
+    }
+    return st;
 }
 
 mc_status_t mc_app_can_init(mc_app_can_t *ac, mc_app_t *app, const mc_config_t *cfg,
@@ -73,10 +116,14 @@ mc_status_t mc_app_can_init(mc_app_can_t *ac, mc_app_t *app, const mc_config_t *
         return st;
     }
     fresh.node = (uint32_t)fresh.params.v[MC_CAN_P_NODE_ID];
-    fresh.state = MC_CAN_STATE_DISABLED;
     fresh.tel_div = tel_div_for(fresh.params.v[MC_CAN_P_TEL_RATE]);
     fresh.hb_count = MC_APP_CAN_HB_PERIOD_TICKS; /* first heartbeat at once */
     *ac = fresh;
+    apply_sup_params(ac, &ac->params);
+    if (ac->param_src == MC_CAN_PSRC_CORRUPT) {
+        mc_sup_raise(&app->sup, MC_FAULT_PARAM);
+    }
+    sync_state(ac);
     return MC_OK;
 }
 
@@ -99,7 +146,7 @@ static void do_enable(mc_app_can_t *ac, uint32_t msg)
     }
     if (ac->rebuild_pending) {
         const mc_config_t cfg = ac->app->cfg;
-        if (mc_app_init(ac->app, &cfg) != MC_OK) {
+        if (rebuild(ac, &cfg) != MC_OK) {
             reject(ac, MC_CAN_ERR_STATE, msg, 0u);
             return;
         }
@@ -112,31 +159,26 @@ static void do_enable(mc_app_can_t *ac, uint32_t msg)
     /* mc_app_start runs the configured trajectory; over CAN the drive holds
      * where it is until a MOVE or SETPOINT arrives. */
     (void)mc_traj_start(&ac->app->traj, MC_TRAJ_HOLD, ac->app->traj.theta0_rad, 0.0f, MC_TICK_S);
-    ac->state = MC_CAN_STATE_ENABLED;
+    sync_state(ac);
     accept(ac, msg, true);
 }
 
 static void do_disable(mc_app_can_t *ac, uint32_t msg)
 {
-    mc_app_stop(ac->app);
-    if (ac->state == MC_CAN_STATE_RAMPING) {
-        ac->state = MC_CAN_STATE_FAULT;
-    } else if (ac->state == MC_CAN_STATE_ENABLED) {
-        ac->state = MC_CAN_STATE_DISABLED;
-    }
+    mc_app_stop(ac->app); /* ends a fault ramp too; a fault stays latched */
+    sync_state(ac);
     accept(ac, msg, true);
 }
 
 static void do_clear(mc_app_can_t *ac, uint32_t msg)
 {
-    if (ac->state == MC_CAN_STATE_RAMPING || hal_amp_fault()) {
+    /* Not in FAULT there is nothing to clear: accepted as a no-op. */
+    if (hal_amp_fault() ||
+        (ac->app->sup.sm.state == MC_SUP_FAULT && mc_app_clear_fault(ac->app) != MC_OK)) {
         reject(ac, MC_CAN_ERR_STATE, msg, 0u);
         return;
     }
-    if (ac->state == MC_CAN_STATE_FAULT) {
-        ac->state = MC_CAN_STATE_DISABLED;
-    }
-    ac->faults = 0u;
+    sync_state(ac);
     accept(ac, msg, true);
 }
 
@@ -242,11 +284,12 @@ static void do_param_set(mc_app_can_t *ac, const hal_can_frame_t *f, uint32_t ms
         ac->app->cfg = cfg;
         ac->app->smc = smc;
         ac->rebuild_pending = true;
-    } else if (mc_app_init(ac->app, &cfg) != MC_OK) {
+    } else if (rebuild(ac, &cfg) != MC_OK) {
         reject(ac, MC_CAN_ERR_RANGE, msg, p.id);
         return;
     }
     ac->params = np;
+    apply_sup_params(ac, &np);
     ac->node = (uint32_t)np.v[MC_CAN_P_NODE_ID];
     ac->tel_div = tel_div_for(np.v[MC_CAN_P_TEL_RATE]);
     accept(ac, msg, false);
@@ -260,7 +303,7 @@ static void do_save(mc_app_can_t *ac, uint32_t msg)
         return;
     }
     ac->save_pending = true;
-    ac->ticks_since_host = 0u; /* ACK or ERROR follows from the background */
+    ac->app->host_alive = true; /* ACK or ERROR follows from the background */
 }
 
 void mc_app_can_handle_frame(mc_app_can_t *ac, const hal_can_frame_t *f)
@@ -328,56 +371,6 @@ void mc_app_can_handle_frame(mc_app_can_t *ac, const hal_can_frame_t *f)
     }
 }
 
-static void supervise(mc_app_can_t *ac)
-{
-    if (ac->ticks_since_host < UINT32_MAX) {
-        ac->ticks_since_host++;
-    }
-    if (!is_running(ac)) {
-        return;
-    }
-    if (hal_amp_fault()) {
-        /* A faulted amplifier cannot follow a ramp: off now. */
-        mc_app_stop(ac->app);
-        ac->faults |= MC_CAN_FAULT_AMP;
-        ac->state = MC_CAN_STATE_FAULT;
-        return;
-    }
-    const uint32_t timeout = (uint32_t)ac->params.v[MC_CAN_P_CMD_TIMEOUT];
-    if (ac->state == MC_CAN_STATE_ENABLED && timeout > 0u &&
-        ac->ticks_since_host >= timeout * (1000u / MC_TICK_US)) {
-        ac->faults |= MC_CAN_FAULT_TIMEOUT;
-        ac->state = MC_CAN_STATE_RAMPING;
-        ac->ramp_u_v = ac->app->tel.u_v;
-    }
-}
-
-/* One tick of the fault ramp: the estimator keeps running so telemetry
- * stays true; the output steps toward 0 V, then the amplifier goes off. */
-static void ramp_tick(mc_app_can_t *ac)
-{
-    mc_app_t *app = ac->app;
-    mc_app_telemetry_t *tel = &app->tel;
-    tel->enc_counts = hal_enc_read_counts();
-    tel->theta_meas_rad = (float)tel->enc_counts * app->rad_per_count;
-    tel->omega_est_rad_s = mc_vel_step(&app->vel, tel->enc_counts);
-    const float u = ac->ramp_u_v;
-    if (fabsf(u) <= MC_APP_CAN_RAMP_V_PER_TICK) {
-        ac->ramp_u_v = 0.0f;
-    } else {
-        ac->ramp_u_v = (u > 0.0f) ? u - MC_APP_CAN_RAMP_V_PER_TICK : u + MC_APP_CAN_RAMP_V_PER_TICK;
-    }
-    tel->u_cmd_v = ac->ramp_u_v;
-    tel->u_v = ac->ramp_u_v;
-    tel->dac_code = mc_out_dac_code(ac->ramp_u_v);
-    hal_dac_write_code(tel->dac_code);
-    app->ticks++;
-    if (fabsf(ac->ramp_u_v) <= 0.0f) {
-        mc_app_stop(app);
-        ac->state = MC_CAN_STATE_FAULT;
-    }
-}
-
 static void publish(mc_app_can_t *ac)
 {
     const mc_app_telemetry_t *t = &ac->app->tel;
@@ -419,12 +412,8 @@ void mc_app_can_tick(void *ctx)
     for (uint32_t i = 0; i < MC_APP_CAN_RX_PER_TICK && hal_can_recv(&f); ++i) {
         mc_app_can_handle_frame(ac, &f);
     }
-    supervise(ac);
-    if (ac->state == MC_CAN_STATE_RAMPING) {
-        ramp_tick(ac);
-    } else {
-        mc_app_tick(ac->app);
-    }
+    mc_app_tick(ac->app);
+    sync_state(ac);
     publish(ac);
     ac->tick++;
 }

@@ -4,8 +4,12 @@
  * Wraps an mc_app_t (it does not change mc_app_tick): each 1 ms tick
  *     1. takes at most MC_APP_CAN_RX_PER_TICK frames from hal_can_recv and
  *        dispatches them (mc_app_can_handle_frame),
- *     2. supervises: command timeout, amplifier fault line,
- *     3. runs mc_app_tick (or, after a timeout, the ramp to 0 V),
+ *     2. runs mc_app_tick, whose supervisor (mc_sup) checks every fault,
+ *        the command timeout included (cmd_timeout_ms; any accepted
+ *        frame counts as the host being alive), and reacts in that tick:
+ *        after a timeout the ramp to 0 V, otherwise 0 V and amplifier off,
+ *     3. maps the supervisor state to the heartbeat's (RAMPING is FAULT
+ *        while the ramp runs),
  *     4. sends telemetry at the configured rate and the heartbeat on change
  *        and at least every MC_APP_CAN_HB_PERIOD_TICKS.
  * Without CAN traffic the control output is that of mc_app_tick alone.
@@ -32,7 +36,7 @@
 #define MC_APP_CAN_RX_PER_TICK 8u
 #define MC_APP_CAN_HB_PERIOD_TICKS 100u
 /* Fault ramp: 0.1 V per tick = 100 V/s, so full scale reaches 0 in 100 ms. */
-#define MC_APP_CAN_RAMP_V_PER_TICK 0.1f
+#define MC_APP_CAN_RAMP_V_PER_TICK MC_APP_RAMP_V_PER_TICK_DEFAULT
 
 typedef struct {
     mc_app_t *app;
@@ -40,26 +44,26 @@ typedef struct {
     mc_params_t params;
     mc_can_psrc_t param_src;
     uint32_t node;
-    mc_can_state_t state;
-    uint8_t faults;
+    mc_can_state_t state;       /* derived from app->sup after every change */
+    uint16_t faults;            /* app->sup latched faults, as in the heartbeat */
     uint8_t last_error;
     uint16_t rx_errors;
     uint16_t rx_ok;
     uint32_t tick;
-    uint32_t ticks_since_host;
     uint32_t tel_div;           /* ticks per telemetry set, 0 = off */
     uint32_t tel_count;
     uint32_t hb_count;
     uint8_t hb_state;
-    uint8_t hb_faults;
+    uint16_t hb_faults;
     bool save_pending;
     bool rebuild_pending;       /* live change: rebuild all stages at next enable */
-    float ramp_u_v;
     uint32_t tx_dropped;        /* hal_can_send refused (queue full) */
 } mc_app_can_t;
 
 /* Load parameters from store (NULL: defaults), apply them to *cfg and
- * initialise app with the result (mc_app_init). The drive starts disabled.
+ * initialise app with the result (mc_app_init). The drive starts disabled,
+ * or in FAULT (param_record_corrupt) if the stored record was corrupt: the
+ * host must see and clear that the defaults are in use before enabling.
  * Returns the mc_app_init status. */
 mc_status_t mc_app_can_init(mc_app_can_t *ac, mc_app_t *app, const mc_config_t *cfg,
                             const mc_store_t *store);

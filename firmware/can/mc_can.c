@@ -41,9 +41,9 @@ static const mc_can_signal_t sig_error[] = {
     {"count", 24, 8, false, false, 1.0f, ""},
 };
 static const mc_can_signal_t sig_heartbeat[] = {
-    {"state", 0, 8, false, false, 1.0f, ""},
-    {"faults", 8, 8, false, false, 1.0f, ""},
-    {"param_src", 16, 8, false, false, 1.0f, ""},
+    {"state", 0, 4, false, false, 1.0f, ""},
+    {"param_src", 4, 4, false, false, 1.0f, ""},
+    {"faults", 8, 16, false, false, 1.0f, ""},
     {"last_error", 24, 8, false, false, 1.0f, ""},
     {"rx_errors", 32, 16, false, false, 1.0f, ""},
     {"rx_ok", 48, 16, false, false, 1.0f, ""},
@@ -113,6 +113,24 @@ static const mc_can_msg_desc_t *find_msg(uint32_t msg)
         }
     }
     return NULL;
+}
+
+const char *mc_can_state_name(uint32_t state)
+{
+    switch (state) {
+    case MC_CAN_STATE_DISABLED:
+        return "disabled";
+    case MC_CAN_STATE_ENABLED:
+        return "enabled";
+    case MC_CAN_STATE_RAMPING:
+        return "ramping";
+    case MC_CAN_STATE_FAULT:
+        return "fault";
+    case MC_CAN_STATE_READY:
+        return "ready";
+    default:
+        return "unknown";
+    }
 }
 
 int mc_can_msg_dlc(uint32_t msg)
@@ -277,9 +295,8 @@ void mc_can_enc_error(hal_can_frame_t *f, uint32_t node, const mc_can_error_t *e
 void mc_can_enc_heartbeat(hal_can_frame_t *f, uint32_t node, const mc_can_heartbeat_t *h)
 {
     frame_init(f, MC_CAN_MSG_HEARTBEAT, node, 8u);
-    f->data[0] = h->state;
-    f->data[1] = h->faults;
-    f->data[2] = h->param_src;
+    f->data[0] = (uint8_t)((h->state & 0x0Fu) | (uint8_t)((h->param_src & 0x0Fu) << 4));
+    put_u16(&f->data[1], h->faults);
     f->data[3] = h->last_error;
     put_u16(&f->data[4], h->rx_errors);
     put_u16(&f->data[6], h->rx_ok);
@@ -372,9 +389,9 @@ mc_can_err_t mc_can_dec_heartbeat(const hal_can_frame_t *f, mc_can_heartbeat_t *
     if (f->dlc != 8u) {
         return MC_CAN_ERR_DLC;
     }
-    h->state = f->data[0];
-    h->faults = f->data[1];
-    h->param_src = f->data[2];
+    h->state = (uint8_t)(f->data[0] & 0x0Fu);
+    h->param_src = (uint8_t)(f->data[0] >> 4);
+    h->faults = get_u16(&f->data[1]);
     h->last_error = f->data[3];
     h->rx_errors = get_u16(&f->data[4]);
     h->rx_ok = get_u16(&f->data[6]);

@@ -25,6 +25,7 @@
 #include <stdbool.h>
 #include <stdint.h>
 #include "hal.h"
+#include "mc_supsm.h"
 
 #define MC_CAN_NODE_BITS 4u
 #define MC_CAN_NODE_MASK 0x00Fu
@@ -67,17 +68,22 @@ typedef enum {
     MC_CAN_ERR_STORAGE = 8      /* parameter record could not be written */
 } mc_can_err_t;
 
-/* Drive state reported in the heartbeat. */
+/* Drive state reported in the heartbeat (4 bits): the supervisor's state
+ * (mc_supsm.h) as seen over CAN. ENABLE goes DISABLED -> READY -> RUNNING
+ * in one command, so READY is seen only if a tick falls in between. */
 typedef enum {
     MC_CAN_STATE_DISABLED = 0,
     MC_CAN_STATE_ENABLED = 1,
     MC_CAN_STATE_RAMPING = 2,   /* fault ramp to 0 V before the amp turns off */
-    MC_CAN_STATE_FAULT = 3
+    MC_CAN_STATE_FAULT = 3,
+    MC_CAN_STATE_READY = 4
 } mc_can_state_t;
 
-/* Fault bits (heartbeat byte 1). */
-#define MC_CAN_FAULT_TIMEOUT 0x01u  /* host silent longer than cmd_timeout_ms */
-#define MC_CAN_FAULT_AMP 0x02u      /* amplifier fault line */
+/* Fault bits (heartbeat bits 8..23): the supervisor's 16-bit mask
+ * (MC_FAULT_* of mc_supsm.h) verbatim; named by mc_sup_fault_name and by
+ * the VAL_ table of the DBC. */
+#define MC_CAN_FAULT_TIMEOUT MC_FAULT_CMD_TIMEOUT /* host silent longer than cmd_timeout_ms */
+#define MC_CAN_FAULT_AMP MC_FAULT_AMP             /* amplifier fault line */
 
 /* Where the parameters came from at boot (heartbeat byte 2). */
 typedef enum {
@@ -131,6 +137,8 @@ static inline uint32_t mc_can_id_node(uint32_t id)
 int mc_can_msg_dlc(uint32_t msg);
 const char *mc_can_msg_name(uint32_t msg);
 const char *mc_can_err_name(uint32_t err);
+/* Heartbeat state name as in the DBC value table ("unknown" otherwise). */
+const char *mc_can_state_name(uint32_t state);
 
 /* --- payloads ------------------------------------------------------------ */
 typedef struct { int32_t target_urad; uint16_t duration_ms; } mc_can_move_t;
@@ -138,9 +146,9 @@ typedef struct { int32_t theta_urad; } mc_can_setpoint_t;
 typedef struct { uint8_t id; float value; } mc_can_param_val_t;
 typedef struct { uint8_t code; uint8_t msg; uint8_t param; uint8_t count; } mc_can_error_t;
 typedef struct {
-    uint8_t state;          /* mc_can_state_t */
-    uint8_t faults;         /* MC_CAN_FAULT_* */
-    uint8_t param_src;      /* mc_can_psrc_t */
+    uint8_t state;          /* mc_can_state_t, 4 bits */
+    uint16_t faults;        /* MC_FAULT_* mask */
+    uint8_t param_src;      /* mc_can_psrc_t, 4 bits */
     uint8_t last_error;     /* mc_can_err_t of the last rejected frame */
     uint16_t rx_errors;     /* rejected frames, wraps */
     uint16_t rx_ok;         /* accepted commands, wraps */

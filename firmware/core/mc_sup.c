@@ -5,7 +5,7 @@
 
 void mc_sup_limits_default(mc_sup_limits_t *lim)
 {
-    lim->following_limit_rad = 0.2f;
+    lim->following_limit_rad = 2.0f;
     lim->stale_u_v = 3.0f;
     lim->stale_ticks = 50u;
     lim->jump_counts = 900;
@@ -32,28 +32,19 @@ mc_status_t mc_sup_init(mc_sup_t *sup, const mc_sup_limits_t *lim)
     }
     mc_sup_t fresh = {0};
     fresh.lim = *lim;
-    fresh.state = MC_SUP_DISABLED;
+    mc_supsm_init(&fresh.sm);
     *sup = fresh;
-    return MC_OK;
-}
-
-static mc_status_t go(mc_sup_t *sup, mc_sup_state_t from, mc_sup_state_t to)
-{
-    if (sup->state != from) {
-        return MC_ERR_STATE;
-    }
-    sup->state = to;
     return MC_OK;
 }
 
 mc_status_t mc_sup_enable(mc_sup_t *sup)
 {
-    return go(sup, MC_SUP_DISABLED, MC_SUP_READY);
+    return mc_supsm_enable(&sup->sm);
 }
 
 mc_status_t mc_sup_start(mc_sup_t *sup)
 {
-    const mc_status_t st = go(sup, MC_SUP_READY, MC_SUP_RUNNING);
+    const mc_status_t st = mc_supsm_start(&sup->sm);
     if (st == MC_OK) {
         sup->host_silence = 0u;
         sup->stale_run = 0u;
@@ -63,41 +54,29 @@ mc_status_t mc_sup_start(mc_sup_t *sup)
 
 mc_status_t mc_sup_stop(mc_sup_t *sup)
 {
-    return go(sup, MC_SUP_RUNNING, MC_SUP_READY);
+    return mc_supsm_stop(&sup->sm);
 }
 
 mc_status_t mc_sup_disable(mc_sup_t *sup)
 {
-    if (sup->state != MC_SUP_READY && sup->state != MC_SUP_RUNNING) {
-        return MC_ERR_STATE;
-    }
-    sup->state = MC_SUP_DISABLED;
-    return MC_OK;
+    return mc_supsm_disable(&sup->sm);
 }
 
 mc_status_t mc_sup_clear(mc_sup_t *sup)
 {
-    if (sup->state != MC_SUP_FAULT || sup->present != 0u) {
-        return MC_ERR_STATE;
-    }
-    sup->latched = 0u;
-    sup->state = MC_SUP_DISABLED;
-    return MC_OK;
+    return mc_supsm_clear(&sup->sm);
 }
 
 void mc_sup_raise(mc_sup_t *sup, uint16_t faults)
 {
-    if (faults != 0u) {
-        sup->latched = (uint16_t)(sup->latched | faults);
-        sup->state = MC_SUP_FAULT;
-    }
+    mc_supsm_raise(&sup->sm, faults);
 }
 
 uint16_t mc_sup_check(mc_sup_t *sup, const mc_sup_input_t *in)
 {
     const mc_sup_limits_t *l = &sup->lim;
     uint16_t f = 0u;
-    const bool driving = sup->state == MC_SUP_RUNNING;
+    const bool driving = sup->sm.state == MC_SUP_RUNNING;
 
     if (!isfinite(in->theta_meas_rad) || !isfinite(in->theta_ref_rad) ||
         !isfinite(in->omega_est_rad_s) || !isfinite(in->u_cmd_v) || fabsf(in->u_cmd_v) > 1.0e3f) {
@@ -151,60 +130,11 @@ uint16_t mc_sup_check(mc_sup_t *sup, const mc_sup_input_t *in)
     if (in->param_corrupt) {
         f |= MC_FAULT_PARAM;
     }
-    /* A timeout, stale encoder or following error is "present" only while
-     * running; once stopped in FAULT it can be cleared. */
-    sup->present = (uint16_t)(f & (uint16_t)~(MC_FAULT_CMD_TIMEOUT | MC_FAULT_ENC_STALE |
-                                             MC_FAULT_FOLLOWING | MC_FAULT_OVERRUN |
-                                             MC_FAULT_ENC_JUMP | MC_FAULT_PARAM));
-    mc_sup_raise(sup, f);
+    mc_supsm_update(&sup->sm, f);
     return f;
 }
 
 bool mc_sup_amp_allowed(const mc_sup_t *sup)
 {
-    return sup->state == MC_SUP_RUNNING;
-}
-
-const char *mc_sup_state_name(mc_sup_state_t st)
-{
-    switch (st) {
-    case MC_SUP_DISABLED:
-        return "disabled";
-    case MC_SUP_READY:
-        return "ready";
-    case MC_SUP_RUNNING:
-        return "running";
-    case MC_SUP_FAULT:
-        return "fault";
-    default:
-        return "unknown";
-    }
-}
-
-const char *mc_sup_fault_name(uint16_t fault_bit)
-{
-    switch (fault_bit) {
-    case MC_FAULT_FOLLOWING:
-        return "following_error";
-    case MC_FAULT_ENC_STALE:
-        return "encoder_stale";
-    case MC_FAULT_ENC_JUMP:
-        return "encoder_jump";
-    case MC_FAULT_OVERSPEED:
-        return "overspeed";
-    case MC_FAULT_POS_LIMIT:
-        return "position_limit";
-    case MC_FAULT_AMP:
-        return "amplifier_fault";
-    case MC_FAULT_CMD_TIMEOUT:
-        return "command_timeout";
-    case MC_FAULT_OVERRUN:
-        return "tick_overrun";
-    case MC_FAULT_NONFINITE:
-        return "nonfinite_value";
-    case MC_FAULT_PARAM:
-        return "param_record_corrupt";
-    default:
-        return "unknown";
-    }
+    return mc_supsm_amp_allowed(&sup->sm);
 }

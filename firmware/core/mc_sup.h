@@ -1,19 +1,13 @@
 /*
- * mc_sup.h - drive supervisor: the state machine and the fault checks that
- * stop the drive safely and say why.
+ * mc_sup.h - drive supervisor, float path: the fault checks on what one
+ * tick measured and decided (float32 values), feeding the shared state
+ * machine of mc_supsm.h (states, transitions, latching, fault names).
+ * The fixed-point path has the integer twin mcq_sup.h.
  *
- * States and the only transitions between them:
- *     DISABLED --enable--> READY --start--> RUNNING --stop--> READY
- *     READY/RUNNING --disable--> DISABLED
- *     any --fault detected--> FAULT --clear (all conditions gone)--> DISABLED
- * The amplifier may be enabled only in RUNNING (mc_sup_amp_allowed). A
- * fault latches: clearing succeeds only once no fault condition is present
- * in the latest check, otherwise the clear is refused (MC_ERR_STATE).
- *
- * mc_sup_check() runs once per tick on what the tick measured and decided,
- * and returns the faults it found this tick; any new fault moves the
- * supervisor to FAULT in the same tick, so the reaction (0 V, amplifier
- * off, or a ramp) is applied by the caller before the DAC is written.
+ * mc_sup_check() runs once per tick and returns the faults it found this
+ * tick; any new fault moves the supervisor to FAULT in the same tick, so
+ * the reaction (0 V, amplifier off, or a ramp) is applied by the caller
+ * before the DAC is written.
  */
 #ifndef MC_SUP_H
 #define MC_SUP_H
@@ -21,26 +15,7 @@
 #include <stdbool.h>
 #include <stdint.h>
 #include "mc_status.h"
-
-typedef enum {
-    MC_SUP_DISABLED = 0,
-    MC_SUP_READY = 1,
-    MC_SUP_RUNNING = 2,
-    MC_SUP_FAULT = 3
-} mc_sup_state_t;
-
-/* Fault bits (uint16_t mask); mc_sup_fault_name() names each. */
-#define MC_FAULT_FOLLOWING 0x0001u   /* |theta* - theta| beyond the limit */
-#define MC_FAULT_ENC_STALE 0x0002u   /* no count change while driven hard */
-#define MC_FAULT_ENC_JUMP 0x0004u    /* impossible step between two ticks */
-#define MC_FAULT_OVERSPEED 0x0008u   /* |omega| beyond the limit */
-#define MC_FAULT_POS_LIMIT 0x0010u   /* theta outside [min, max] */
-#define MC_FAULT_AMP 0x0020u         /* amplifier fault line asserted */
-#define MC_FAULT_CMD_TIMEOUT 0x0040u /* host silent too long while running */
-#define MC_FAULT_OVERRUN 0x0080u     /* a tick was due while one still ran */
-#define MC_FAULT_NONFINITE 0x0100u   /* NaN/inf or out-of-range internal value */
-#define MC_FAULT_PARAM 0x0200u       /* parameter record corrupt (defaults used) */
-#define MC_FAULT_COUNT 10u
+#include "mc_supsm.h"
 
 typedef struct {
     float following_limit_rad;      /* 0 disables */
@@ -68,9 +43,7 @@ typedef struct {
 
 typedef struct {
     mc_sup_limits_t lim;
-    mc_sup_state_t state;
-    uint16_t latched;               /* faults since the last clear */
-    uint16_t present;               /* conditions present at the last check */
+    mc_supsm_t sm;                  /* state, latched and present faults */
     int32_t prev_counts;
     bool primed;
     uint32_t stale_run;             /* ticks driven hard without a count change */
@@ -78,7 +51,8 @@ typedef struct {
     uint32_t overruns_seen;
 } mc_sup_t;
 
-/* Defaults for the RH-8D: following error 0.2 rad, stale 3 V for 50 ms,
+/* Defaults for the RH-8D: following error 2 rad (generous: the paper
+ * controller lags 0.83 rad at delta = 20, see docs/safety.md), stale 3 V for 50 ms,
  * jump 900 counts/tick (56 rad/s, 1.5x the no-load speed at 10 V), over-speed
  * 40 rad/s, position +-100 rad, command timeout off (the CAN service
  * sets it). */
@@ -102,8 +76,5 @@ void mc_sup_raise(mc_sup_t *sup, uint16_t faults);
 uint16_t mc_sup_check(mc_sup_t *sup, const mc_sup_input_t *in);
 
 bool mc_sup_amp_allowed(const mc_sup_t *sup);
-const char *mc_sup_state_name(mc_sup_state_t st);
-/* Name of one fault bit, "unknown" for anything else. */
-const char *mc_sup_fault_name(uint16_t fault_bit);
 
 #endif /* MC_SUP_H */

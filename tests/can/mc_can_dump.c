@@ -37,6 +37,14 @@ int main(void)
     for (uint32_t e = 0; e <= (uint32_t)MC_CAN_ERR_STORAGE; ++e) {
         printf("%s\"%u\": \"%s\"", e ? ", " : "", e, mc_can_err_name(e));
     }
+    printf("},\n  \"faults\": {");
+    for (uint32_t b = 0; b < MC_FAULT_COUNT; ++b) {
+        printf("%s\"%u\": \"%s\"", b ? ", " : "", 1u << b, mc_sup_fault_name((uint16_t)(1u << b)));
+    }
+    printf("},\n  \"states\": {");
+    for (uint32_t st = 0; st <= (uint32_t)MC_CAN_STATE_READY; ++st) {
+        printf("%s\"%u\": \"%s\"", st ? ", " : "", st, mc_can_state_name(st));
+    }
     printf("},\n  \"params\": [");
     for (uint32_t p = 0; p < (uint32_t)MC_CAN_P_COUNT; ++p) {
         const mc_can_param_info_t *pi = mc_can_param_info(p);
@@ -60,7 +68,7 @@ int main(void)
     const mc_can_error_t er = {6u, 8u, 0u, 17u};
     mc_can_enc_error(&f, 3u, &er);
     frame("error", &f, 0);
-    const mc_can_heartbeat_t hb = {3u, 1u, 2u, 6u, 300u, 65535u};
+    const mc_can_heartbeat_t hb = {3u, 0x0241u, 2u, 6u, 300u, 65535u};
     mc_can_enc_heartbeat(&f, 3u, &hb);
     frame("heartbeat", &f, 0);
     const mc_can_hil_enc_t he = {70000u, -45000};

@@ -59,6 +59,11 @@ def test_value_tables(c_side, dbc):
     params = {p["id"]: p["name"] for p in c_side["params"]}
     for name in ("param_get", "param_set", "param_value"):
         assert dbc[name].signal("param").values == params
+    faults = {int(k): v for k, v in c_side["faults"].items()}
+    assert dbc["heartbeat"].signal("faults").values == faults
+    assert len(faults) == 10  # every supervisor fault has a name in both
+    states = {int(k): v for k, v in c_side["states"].items()}
+    assert dbc["heartbeat"].signal("state").values == states
     msgs = {m["msg"]: m["name"] for m in c_side["messages"]}
     assert dbc["error"].signal("msg").values == msgs
 
@@ -69,7 +74,7 @@ EXPECTED = {
     "setpoint": {"theta_ref": 0.123456},
     "param_set": {"param": 2, "value": 2.5},
     "error": {"code": 6, "msg": 8, "param": 0, "count": 17},
-    "heartbeat": {"state": 3, "faults": 1, "param_src": 2, "last_error": 6, "rx_errors": 300,
+    "heartbeat": {"state": 3, "faults": 0x0241, "param_src": 2, "last_error": 6, "rx_errors": 300,
                   "rx_ok": 65535},
     "hil_enc": {"tick": 70000, "counts": -45000},
     "hil_dac": {"tick": 70000, "dac_code": 0x7000, "amp_on": 1},

@@ -107,6 +107,13 @@ static void set_param(mc_can_param_t id, float v)
     inject(&f);
 }
 
+static mc_can_heartbeat_t hb_decode(const hal_can_frame_t *f)
+{
+    mc_can_heartbeat_t h;
+    assert_int_equal(mc_can_dec_heartbeat(f, &h), MC_CAN_ERR_NONE);
+    return h;
+}
+
 static void test_no_traffic_matches_plain_tick(void **s)
 {
     (void)s;
@@ -159,7 +166,7 @@ static void test_enable_move_disable(void **s)
 
     inject_empty(MC_CAN_MSG_DISABLE);
     assert_true(run_ticks(1, MC_CAN_MSG_HEARTBEAT, &hb) == 1); /* state change */
-    assert_int_equal(hb.data[0], MC_CAN_STATE_DISABLED);
+    assert_int_equal(hb_decode(&hb).state, MC_CAN_STATE_DISABLED);
     assert_false(hal_host_amp_enabled());
     assert_int_equal(hal_host_dac_code(), MC_DAC_CODE_ZERO);
 }
@@ -244,7 +251,14 @@ static void test_command_timeout_ramps_and_faults(void **s)
         run_ticks(40, MC_CAN_MSG_ACK, NULL);
     }
     assert_int_equal(ac.state, MC_CAN_STATE_ENABLED);
-    /* Put a large output on the DAC: the encoder says we are far behind. */
+    /* Put a large output on the DAC: the encoder says we are far behind.
+     * There is no plant here, so the count is teleported; the supervisor
+     * would rightly call that an encoder jump and over-speed, which is not
+     * this test (tests/fault covers them). */
+    mc_sup_limits_t lim = app.sup.lim;
+    lim.jump_counts = 30000;
+    lim.overspeed_rad_s = 1.0e5f;
+    assert_int_equal(mc_app_set_sup_limits(&app, &lim), MC_OK);
     hal_host_set_encoder_counts(-20000);
     run_ticks(10, MC_CAN_MSG_ACK, NULL);
     assert_true(app.tel.u_v > 5.0f);
@@ -266,8 +280,8 @@ static void test_command_timeout_ramps_and_faults(void **s)
     assert_int_equal(ac.state, MC_CAN_STATE_FAULT);
     assert_false(hal_host_amp_enabled());
     assert_int_equal(hal_host_dac_code(), MC_DAC_CODE_ZERO);
-    assert_int_equal(hb.data[0], MC_CAN_STATE_FAULT);
-    assert_true((hb.data[1] & MC_CAN_FAULT_TIMEOUT) != 0u);
+    assert_int_equal(hb_decode(&hb).state, MC_CAN_STATE_FAULT);
+    assert_int_equal(hb_decode(&hb).faults, MC_FAULT_CMD_TIMEOUT); /* and nothing else */
     /* Enable refused until the fault is cleared. */
     inject_empty(MC_CAN_MSG_ENABLE);
     assert_int_equal(expect_error().code, MC_CAN_ERR_STATE);
@@ -321,7 +335,16 @@ static void test_save_and_load(void **s)
     assert_true(ac.params.v[MC_CAN_P_LAMBDA] == 30.0f);
     hal_can_frame_t hb;
     run_ticks(1, MC_CAN_MSG_HEARTBEAT, &hb);
-    assert_int_equal(hb.data[2], MC_CAN_PSRC_CORRUPT);
+    assert_int_equal(hb_decode(&hb).param_src, MC_CAN_PSRC_CORRUPT);
+    /* A corrupt record is a latched fault: defaults are in use, the host
+     * must acknowledge (clear) before the drive enables. */
+    assert_int_equal(hb_decode(&hb).state, MC_CAN_STATE_FAULT);
+    assert_int_equal(hb_decode(&hb).faults, MC_FAULT_PARAM);
+    inject_empty(MC_CAN_MSG_ENABLE);
+    assert_int_equal(expect_error().code, MC_CAN_ERR_STATE);
+    inject_empty(MC_CAN_MSG_CLEAR_FAULT);
+    expect_ack(MC_CAN_MSG_CLEAR_FAULT);
+    assert_int_equal(ac.state, MC_CAN_STATE_DISABLED);
 
     ram.fail_write = 1;
     inject_empty(MC_CAN_MSG_SAVE);

@@ -17,6 +17,7 @@ static int setup(void **state)
     mc_sup_limits_t l;
     mc_sup_limits_default(&l);
     l.cmd_timeout_ticks = 100u;
+    l.following_limit_rad = 0.2f;
     assert_int_equal(mc_sup_init(&sup, &l), MC_OK);
     return 0;
 }
@@ -38,7 +39,7 @@ static void run_to_running(void)
 static void test_transitions(void **state)
 {
     (void)state;
-    assert_int_equal(sup.state, MC_SUP_DISABLED);
+    assert_int_equal(sup.sm.state, MC_SUP_DISABLED);
     assert_false(mc_sup_amp_allowed(&sup));
     assert_int_equal(mc_sup_start(&sup), MC_ERR_STATE); /* must enable first */
     assert_int_equal(mc_sup_stop(&sup), MC_ERR_STATE);
@@ -49,9 +50,9 @@ static void test_transitions(void **state)
     assert_int_equal(mc_sup_start(&sup), MC_OK);
     assert_true(mc_sup_amp_allowed(&sup));
     assert_int_equal(mc_sup_stop(&sup), MC_OK);
-    assert_int_equal(sup.state, MC_SUP_READY);
+    assert_int_equal(sup.sm.state, MC_SUP_READY);
     assert_int_equal(mc_sup_disable(&sup), MC_OK);
-    assert_int_equal(sup.state, MC_SUP_DISABLED);
+    assert_int_equal(sup.sm.state, MC_SUP_DISABLED);
     assert_string_equal(mc_sup_state_name(MC_SUP_FAULT), "fault");
 }
 
@@ -64,15 +65,15 @@ static void test_following_error_latches(void **state)
     assert_int_equal(mc_sup_check(&sup, &in), 0);
     in.theta_ref_rad = 0.3f; /* 0.3 rad behind, limit 0.2 */
     assert_int_equal(mc_sup_check(&sup, &in), MC_FAULT_FOLLOWING);
-    assert_int_equal(sup.state, MC_SUP_FAULT);
+    assert_int_equal(sup.sm.state, MC_SUP_FAULT);
     assert_false(mc_sup_amp_allowed(&sup));
     assert_int_equal(mc_sup_start(&sup), MC_ERR_STATE);
     /* Stopped in FAULT the following error is no longer a present condition. */
     assert_int_equal(mc_sup_check(&sup, &in), 0);
-    assert_int_equal(sup.latched, MC_FAULT_FOLLOWING);
+    assert_int_equal(sup.sm.latched, MC_FAULT_FOLLOWING);
     assert_int_equal(mc_sup_clear(&sup), MC_OK);
-    assert_int_equal(sup.state, MC_SUP_DISABLED);
-    assert_int_equal(sup.latched, 0);
+    assert_int_equal(sup.sm.state, MC_SUP_DISABLED);
+    assert_int_equal(sup.sm.latched, 0);
 }
 
 static void test_amp_fault_clears_only_when_gone(void **state)
@@ -82,7 +83,7 @@ static void test_amp_fault_clears_only_when_gone(void **state)
     mc_sup_input_t in = quiet();
     in.amp_fault_line = true;
     assert_int_equal(mc_sup_check(&sup, &in) & MC_FAULT_AMP, MC_FAULT_AMP);
-    assert_int_equal(sup.state, MC_SUP_FAULT);
+    assert_int_equal(sup.sm.state, MC_SUP_FAULT);
     assert_int_equal(mc_sup_clear(&sup), MC_ERR_STATE); /* line still asserted */
     in.amp_fault_line = false;
     (void)mc_sup_check(&sup, &in);
@@ -161,7 +162,7 @@ static void test_timeout_overspeed_limits_overrun_nonfinite(void **state)
     assert_int_equal(mc_sup_clear(&sup), MC_OK);
 
     mc_sup_raise(&sup, MC_FAULT_PARAM);
-    assert_int_equal(sup.state, MC_SUP_FAULT);
+    assert_int_equal(sup.sm.state, MC_SUP_FAULT);
     (void)mc_sup_check(&sup, &a);
     assert_int_equal(mc_sup_clear(&sup), MC_OK);
 }
