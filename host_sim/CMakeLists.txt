@@ -5,7 +5,7 @@ target_compile_options(rh8d_plant PRIVATE ${MC_WARNINGS})
 target_link_libraries(rh8d_plant PUBLIC m)
 
 # Closed-loop harness, shared by host_sim and the tests.
-add_library(sim STATIC src/sim.c src/sweep.c src/cli.c src/plant_csv.c src/equiv.c)
+add_library(sim STATIC src/sim.c src/sweep.c src/cli.c src/plant_csv.c src/equiv.c src/fault.c)
 target_include_directories(sim PUBLIC src)
 target_compile_options(sim PRIVATE ${MC_WARNINGS})
 target_compile_definitions(sim PUBLIC _POSIX_C_SOURCE=200809L)

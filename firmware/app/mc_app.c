@@ -34,6 +34,9 @@ mc_status_t mc_app_init(mc_app_t *app, const mc_config_t *cfg)
     }
     mc_sup_limits_t lim;
     mc_sup_limits_default(&lim);
+    /* An encoder jump is a step of 1 % of a revolution in one tick
+     * (62.8 rad/s, 1.7x the no-load speed at 10 V), whatever the encoder. */
+    lim.jump_counts = (cfg->enc_counts_per_rev >= 200u) ? (int32_t)(cfg->enc_counts_per_rev / 100u) : 2;
     st = mc_sup_init(&fresh.sup, &lim);
     if (st != MC_OK) {
         return st;

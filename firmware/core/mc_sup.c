@@ -6,7 +6,7 @@
 void mc_sup_limits_default(mc_sup_limits_t *lim)
 {
     lim->following_limit_rad = 2.0f;
-    lim->stale_u_v = 3.0f;
+    lim->stale_u_v = 1.5f;
     lim->stale_ticks = 50u;
     lim->jump_counts = 900;
     lim->overspeed_rad_s = 40.0f;

@@ -51,9 +51,12 @@ typedef struct {
     uint32_t overruns_seen;
 } mc_sup_t;
 
-/* Defaults for the RH-8D: following error 2 rad (generous: the paper
- * controller lags 0.83 rad at delta = 20, see docs/safety.md), stale 3 V for 50 ms,
- * jump 900 counts/tick (56 rad/s, 1.5x the no-load speed at 10 V), over-speed
+/* Defaults for the RH-8D (docs/safety.md): following error 2 rad (generous: the paper
+ * controller lags 0.83 rad at delta = 20), stale 1.5 V for 50 ms (above
+ * the breakaway voltage xi/k = 0.57 V, 1.06 V on the worst Monte Carlo
+ * plant; below the paper controller's rho = 2.5 V, so a dead encoder trips),
+ * jump 900 counts/tick (62.8 rad/s at 90,000 counts/rev; mc_app sets 1 % of
+ * a revolution for its encoder), over-speed
  * 40 rad/s, position +-100 rad, command timeout off (the CAN service
  * sets it). */
 void mc_sup_limits_default(mc_sup_limits_t *lim);

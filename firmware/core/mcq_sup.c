@@ -21,9 +21,10 @@ static int32_t urad_to_counts(int64_t urad, uint32_t counts_per_rev, uint32_t q)
 void mcq_sup_limits_default(mcq_sup_limits_t *lim, uint32_t counts_per_rev)
 {
     lim->following_limit_counts = urad_to_counts(2000000, counts_per_rev, 0u);
-    lim->stale_u_q24 = 3 * (1 << 24);
+    lim->stale_u_q24 = 3 * (1 << 23); /* 1.5 V */
     lim->stale_ticks = 50u;
-    lim->jump_counts = 900;
+    /* 1 % of a revolution per tick (62.8 rad/s), as mc_app sets it. */
+    lim->jump_counts = (counts_per_rev >= 200u) ? (int32_t)(counts_per_rev / 100u) : 2;
     lim->overspeed_q8 = urad_to_counts(40000000, counts_per_rev, 8u);
     lim->pos_min_counts = urad_to_counts(-100000000, counts_per_rev, 0u);
     lim->pos_max_counts = urad_to_counts(100000000, counts_per_rev, 0u);

@@ -58,8 +58,8 @@ typedef struct {
     uint32_t overruns_seen;
 } mcq_sup_t;
 
-/* The defaults of mc_sup_limits_default (following 2 rad, stale 3 V for
- * 50 ms, jump 900 counts, over-speed 40 rad/s, position +-100 rad, no
+/* The defaults of mc_sup_limits_default (following 2 rad, stale 1.5 V for
+ * 50 ms, jump 1 % of a revolution per tick, over-speed 40 rad/s, position +-100 rad, no
  * command timeout) in counts of an encoder with counts_per_rev counts.
  * Conversions round to nearest in 64 bits and saturate to int32 (they
  * divide: call at initialisation, not in the tick). */

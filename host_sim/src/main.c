@@ -19,6 +19,8 @@
 #include "sim.h"
 #include "sweep.h"
 #include "equiv.h"
+#include "fault.h"
+#include "mc_supsm.h"
 
 static void usage(FILE *f)
 {
@@ -61,6 +63,12 @@ static void usage(FILE *f)
         "  --move-time S        move duration or sine period (1, or 2 for sine)\n"
         "  --duration S         length of the run (8)\n"
         "  --noise-counts RMS   Gaussian encoder noise in counts RMS (0)\n"
+        "  --fault KIND@T[:ARG] inject a fault at T s (repeatable, docs/safety.md):\n"
+        "                       enc_stuck, enc_jump:COUNTS, enc_noise:RMS (100 ms),\n"
+        "                       supply_sag:VOLTS, amp_fault, payload:FACTOR,\n"
+        "                       host_silence (command timeout 100 ms); the can_*\n"
+        "                       kinds are for hil. JSON gains faults, fault_tick,\n"
+        "                       detect_tick, max_abs_theta_rad, nonfinite\n"
         "  --noise-seed N       seed of the noise generator (1)\n"
         "  --counts-per-rev N   encoder resolution, counts per output turn (90000)\n"
         "  --substeps N         plant integration sub-steps per 1 ms (1; exact anyway)\n"
@@ -257,6 +265,9 @@ static int cmd_run(int argc, char **argv)
 {
     sim_opts_t o;
     sim_opts_default(&o);
+    static fault_list_t faults;
+    faults.n = 0u;
+    o.faults = &faults;
     const char *csv_path = NULL;
     bool json = false;
     bool move_time_set = false;
@@ -288,6 +299,18 @@ static int cmd_run(int argc, char **argv)
             i++;
         } else if (strcmp(a, "--json") == 0) {
             json = true;
+        } else if (strcmp(a, "--fault") == 0) {
+            char ferr[200];
+            if (fault_parse(&faults, val, ferr, sizeof ferr) != 0) {
+                cli_error("%s", ferr);
+                return 2;
+            }
+            if (fault_is_can(faults.f[faults.n - 1u].kind)) {
+                cli_error("--fault %s: the can_* kinds act on the HIL transport (host_sim hil)",
+                          val);
+                return 2;
+            }
+            i++;
         } else if (strcmp(a, "--help") == 0 || strcmp(a, "-h") == 0) {
             usage(stdout);
             return 0;
@@ -314,8 +337,10 @@ static int cmd_run(int argc, char **argv)
         cli_error("%s", err);
         return 2;
     }
+    char fj[512];
+    sim_fault_json(&r, fj, sizeof fj);
     if (json) {
-        sim_print_json(stdout, &o, &r, NULL);
+        sim_print_json(stdout, &o, &r, fj);
         fputc('\n', stdout);
     } else {
         printf("controller %s, arith %s, delta %.6g (vary %s), trajectory %s\n",
@@ -327,6 +352,19 @@ static int cmd_run(int argc, char **argv)
         printf("  stable              %s\n", r.stable ? "yes" : "no");
         printf("  |u| max             %.3f V\n", r.u_max_abs_v);
         printf("  chatter RMS         %.4f V\n", r.chatter_rms_v);
+        printf("  max |theta|         %.4f rad%s\n", r.max_abs_theta_rad,
+               r.nonfinite ? " (non-finite values seen)" : "");
+        if (r.faults_latched != 0u || r.inject_tick >= 0) {
+            printf("  faults             ");
+            for (uint32_t b = 0; b < 16u; ++b) {
+                if ((r.faults_latched & (1u << b)) != 0u) {
+                    printf(" %s", mc_sup_fault_name((uint16_t)(1u << b)));
+                }
+            }
+            printf("%s\n  injected at tick %lld, detected %lld, reaction %lld\n",
+                   r.faults_latched == 0u ? " none" : "", (long long)r.inject_tick,
+                   (long long)r.detect_tick, (long long)r.fault_tick);
+        }
     }
     return 0;
 }

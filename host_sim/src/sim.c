@@ -52,6 +52,7 @@ void sim_opts_default(sim_opts_t *o)
     o->plant_v_scale = 1.0;
     o->plant_xi_scale = 1.0;
     o->plant_k_scale = 1.0;
+    o->faults = NULL;
 }
 
 const char *sim_vary_name(sim_vary_t v)
@@ -187,6 +188,54 @@ static void drive_tel(const sim_drive_t *d, sim_tel_t *t)
         t->s_rad_s = (double)f->s_rad_s;
         t->dac_code = f->dac_code;
     }
+}
+
+static void drive_set_host_alive(sim_drive_t *d, bool alive)
+{
+    if (d->arith == SIM_ARITH_FIXED) {
+        d->q.host_alive = alive;
+    } else {
+        d->f.host_alive = alive;
+    }
+}
+
+static uint16_t drive_latched(const sim_drive_t *d)
+{
+    return (d->arith == SIM_ARITH_FIXED) ? d->q.sup.sm.latched : d->f.sup.sm.latched;
+}
+
+static bool drive_ramping(const sim_drive_t *d)
+{
+    return (d->arith == SIM_ARITH_FIXED) ? d->q.ramping : d->f.ramping;
+}
+
+static void drive_set_cmd_timeout(sim_drive_t *d, uint32_t ticks)
+{
+    if (d->arith == SIM_ARITH_FIXED) {
+        mcq_sup_limits_t l = d->q.sup.lim;
+        l.cmd_timeout_ticks = ticks;
+        (void)mcq_app_set_sup_limits(&d->q, &l);
+    } else {
+        mc_sup_limits_t l = d->f.sup.lim;
+        l.cmd_timeout_ticks = ticks;
+        (void)mc_app_set_sup_limits(&d->f, &l);
+    }
+}
+
+/* Gaussian counts for the noise-burst fault (xorshift64* + Box-Muller);
+ * independent of the encoder's own noise stream. */
+static double fault_gauss(uint64_t *st)
+{
+    double u[2];
+    for (int i = 0; i < 2; ++i) {
+        uint64_t x = *st;
+        x ^= x >> 12;
+        x ^= x << 25;
+        x ^= x >> 27;
+        *st = x;
+        u[i] = ((double)((x * 2685821657736338717ull) >> 11) + 0.5) / 9007199254740992.0;
+    }
+    return sqrt(-2.0 * log(u[0])) * cos(2.0 * SIM_PI * u[1]);
 }
 
 /* A new move from where the reference stands (as a CAN move command
@@ -481,6 +530,30 @@ static int run_loop(const sim_opts_t *o, sim_result_t *r, sim_lockstep_t *ls, FI
     if (ls != NULL) {
         memset(ls, 0, sizeof *ls);
     }
+    const fault_list_t *fl = (ls == NULL && o->faults != NULL && o->faults->n > 0u) ? o->faults
+                                                                                    : NULL;
+    int64_t inject_tick = -1;
+    int64_t detect_tick = -1;
+    int64_t fault_tick = -1;
+    double max_abs_theta = 0.0;
+    bool nonfinite = false;
+    uint64_t fault_rng = o->noise_seed * 0x9E3779B97F4A7C15ull + 0x2545F4914F6CDD1Dull;
+    fault_effects_t fe_prev;
+    bool fe_have_prev = false;
+    const double j_base = plant.p.j_kg_m2;
+    double payload_now = 1.0;
+    if (fl != NULL) {
+        bool silence = false;
+        for (size_t i = 0; i < fl->n; ++i) {
+            if (inject_tick < 0 || (int64_t)fl->f[i].tick < inject_tick) {
+                inject_tick = (int64_t)fl->f[i].tick;
+            }
+            silence = silence || fl->f[i].kind == FAULT_HOST_SILENCE;
+        }
+        if (silence) {
+            drive_set_cmd_timeout(&drive, SIM_CMD_TIMEOUT_TICKS);
+        }
+    }
 
     if (csv != NULL) {
         fputs("t_s,theta_ref_rad,theta_rad,theta_meas_rad,omega_est_rad_s,u_v,s\n", csv);
@@ -509,7 +582,31 @@ static int run_loop(const sim_opts_t *o, sim_result_t *r, sim_lockstep_t *ls, FI
             }
         }
         const double theta = plant.theta_rad;
-        hal_host_set_encoder_counts(encoder_read(&enc, theta));
+        int32_t counts = encoder_read(&enc, theta);
+        double u_sat_v = plant.p.u_sat_v;
+        if (fl != NULL) {
+            fault_effects_t fe;
+            fault_effects(fl, k, plant.p.u_sat_v, counts, fe_have_prev ? &fe_prev : NULL, &fe);
+            fe_prev = fe;
+            fe_have_prev = true;
+            if (fe.enc_frozen) {
+                counts = fe.enc_frozen_counts;
+            }
+            counts = (int32_t)((uint32_t)counts + (uint32_t)fe.enc_offset_counts);
+            if (fe.enc_noise_rms > 0.0) {
+                counts += (int32_t)llround(fe.enc_noise_rms * fault_gauss(&fault_rng));
+            }
+            u_sat_v = fe.u_sat_v;
+            hal_host_set_amp_fault(fe.amp_fault_line);
+            if (fe.payload_factor != payload_now) {
+                payload_now = fe.payload_factor;
+                (void)plant_set_inertia(&plant, j_base * payload_now);
+            }
+            drive_set_host_alive(&drive, !fe.host_silent);
+        } else {
+            drive_set_host_alive(&drive, true);
+        }
+        hal_host_set_encoder_counts(counts);
         if (ls != NULL) {
             /* The shadow sees the same counts; the driver ticks last, so
              * its DAC code is the one the plant receives. */
@@ -551,9 +648,24 @@ static int run_loop(const sim_opts_t *o, sim_result_t *r, sim_lockstep_t *ls, FI
             ls->ticks++;
         }
 
+        if (inject_tick >= 0 && (int64_t)k >= inject_tick) {
+            if (detect_tick < 0 && drive_latched(&drive) != 0u) {
+                detect_tick = (int64_t)k;
+            }
+            if (fault_tick < 0 && (!hal_host_amp_enabled() || drive_ramping(&drive))) {
+                fault_tick = (int64_t)k;
+            }
+        }
         const double ref = t.theta_ref_rad;
         const double e = ref - theta;
         const double u = t.u_v;
+        if (!isfinite(theta) || !isfinite(plant.omega_rad_s) || !isfinite(u) ||
+            !isfinite(t.omega_est_rad_s)) {
+            nonfinite = true;
+        }
+        if (fabs(theta) > max_abs_theta) {
+            max_abs_theta = fabs(theta);
+        }
         if (!isfinite(theta) || !isfinite(u) || fabs(theta) > bound_rad) {
             finite_bounded = false;
         }
@@ -573,8 +685,11 @@ static int run_loop(const sim_opts_t *o, sim_result_t *r, sim_lockstep_t *ls, FI
                     ref, theta, t.theta_meas_rad, t.omega_est_rad_s, u, t.s_rad_s);
         }
 
-        const double u_applied =
+        double u_applied =
             hal_host_amp_enabled() ? (double)mc_out_dac_volts(hal_host_dac_code()) : 0.0;
+        /* Supply sag: the amplifier saturates lower (the plant also clamps
+         * at its healthy u_sat_v). */
+        u_applied = u_applied > u_sat_v ? u_sat_v : (u_applied < -u_sat_v ? -u_sat_v : u_applied);
         plant_step(&plant, u_applied, SIM_TICK_S);
         hal_host_advance_us(MC_TICK_US);
     }
@@ -593,6 +708,12 @@ static int run_loop(const sim_opts_t *o, sim_result_t *r, sim_lockstep_t *ls, FI
         r->chatter_rms_v = chatter_rms(u_hist, n);
         r->final_theta_rad = plant.theta_rad;
         r->ticks = n;
+        r->faults_latched = drive_latched(&drive);
+        r->inject_tick = inject_tick;
+        r->detect_tick = detect_tick;
+        r->fault_tick = fault_tick;
+        r->max_abs_theta_rad = max_abs_theta;
+        r->nonfinite = nonfinite;
     }
     free(u_hist);
     return 0;
@@ -621,4 +742,29 @@ void sim_print_json(FILE *f, const sim_opts_t *o, const sim_result_t *r, const c
             (unsigned long long)o->noise_seed, o->counts_per_rev, r->max_error_pct,
             r->final_error_counts, r->stable ? "true" : "false", r->u_max_abs_v,
             r->chatter_rms_v, extra != NULL ? extra : "");
+}
+
+void sim_fault_json(const sim_result_t *r, char *buf, size_t len)
+{
+    size_t at = 0u;
+    int w = snprintf(buf, len, ", \"faults\": [");
+    at = (w > 0 && (size_t)w < len) ? (size_t)w : len;
+    bool first = true;
+    for (uint32_t b = 0; b < 16u && at < len; ++b) {
+        const uint16_t bit = (uint16_t)(1u << b);
+        if ((r->faults_latched & bit) != 0u) {
+            w = snprintf(buf + at, len - at, "%s\"%s\"", first ? "" : ", ",
+                         mc_sup_fault_name(bit));
+            at += (w > 0) ? (size_t)w : 0u;
+            first = false;
+        }
+    }
+    if (at < len) {
+        (void)snprintf(buf + at, len - at,
+                       "], \"fault_mask\": %u, \"inject_tick\": %lld, \"detect_tick\": %lld, "
+                       "\"fault_tick\": %lld, \"max_abs_theta_rad\": %.6g, \"nonfinite\": %s",
+                       (unsigned)r->faults_latched, (long long)r->inject_tick,
+                       (long long)r->detect_tick, (long long)r->fault_tick, r->max_abs_theta_rad,
+                       r->nonfinite ? "true" : "false");
+    }
 }

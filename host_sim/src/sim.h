@@ -9,6 +9,7 @@
 #include <stdint.h>
 #include <stdio.h>
 
+#include "fault.h"
 #include "mc_config.h"
 #include "mcq_config.h"
 
@@ -37,7 +38,14 @@ typedef struct {
     double plant_xi_scale;
     double plant_k_scale;
     sim_arith_t arith;
+    /* Fault injection (--fault, host_sim/src/fault.h); NULL or empty: none.
+     * With a host_silence fault the drive gets a command timeout of
+     * SIM_CMD_TIMEOUT_TICKS; otherwise the harness is the host and counts
+     * as alive every tick. */
+    const fault_list_t *faults;
 } sim_opts_t;
+
+#define SIM_CMD_TIMEOUT_TICKS 100u
 
 typedef struct {
     double max_error_pct;       /* 100 max|theta* - theta| / Theta, true theta */
@@ -47,7 +55,19 @@ typedef struct {
     double chatter_rms_v;       /* RMS of u minus its centred 21-sample mean */
     double final_theta_rad;
     uint32_t ticks;
+    /* Supervisor and fault injection. */
+    uint16_t faults_latched;    /* MC_FAULT_* latched at the end of the run */
+    int64_t inject_tick;        /* first injected fault's tick, -1: none */
+    int64_t detect_tick;        /* first tick >= inject_tick with a latched fault, -1 */
+    int64_t fault_tick;         /* first tick >= inject_tick the HAL shows the reaction
+                                   (amplifier off, or the fault ramp driving the DAC), -1 */
+    double max_abs_theta_rad;   /* max |theta| of the plant */
+    bool nonfinite;             /* any NaN/inf in theta, omega, u */
 } sim_result_t;
+
+/* The fault-related fields of r as JSON members (", \"faults\": [...], ...")
+ * into buf; for sim_print_json's extra. */
+void sim_fault_json(const sim_result_t *r, char *buf, size_t len);
 
 /* Defaults: delta 1, design, paper, move of 1 rad in 1 s, 8 s run, no
  * noise, 90,000 counts/rev, one plant sub-step, plant scales 1, float

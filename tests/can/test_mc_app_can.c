@@ -107,6 +107,17 @@ static void set_param(mc_can_param_t id, float v)
     inject(&f);
 }
 
+/* n ticks with an ideal plant: the encoder reads the last reference (no
+ * plant here; a count that never moves while the drive pushes would be,
+ * rightly, an encoder_stale fault). */
+static void run_following(uint32_t n)
+{
+    for (uint32_t i = 0; i < n; ++i) {
+        hal_host_set_encoder_counts((int32_t)lroundf(app.tel.theta_ref_rad / app.rad_per_count));
+        run_ticks(1, MC_CAN_MSG_ACK, NULL);
+    }
+}
+
 static mc_can_heartbeat_t hb_decode(const hal_can_frame_t *f)
 {
     mc_can_heartbeat_t h;
@@ -159,9 +170,10 @@ static void test_enable_move_disable(void **s)
     mc_can_enc_move(&f, NODE, &m);
     inject(&f);
     expect_ack(MC_CAN_MSG_MOVE);
-    run_ticks(99, MC_CAN_MSG_ACK, NULL);
+    run_following(99);
     assert_true(app.tel.theta_ref_rad > 0.2f && app.tel.theta_ref_rad < 0.3f); /* mid-move */
-    run_ticks(150, MC_CAN_MSG_ACK, NULL);
+    run_following(150);
+    assert_int_equal(ac.state, MC_CAN_STATE_ENABLED);
     assert_true(fabsf(app.tel.theta_ref_rad - 0.5f) < 1e-6f);
 
     inject_empty(MC_CAN_MSG_DISABLE);
