@@ -35,3 +35,4 @@ add_subdirectory(hil)
 
 add_subdirectory(fixed)
 add_subdirectory(eigen)
+add_subdirectory(fault)
