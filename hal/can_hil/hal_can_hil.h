@@ -12,6 +12,10 @@
  *  - An encoder frame whose tick equals the last one seen is a plant
  *    retransmission: the port re-sends the last HIL_DAC frame instead of
  *    running the tick again (hal_can_hil_on_frame returns RESEND).
+ *  - An encoder frame for a tick at most HAL_CAN_HIL_REORDER_WINDOW older
+ *    than the last one arrived out of order: dropped (counted in enc_old),
+ *    so a reordered bus never runs the tick on an older sample. A larger
+ *    step back is a plant restart and is taken as a new sample.
  *  - Frames other than HIL_ENC for this node queue for hal_can_recv
  *    (HAL_CAN_HIL_QUEUE deep; overflow drops the new frame and counts it).
  */
@@ -23,6 +27,7 @@
 #include "hal.h"
 
 #define HAL_CAN_HIL_QUEUE 64u
+#define HAL_CAN_HIL_REORDER_WINDOW 16u
 
 typedef struct {
     /* Put a frame on the bus; 0 sent, non-zero dropped. */
@@ -54,6 +59,7 @@ void hal_can_hil_note_overrun(void);
 typedef struct {
     uint32_t enc_frames;
     uint32_t enc_resends;
+    uint32_t enc_old;       /* out-of-order encoder samples dropped */
     uint32_t rx_dropped;
     uint32_t tx_dropped;
     uint32_t last_tick;

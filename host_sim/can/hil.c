@@ -10,6 +10,7 @@
 #include "cli.h"
 #include "encoder.h"
 #include "hil.h"
+#include "fault.h"
 #include "mc_can.h"
 #include "mc_config.h"
 #include "mc_out.h"
@@ -42,6 +43,10 @@ void hil_usage(FILE *f)
           "  --start-timeout S    wait this long for the drive's first answer (10)\n"
           "  --inject-loss N      fault injection: lose the encoder frame of every N-th\n"
           "                       tick and a DAC frame in between (0 = off)\n"
+          "  --fault KIND@T:N     (repeatable) N encoder frames from T s: can_lost (first\n"
+          "                       copy lost), can_late (sent one tick late), can_dup\n"
+          "                       (sent twice), can_reorder (the previous tick's frame\n"
+          "                       re-delivered after this one) (docs/safety.md)\n"
           "  --json               print the result as one JSON object on stdout\n"
           "busload options: --bitrate BPS (1000000) --tel-rate HZ (1000)\n",
           f);
@@ -103,6 +108,7 @@ typedef struct {
     double start_timeout_s;
     uint32_t inject_loss;   /* 0 off; else lose frames of every N-th tick */
     bool json;
+    fault_list_t faults;    /* --fault, can_* kinds only */
 } hil_cfg_t;
 
 static int parse(int argc, char **argv, hil_cfg_t *h, sim_opts_t *o)
@@ -177,6 +183,16 @@ static int parse(int argc, char **argv, hil_cfg_t *h, sim_opts_t *o)
             }
         } else if (strcmp(a, "--amplitude") == 0) {
             rc = cli_parse_double(a, v, &o->amplitude_rad);
+        } else if (strcmp(a, "--fault") == 0) {
+            char ferr[200];
+            if (fault_parse(&h->faults, v, ferr, sizeof ferr) != 0) {
+                cli_error("%s", ferr);
+                rc = -1;
+            } else if (!fault_is_can(h->faults.f[h->faults.n - 1u].kind)) {
+                cli_error("hil --fault %s: only the can_* kinds act on the HIL transport "
+                          "(plant and encoder faults: host_sim run)", v);
+                rc = -1;
+            }
         } else if (strcmp(a, "--inject-loss") == 0) {
             rc = cli_parse_u32(a, v, &h->inject_loss);
             if (rc == 0 && h->inject_loss == 1u) {
@@ -211,6 +227,7 @@ typedef struct {
     uint32_t resends;       /* lockstep: encoder frames sent again */
     uint32_t ref_samples;   /* ticks with a TEL_REF frame from the drive */
     uint32_t injected;      /* frames lost on purpose (--inject-loss) */
+    uint32_t can_fault[4];  /* --fault frames lost, late, duplicated, reordered */
     uint32_t n_lat;
     uint32_t *lat_us;       /* encoder sent -> DAC received (kernel timestamp) */
     double period_sum, period_sq, period_max_abs;
@@ -220,7 +237,14 @@ typedef struct {
 
 int hil_main(int argc, char **argv)
 {
-    hil_cfg_t h = {NULL, 1u, HIL_LOCKSTEP, 10.0, 0u, false};
+    static hil_cfg_t h;
+    h.iface = NULL;
+    h.node = 1u;
+    h.sync = HIL_LOCKSTEP;
+    h.start_timeout_s = 10.0;
+    h.inject_loss = 0u;
+    h.json = false;
+    h.faults.n = 0u;
     sim_opts_t o;
     sim_opts_default(&o);
     if (parse(argc, argv, &h, &o) != 0) {
@@ -271,6 +295,7 @@ int hil_main(int argc, char **argv)
     bool finite_bounded = true;
     double u_hold = 0.0;
     uint64_t t0 = 0, prev_send = 0;
+    int32_t prev_counts = 0;
     int rc = 0;
 
     for (uint32_t k = 0; k < n && rc == 0; ++k) {
@@ -279,8 +304,21 @@ int hil_main(int argc, char **argv)
         const mc_can_hil_enc_t e = {k, counts};
         hal_can_frame_t ef;
         mc_can_enc_hil_enc(&ef, h.node, &e);
+        /* --fault can_*: which kind acts on this tick's encoder frame. */
+        bool f_lost = false, f_late = false, f_dup = false, f_reorder = false;
+        for (size_t fi = 0; fi < h.faults.n; ++fi) {
+            const fault_t *ft = &h.faults.f[fi];
+            if (k < ft->tick || (double)(k - ft->tick) >= ft->arg) {
+                continue;
+            }
+            f_lost = f_lost || ft->kind == FAULT_CAN_LOST;
+            f_late = f_late || ft->kind == FAULT_CAN_LATE;
+            f_dup = f_dup || ft->kind == FAULT_CAN_DUP;
+            f_reorder = f_reorder || (ft->kind == FAULT_CAN_REORDER && k > 0u);
+        }
         if (k > 0u) {
-            sleep_until_mono_us(t0 + (uint64_t)k * HIL_TICK_US);
+            /* late: the frame leaves one tick period after it was due */
+            sleep_until_mono_us(t0 + (uint64_t)k * HIL_TICK_US + (f_late ? HIL_TICK_US : 0u));
         }
         const uint64_t sent_mono = mono_us();
         const uint64_t sent_real = mc_tp_now_us();
@@ -300,9 +338,27 @@ int hil_main(int argc, char **argv)
         bool lose_dac = h.inject_loss > 0u && k % h.inject_loss == h.inject_loss / 2u - 1u;
         if (lose_enc) {
             s.injected++;
+        } else if (f_lost) {
+            s.can_fault[0]++; /* first copy lost; lockstep re-sends it after 20 ms */
         } else {
             (void)mc_tp_send(&tp, &ef);
+            if (f_dup) {
+                (void)mc_tp_send(&tp, &ef);
+                s.can_fault[2]++;
+            }
+            if (f_reorder) {
+                /* the previous tick's frame arrives after this one */
+                const mc_can_hil_enc_t old = {k - 1u, prev_counts};
+                hal_can_frame_t of;
+                mc_can_enc_hil_enc(&of, h.node, &old);
+                (void)mc_tp_send(&tp, &of);
+                s.can_fault[3]++;
+            }
         }
+        if (f_late) {
+            s.can_fault[1]++;
+        }
+        prev_counts = counts;
         s.enc_sent++;
 
         bool got = false, have_ref = false;
@@ -435,10 +491,13 @@ int hil_main(int argc, char **argv)
                    ", \"hil\": {\"iface\": \"%.64s\", \"sync\": \"%s\", \"ticks\": %u, "
                    "\"ref_samples\": %u, \"late\": %u, \"stale\": %u, \"resends\": %u, "
                    "\"injected_losses\": %u, "
+                   "\"can_faults\": {\"lost\": %u, \"late\": %u, \"duplicated\": %u, "
+                   "\"reordered\": %u}, "
                    "\"latency_us\": {\"min\": %u, \"mean\": %.1f, \"p50\": %u, \"p99\": %u, "
                    "\"max\": %u}, \"period_jitter_us\": {\"std\": %.1f, \"max_abs\": %.1f}}",
                    h.iface, h.sync == HIL_FREE ? "free" : "lockstep", n, s.ref_samples, s.late,
-                   s.stale, s.resends, s.injected, lmin, lmean, lp50, lp99, lmax, pstd, s.period_max_abs);
+                   s.stale, s.resends, s.injected, s.can_fault[0], s.can_fault[1], s.can_fault[2],
+                   s.can_fault[3], lmin, lmean, lp50, lp99, lmax, pstd, s.period_max_abs);
     if (h.json) {
         sim_print_json(stdout, &o, &r, extra);
         fputc('\n', stdout);

@@ -34,9 +34,10 @@ def main():
         return 77
     bindir, tool, opts = sys.argv[1], sys.argv[2], sys.argv[3:]
     sil_opts = [o for o in opts]
-    if "--inject-loss" in sil_opts:  # a HIL-only option
-        i = sil_opts.index("--inject-loss")
-        del sil_opts[i:i + 2]
+    for hil_only in ("--inject-loss", "--fault"):  # options of the HIL transport
+        while hil_only in sil_opts:
+            i = sil_opts.index(hil_only)
+            del sil_opts[i:i + 2]
     sil = subprocess.run([os.path.join(bindir, "host_sim"), "run", "--json", "--duration", "3"]
                          + sil_opts, capture_output=True, text=True, timeout=120)
     if sil.returncode != 0:
@@ -82,6 +83,20 @@ def main():
     if "--inject-loss" in opts and h["injected_losses"] < 50:
         print("fault injection did not happen")
         ok = False
+    if "--fault" in opts:
+        # CAN frame faults (tests/fault): each must have hit the bus, and the
+        # drive must keep tracking as in SIL (a supervisor fault would cut
+        # the amplifier and the comparison below would fail).
+        cf = h["can_faults"]
+        print("CAN faults injected: %s" % cf)
+        for i, o in enumerate(opts):
+            if o == "--fault":
+                kind = opts[i + 1].split("@")[0]
+                key = {"can_lost": "lost", "can_late": "late", "can_dup": "duplicated",
+                       "can_reorder": "reordered"}[kind]
+                if cf[key] < 1:
+                    print("fault %s was not injected" % opts[i + 1])
+                    ok = False
     if hil["stable"] != sil["stable"]:
         print("stable differs")
         ok = False
