@@ -1,6 +1,7 @@
 # CAN protocol, parameter record and the application's CAN service.
 mc_add_cmocka_test(test_mc_can SOURCES test_mc_can.c LIBS mc_can LABELS can)
 mc_add_cmocka_test(test_mc_app_can SOURCES test_mc_app_can.c LIBS mc_app_can hal_port LABELS can)
+mc_add_cmocka_test(test_hal_can_hil SOURCES test_hal_can_hil.c LIBS hal_port_can_hil LABELS can)
 
 add_executable(mc_can_dump mc_can_dump.c)
 target_link_libraries(mc_can_dump PRIVATE mc_can)
