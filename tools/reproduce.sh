@@ -33,6 +33,8 @@ echo "==> figures and report"
 /usr/bin/python3 tools/plot_sweep.py out/sweep_paper_payload.json out --prefix fig_payload
 /usr/bin/python3 tools/plot_sweep.py out/sweep_robust_design.json out --prefix fig_robust
 /usr/bin/python3 tools/plot_sweep.py out/sweep_pid_design.json out --prefix fig_pid
+echo "==> reliability section (fault matrix, SIL + HIL CAN faults; docs/safety.md)"
+/usr/bin/python3 tools/reliability.py out --hil
 /usr/bin/python3 tools/report.py out
 
 echo

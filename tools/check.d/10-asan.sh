@@ -4,4 +4,5 @@ set -euo pipefail
 cd "$(dirname "$0")/../.."
 cmake --preset host-asan >/dev/null
 cmake --build --preset host-asan
-ctest --preset host-asan
+# The summary feeds out/reliability.md (tools/reliability.py).
+ctest --preset host-asan 2>&1 | tee build/host-asan/ctest_summary.txt
