@@ -88,8 +88,13 @@ def test_parameters_persist_and_fall_back(chain, tmp_path):
     raw[12] ^= 0x01  # a bit of a value: CRC no longer matches
     open(store, "wb").write(raw)
     c = chain(store=store)
-    assert "parameters: corrupt_defaults" in c.tool("status").stdout
+    st = c.tool("status").stdout
+    assert "parameters: corrupt_defaults" in st
+    # A corrupt record latches a fault the host must clear (docs/safety.md).
+    assert "node 1: fault, faults: param_record_corrupt" in st
     assert "lambda = 30" in c.tool("get", "lambda").stdout
+    c.tool("clear")
+    assert "node 1: disabled, faults: none" in c.tool("status").stdout
     c.close()
 
     raw[12] ^= 0x01
@@ -105,7 +110,7 @@ def test_command_timeout_faults_the_drive(chain):
     c.tool("enable")
     time.sleep(1.0)
     r = c.tool("status")
-    assert "node 1: fault, faults: timeout" in r.stdout
+    assert "node 1: fault, faults: command_timeout" in r.stdout
     r = c.tool("enable", check=False)
     assert r.returncode == 1 and "wrong_state (enable)" in r.stderr
     c.tool("clear")
@@ -129,7 +134,7 @@ def test_move_wait_keeps_the_drive_alive(chain):
             mover.kill()
             mover.wait(timeout=5)
     time.sleep(1.6)  # the mover has gone: now the timeout fires
-    assert "faults: timeout" in c.tool("status").stdout
+    assert "faults: command_timeout" in c.tool("status").stdout
 
 
 def test_log_csv_and_plot(chain, tmp_path):
