@@ -100,3 +100,24 @@ int cli_parse_u32(const char *opt, const char *text, uint32_t *out)
     *out = (uint32_t)v;
     return 0;
 }
+
+int cli_parse_choice(const char *opt, const char *text, const char *const *names, int n,
+                     int *idx)
+{
+    for (int i = 0; i < n; ++i) {
+        if (text != NULL && strcmp(text, names[i]) == 0) {
+            *idx = i;
+            return 0;
+        }
+    }
+    char list[160] = "";
+    size_t used = 0u;
+    for (int i = 0; i < n && used < sizeof list; ++i) {
+        const int w = snprintf(list + used, sizeof list - used, "%s%s", i > 0 ? ", " : "",
+                               names[i]);
+        used += (w > 0) ? (size_t)w : 0u;
+    }
+    cli_error("%s: unknown value '%s' (one of: %s)", opt, text != NULL ? text : "(nothing)",
+              list);
+    return -1;
+}

@@ -13,6 +13,11 @@ int cli_parse_double(const char *opt, const char *text, double *out);
 int cli_parse_u64(const char *opt, const char *text, uint64_t *out);
 int cli_parse_u32(const char *opt, const char *text, uint32_t *out);
 
+/* One of the n names: stores its index in *idx. Otherwise prints
+ * "OPT: unknown value 'TEXT' (one of: a, b, c)" and returns -1. */
+int cli_parse_choice(const char *opt, const char *text, const char *const *names, int n,
+                     int *idx);
+
 /* Print "host_sim: error: ..." to stderr (printf-style). */
 void cli_error(const char *fmt, ...) __attribute__((format(printf, 1, 2)));
 

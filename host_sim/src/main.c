@@ -110,79 +110,36 @@ static void usage(FILE *f)
     hil_usage(f);
 }
 
-static int parse_vary(const char *v, sim_vary_t *out)
+/* Names of the enumerated options, in enum order. */
+static const char *const vary_names[] = {"design", "payload"};
+static const char *const traj_names[] = {"move", "sine", "multi"};
+static const char *const arith_names[] = {"float", "fixed"};
+
+static int parse_enum(const char *opt, const char *v, const char *const *names, int n, int *out)
 {
-    if (v != NULL && strcmp(v, "design") == 0) {
-        *out = SIM_VARY_DESIGN;
-        return 0;
+    int idx = 0;
+    if (cli_parse_choice(opt, v, names, n, &idx) != 0) {
+        return -1;
     }
-    if (v != NULL && strcmp(v, "payload") == 0) {
-        *out = SIM_VARY_PAYLOAD;
-        return 0;
-    }
-    cli_error("--vary takes design or payload, not '%s'", v ? v : "(nothing)");
-    return -1;
+    *out = idx;
+    return 0;
 }
 
-static int parse_controller(const char *v, int *out)
-{
-    static const char *const names[] = {"paper", "robust", "pid"};
-    for (int i = 0; i < 3; ++i) {
-        if (v != NULL && strcmp(v, names[i]) == 0) {
-            *out = i;
-            return 0;
-        }
-    }
-    cli_error("--controller: unknown controller '%s' (available: paper, robust, pid)",
-              v ? v : "(nothing)");
-    return -1;
-}
-
-static int parse_arith(const char *v, sim_arith_t *out)
-{
-    if (v != NULL && strcmp(v, "float") == 0) {
-        *out = SIM_ARITH_FLOAT;
-        return 0;
-    }
-    if (v != NULL && strcmp(v, "fixed") == 0) {
-        *out = SIM_ARITH_FIXED;
-        return 0;
-    }
-    cli_error("--arith takes float or fixed, not '%s'", v ? v : "(nothing)");
-    return -1;
-}
-
-static int parse_traj(const char *v, sim_traj_t *out)
-{
-    if (v != NULL && strcmp(v, "move") == 0) {
-        *out = SIM_TRAJ_MOVE;
-        return 0;
-    }
-    if (v != NULL && strcmp(v, "sine") == 0) {
-        *out = SIM_TRAJ_SINE;
-        return 0;
-    }
-    if (v != NULL && strcmp(v, "multi") == 0) {
-        *out = SIM_TRAJ_MULTI;
-        return 0;
-    }
-    cli_error("--trajectory takes move, sine or multi, not '%s'", v ? v : "(nothing)");
-    return -1;
-}
-
-/* Options shared by run and sweep; returns 1 if argv[*i] was one of them
- * (consuming its value), 0 if not, -1 on a bad value. */
 static int parse_common(int argc, char **argv, int *i, sim_opts_t *o, bool *move_time_set)
 {
     const char *a = argv[*i];
     const char *val = (*i + 1 < argc) ? argv[*i + 1] : NULL;
     int rc = 0;
     if (strcmp(a, "--vary") == 0) {
-        rc = parse_vary(val, &o->vary);
+        int v = 0;
+        rc = parse_enum(a, val, vary_names, 2, &v);
+        o->vary = (sim_vary_t)v;
     } else if (strcmp(a, "--controller") == 0) {
-        rc = parse_controller(val, &o->controller);
+        rc = parse_enum(a, val, sim_controller_names, SIM_CONTROLLERS, &o->controller);
     } else if (strcmp(a, "--arith") == 0) {
-        rc = parse_arith(val, &o->arith);
+        int v = 0;
+        rc = parse_enum(a, val, arith_names, 2, &v);
+        o->arith = (sim_arith_t)v;
     } else if (strcmp(a, "--noise-counts") == 0) {
         rc = cli_parse_double(a, val, &o->noise_counts);
         if (rc == 0 && o->noise_counts < 0.0) {
@@ -198,7 +155,9 @@ static int parse_common(int argc, char **argv, int *i, sim_opts_t *o, bool *move
             rc = -1;
         }
     } else if (strcmp(a, "--trajectory") == 0) {
-        rc = parse_traj(val, &o->trajectory);
+        int v = 0;
+        rc = parse_enum(a, val, traj_names, 3, &v);
+        o->trajectory = (sim_traj_t)v;
     } else if (strcmp(a, "--amplitude") == 0) {
         rc = cli_parse_double(a, val, &o->amplitude_rad);
         if (rc == 0 && !(fabs(o->amplitude_rad) > 0.0 && fabs(o->amplitude_rad) <= 100.0)) {

@@ -310,20 +310,6 @@ static void usage_mc(FILE *f)
           f);
 }
 
-static int parse_controller_mc(const char *v, int *out)
-{
-    static const char *const names[] = {"paper", "robust", "pid"};
-    for (int i = 0; i < 3; ++i) {
-        if (v != NULL && strcmp(v, names[i]) == 0) {
-            *out = i;
-            return 0;
-        }
-    }
-    cli_error("--controller: unknown controller '%s' (available: paper, robust, pid)",
-              v ? v : "(nothing)");
-    return -1;
-}
-
 static void print_pct(FILE *f, const char *name, const montecarlo_pct_t *p)
 {
     fprintf(f, "\"%s\": {\"p50\": %.6g, \"p90\": %.6g, \"p99\": %.6g, \"max\": %.6g}", name,
@@ -364,7 +350,7 @@ int montecarlo_main(int argc, char **argv)
             }
             i++;
         } else if (strcmp(a, "--controller") == 0) {
-            if (parse_controller_mc(val, &controller) != 0) {
+            if (cli_parse_choice(a, val, sim_controller_names, SIM_CONTROLLERS, &controller) != 0) {
                 return 2;
             }
             i++;

@@ -65,18 +65,15 @@ const char *sim_traj_name(sim_traj_t t)
     return (t == SIM_TRAJ_SINE) ? "sine" : ((t == SIM_TRAJ_MULTI) ? "multi" : "move");
 }
 
+/* Index = mc_ctrl_mode_t value. */
+const char *const sim_controller_names[SIM_CONTROLLERS] = {"paper", "robust", "pid"};
+_Static_assert(MC_CTRL_PAPER == 0 && MC_CTRL_ROBUST == 1 && MC_CTRL_PID == 2,
+               "sim_controller_names follows mc_ctrl_mode_t");
+
 const char *sim_controller_name(int controller)
 {
-    switch (controller) {
-    case (int)MC_CTRL_PAPER:
-        return "paper";
-    case (int)MC_CTRL_ROBUST:
-        return "robust";
-    case (int)MC_CTRL_PID:
-        return "pid";
-    default:
-        return "unknown";
-    }
+    return (controller >= 0 && controller < SIM_CONTROLLERS) ? sim_controller_names[controller]
+                                                              : "unknown";
 }
 
 const char *sim_arith_name(sim_arith_t a)

@@ -74,6 +74,10 @@ void sim_fault_json(const sim_result_t *r, char *buf, size_t len);
  * arithmetic. */
 void sim_opts_default(sim_opts_t *o);
 
+/* Controller names in mc_ctrl_mode_t order, for options and JSON. */
+#define SIM_CONTROLLERS 3
+extern const char *const sim_controller_names[SIM_CONTROLLERS];
+
 /* Names for JSON and tables. */
 const char *sim_vary_name(sim_vary_t v);
 const char *sim_traj_name(sim_traj_t t);

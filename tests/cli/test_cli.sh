@@ -44,9 +44,9 @@ expect 2 "not a finite number" -- "$HS" run --delta abc
 expect 2 "not a finite number" -- "$HS" run --delta 1/0
 expect 2 "not a finite number" -- "$HS" run --delta 2x
 expect 2 "needs a value" -- "$HS" run --delta
-expect 2 "design or payload" -- "$HS" run --vary sideways
-expect 2 "unknown controller 'warp'" -- "$HS" run --controller warp
-expect 2 "move, sine or multi" -- "$HS" run --trajectory square
+expect 2 "--vary: unknown value .sideways. \(one of: design, payload\)" -- "$HS" run --vary sideways
+expect 2 "--controller: unknown value .warp. \(one of: paper, robust, pid\)" -- "$HS" run --controller warp
+expect 2 "--trajectory: unknown value .square. \(one of: move, sine, multi\)" -- "$HS" run --trajectory square
 expect 2 "noise-counts must be >= 0" -- "$HS" run --noise-counts -1
 expect 2 "non-negative integer" -- "$HS" run --noise-seed -4
 expect 2 "duration must be" -- "$HS" run --duration 0

@@ -19,7 +19,7 @@ foreach(arith float fixed)
 endforeach()
 add_test(NAME cli_arith_rejects_unknown COMMAND host_sim run --arith double)
 set_tests_properties(cli_arith_rejects_unknown PROPERTIES LABELS "fixed"
-    PASS_REGULAR_EXPRESSION "--arith takes float or fixed, not .double.")
+    PASS_REGULAR_EXPRESSION "--arith: unknown value .double. \\(one of: float, fixed\\)")
 
 # The sine reference through both paths (not part of the paper's sweep).
 add_test(NAME equiv_sine COMMAND host_sim equiv --trajectory sine)
