@@ -43,6 +43,7 @@ add_library(mcq_core STATIC
     core/mcq_traj.c
     core/mcq_smc.c
     core/mcq_pid.c
+    core/mcq_rsmc.c
     core/mcq_out.c
 )
 target_include_directories(mcq_core PUBLIC core)

@@ -63,6 +63,17 @@ mc_status_t mc_drive_config_to_float(const mcq_config_t *q, mc_config_t *f)
     f->pid_pos_kp_1_s = (float)q->pid_pos_kp_milli_1_s * 1e-3f;
     f->pid_vel_bw_rad_s = (float)q->pid_vel_bw_mrad_s * 1e-3f;
     f->pid_vel_ti_s = (float)q->pid_vel_ti_us * 1e-6f;
+    f->xi_nm = (float)q->xi_unm * 1e-6f;
+    f->rob_lambda_rad_s = (float)q->rob_lambda_mrad_s * 1e-3f;
+    f->rob_k_rad_s = (float)q->rob_k_mrad_s * 1e-3f;
+    f->rob_wo_rad_s = (float)q->rob_wo_mrad_s * 1e-3f;
+    f->rob_adapt_s3_rad2 = (float)q->rob_adapt_milli * 1e-3f;
+    f->rob_adapt_max_1_s = (float)q->rob_adapt_max_milli_1_s * 1e-3f;
+    f->rob_j0_ratio = (float)q->rob_j0_ratio_ppm * 1e-6f;
+    f->rob_fric_eps_rad_s = (float)q->rob_fric_eps_urad_s * 1e-6f;
+    f->rob_j_ref_kg_m2 = (float)q->rob_j_ref_nkgm2 * 1e-9f;
+    f->rob_tau_per_j_s = (float)q->rob_tau_per_j_us * 1e-6f;
+    f->rob_tau_max_s = (float)q->rob_tau_max_us * 1e-6f;
     return mc_config_validate(f);
 }
 

@@ -26,6 +26,9 @@ mc_status_t mcq_app_init(mcq_app_t *app, const mcq_config_t *cfg)
     if (st == MC_OK) {
         st = mcq_pid_init(&fresh.pid, cfg);
     }
+    if (st == MC_OK) {
+        st = mcq_rsmc_init(&fresh.rsmc, cfg);
+    }
     if (st != MC_OK) {
         return st;
     }
@@ -48,6 +51,7 @@ mc_status_t mcq_app_start(mcq_app_t *app)
     mcq_vel_reset(&app->vel);
     mcq_smc_reset(&app->smc);
     mcq_pid_reset(&app->pid);
+    mcq_rsmc_reset(&app->rsmc);
     app->running = true;
     hal_amp_enable(true);
     return MC_OK;
@@ -92,10 +96,19 @@ void mcq_app_tick(void *ctx)
         .theta_meas_counts = tel->enc_counts,
         .omega_est_q8 = tel->omega_est_q8,
     };
-    /* mcq_config_validate admits PAPER and PID only. */
-    const mcq_ctrl_out_t out = (app->cfg.ctrl_mode == MC_CTRL_PID)
-                                   ? mcq_pid_step(&app->pid, &in)
-                                   : mcq_smc_step(&app->smc, &in);
+    mcq_ctrl_out_t out;
+    switch (app->cfg.ctrl_mode) {
+    case MC_CTRL_ROBUST:
+        out = mcq_rsmc_step(&app->rsmc, &in);
+        break;
+    case MC_CTRL_PID:
+        out = mcq_pid_step(&app->pid, &in);
+        break;
+    case MC_CTRL_PAPER:
+    default:
+        out = mcq_smc_step(&app->smc, &in);
+        break;
+    }
     tel->u_cmd_q24 = out.u_q24;
     tel->s_q16 = out.s_q16;
     tel->u_q24 = mcq_out_clamp_q24(out.u_q24, app->u_limit_q24);

@@ -14,6 +14,7 @@
 #include <stdint.h>
 #include "mcq_config.h"
 #include "mcq_pid.h"
+#include "mcq_rsmc.h"
 #include "mcq_smc.h"
 #include "mcq_traj.h"
 #include "mcq_vel.h"
@@ -35,6 +36,7 @@ typedef struct {
     mcq_traj_t traj;
     mcq_smc_t smc;          /* paper mode */
     mcq_pid_t pid;          /* PID baseline */
+    mcq_rsmc_t rsmc;        /* robust mode */
     int32_t u_limit_q24;
     bool running;
     uint32_t ticks;

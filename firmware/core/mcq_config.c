@@ -25,6 +25,17 @@ void mcq_config_default(mcq_config_t *cfg)
     cfg->pid_pos_kp_milli_1_s = 30000u; /* 30 /s */
     cfg->pid_vel_bw_mrad_s = 150000u;   /* 150 rad/s */
     cfg->pid_vel_ti_us = 27000u;        /* 27 ms */
+    cfg->xi_unm = 119000u;              /* 0.119 N m */
+    cfg->rob_lambda_mrad_s = 40000u;    /* 40 /s */
+    cfg->rob_k_mrad_s = 40000u;         /* 40 /s */
+    cfg->rob_wo_mrad_s = 250000u;       /* 250 rad/s */
+    cfg->rob_adapt_milli = 3000u;       /* 3 s^3/rad^2 */
+    cfg->rob_adapt_max_milli_1_s = 60000u; /* 60 /s */
+    cfg->rob_j0_ratio_ppm = 200000u;    /* 0.2 */
+    cfg->rob_fric_eps_urad_s = 4000u;   /* 0.004 rad/s */
+    cfg->rob_j_ref_nkgm2 = 68700u;      /* J */
+    cfg->rob_tau_per_j_us = 2000u;      /* 2 ms */
+    cfg->rob_tau_max_us = 20000u;       /* 20 ms */
 }
 
 static int in_range(uint32_t x, uint32_t lo, uint32_t hi)
@@ -51,11 +62,22 @@ mc_status_t mcq_config_validate(const mcq_config_t *cfg)
                    in_range(cfg->u_limit_mv, 1u, 10000u) &&
                    in_range(cfg->pid_pos_kp_milli_1_s, 1u, 10000000u) &&
                    in_range(cfg->pid_vel_bw_mrad_s, 1u, 1000000u) &&
-                   in_range(cfg->pid_vel_ti_us, 1000u, 100000000u);
+                   in_range(cfg->pid_vel_ti_us, 1000u, 100000000u) &&
+                   cfg->xi_unm <= 100000000u &&
+                   in_range(cfg->rob_lambda_mrad_s, 1u, 2000000u) &&
+                   in_range(cfg->rob_k_mrad_s, 1u, 2000000u) &&
+                   in_range(cfg->rob_wo_mrad_s, 1u, 500000u) &&
+                   cfg->rob_adapt_milli <= 1000000u &&
+                   cfg->rob_adapt_max_milli_1_s <= 1000000u &&
+                   in_range(cfg->rob_j0_ratio_ppm, 20000u, 50000000u) &&
+                   in_range(cfg->rob_fric_eps_urad_s, 1u, 10000000u) &&
+                   in_range(cfg->rob_j_ref_nkgm2, 1u, 100000000u) &&
+                   cfg->rob_tau_per_j_us <= 1000000u && cfg->rob_tau_max_us <= 1000000u;
     if (!ok) {
         return MC_ERR_RANGE;
     }
-    if (cfg->ctrl_mode != MC_CTRL_PAPER && cfg->ctrl_mode != MC_CTRL_PID) {
+    if (cfg->ctrl_mode != MC_CTRL_PAPER && cfg->ctrl_mode != MC_CTRL_ROBUST &&
+        cfg->ctrl_mode != MC_CTRL_PID) {
         return MC_ERR_RANGE;
     }
     if (cfg->traj_kind != MC_TRAJ_MOVE && cfg->traj_kind != MC_TRAJ_SINE &&

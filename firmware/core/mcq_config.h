@@ -35,19 +35,30 @@ typedef struct {
     uint32_t traj_duration_ms;     /* move duration / sine period [1, 3.6e6] */
     uint32_t enc_counts_per_rev;   /* [4, 524288]: velocity Q format range */
     uint32_t u_limit_mv;           /* |u| clamp, mV      [1, 10000] */
-    mc_ctrl_mode_t ctrl_mode;      /* MC_CTRL_PAPER or MC_CTRL_PID */
+    mc_ctrl_mode_t ctrl_mode;      /* MC_CTRL_PAPER, MC_CTRL_ROBUST or MC_CTRL_PID */
     /* PID baseline (mc_pid.h / mcq_pid.h). */
     uint32_t pid_pos_kp_milli_1_s; /* position gain, 1e-3 /s      [1, 1e7] */
     uint32_t pid_vel_bw_mrad_s;    /* velocity bandwidth, 1e-3 rad/s [1, 1e6] */
     uint32_t pid_vel_ti_us;        /* velocity integral time, us   [1000, 1e8] */
+    /* Design-model friction and the robust mode (mc_rsmc.h / mcq_rsmc.h). */
+    uint32_t xi_unm;               /* xi, 1e-6 N m                 [0, 1e8] */
+    uint32_t rob_lambda_mrad_s;    /* surface pole, 1e-3 /s        [1, 2e6] */
+    uint32_t rob_k_mrad_s;         /* reaching rate K, 1e-3 /s     [1, 2e6] */
+    uint32_t rob_wo_mrad_s;        /* observer pole, 1e-3 rad/s    [1, 5e5] (wo T <= 0.5) */
+    uint32_t rob_adapt_milli;      /* adaptation gain, 1e-3 s^3/rad^2 [0, 1e6] */
+    uint32_t rob_adapt_max_milli_1_s; /* |d ln J^/dt| limit, 1e-3 /s [0, 1e6] */
+    uint32_t rob_j0_ratio_ppm;     /* J^(0)/J_a, 1e-6              [2e4, 5e7] */
+    uint32_t rob_fric_eps_urad_s;  /* friction smoothing, 1e-6 rad/s [1, 1e7] */
+    uint32_t rob_j_ref_nkgm2;      /* output filter threshold J, 1e-9 kg m^2 [1, 1e8] */
+    uint32_t rob_tau_per_j_us;     /* filter tau per (J^/J_ref - 1), us [0, 1e6] */
+    uint32_t rob_tau_max_us;       /* filter tau limit, us         [0, 1e6] */
 } mcq_config_t;
 
 /* The defaults of mc_config_default() in these units. */
 void mcq_config_default(mcq_config_t *cfg);
 
 /* MC_OK, MC_ERR_NULL, or MC_ERR_RANGE for the first field outside the
- * range listed above (or an unknown enum value; the robust mode has no
- * fixed-point implementation and is rejected). */
+ * range listed above (or an unknown enum value). */
 mc_status_t mcq_config_validate(const mcq_config_t *cfg);
 
 #endif /* MCQ_CONFIG_H */

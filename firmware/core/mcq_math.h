@@ -31,6 +31,14 @@ int64_t mcq_rshift_round_s64(int64_t x, unsigned sh);
  * 32x32->64 multiplies (the M0 runtime's __aeabi_lmul) and shifts. */
 int64_t mcq_mul_s64_s32_rshift(int64_t a, int32_t b, unsigned sh);
 
+/* round(a * b / 2^sh), half away from zero, 1 <= sh <= 62, for two
+ * 64-bit operands (the robust controller's int64 gains times int64
+ * states). Scaling: the full 126-bit product of the magnitudes is formed
+ * from four 32x32 products, so the result is exactly rounded. Overflow:
+ * saturates to +/-(2^63 - 1) when the rounded result does not fit. Cost:
+ * four __aeabi_lmul and shifts, no divide. */
+int64_t mcq_mul_s64_s64_rshift(int64_t a, int64_t b, unsigned sh);
+
 /* q = round(2^30 * num / den) for 0 <= num <= den, den > 0; q in
  * [0, 2^30]. den (and num with it) is first normalised below 2^31 by a
  * right shift found with a 6-step binary search, then 31 iterations of

@@ -211,8 +211,10 @@ int equiv_main(int argc, char **argv)
                 o.controller = (int)MC_CTRL_PAPER;
             } else if (val != NULL && strcmp(val, "pid") == 0) {
                 o.controller = (int)MC_CTRL_PID;
+            } else if (val != NULL && strcmp(val, "robust") == 0) {
+                o.controller = (int)MC_CTRL_ROBUST;
             } else {
-                cli_error("--controller: the fixed-point path has paper and pid");
+                cli_error("--controller takes paper, robust or pid");
                 return 2;
             }
         } else if (strcmp(a, "--trajectory") == 0) {
@@ -233,7 +235,7 @@ int equiv_main(int argc, char **argv)
             rc = cli_parse_u64(a, val, &o.noise_seed);
         } else if (strcmp(a, "--help") == 0 || strcmp(a, "-h") == 0) {
             puts("usage: host_sim equiv [--vary design|payload|both] [--duration S]\n"
-                 "                      [--controller paper|pid] [--trajectory move|sine|multi]\n"
+                 "                      [--controller paper|robust|pid] [--trajectory move|sine|multi]\n"
                  "                      [--lockstep-ref float|double] [--noise-counts RMS]\n"
                  "                      [--noise-seed N]\n"
                  "see host_sim --help");

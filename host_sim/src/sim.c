@@ -117,6 +117,18 @@ int sim_config_to_fixed(const mc_config_t *f, mcq_config_t *q)
     rc |= to_u32((double)f->pid_pos_kp_1_s, 1e3, 1u, 10000000u, &q->pid_pos_kp_milli_1_s);
     rc |= to_u32((double)f->pid_vel_bw_rad_s, 1e3, 1u, 1000000u, &q->pid_vel_bw_mrad_s);
     rc |= to_u32((double)f->pid_vel_ti_s, 1e6, 1000u, 100000000u, &q->pid_vel_ti_us);
+    rc |= to_u32((double)f->xi_nm, 1e6, 0u, 100000000u, &q->xi_unm);
+    rc |= to_u32((double)f->rob_lambda_rad_s, 1e3, 1u, 2000000u, &q->rob_lambda_mrad_s);
+    rc |= to_u32((double)f->rob_k_rad_s, 1e3, 1u, 2000000u, &q->rob_k_mrad_s);
+    rc |= to_u32((double)f->rob_wo_rad_s, 1e3, 1u, 500000u, &q->rob_wo_mrad_s);
+    rc |= to_u32((double)f->rob_adapt_s3_rad2, 1e3, 0u, 1000000u, &q->rob_adapt_milli);
+    rc |= to_u32((double)f->rob_adapt_max_1_s, 1e3, 0u, 1000000u,
+                 &q->rob_adapt_max_milli_1_s);
+    rc |= to_u32((double)f->rob_j0_ratio, 1e6, 20000u, 50000000u, &q->rob_j0_ratio_ppm);
+    rc |= to_u32((double)f->rob_fric_eps_rad_s, 1e6, 1u, 10000000u, &q->rob_fric_eps_urad_s);
+    rc |= to_u32((double)f->rob_j_ref_kg_m2, 1e9, 1u, 100000000u, &q->rob_j_ref_nkgm2);
+    rc |= to_u32((double)f->rob_tau_per_j_s, 1e6, 0u, 1000000u, &q->rob_tau_per_j_us);
+    rc |= to_u32((double)f->rob_tau_max_s, 1e6, 0u, 1000000u, &q->rob_tau_max_us);
     q->traj_kind = f->traj_kind;
     q->enc_counts_per_rev = f->enc_counts_per_rev;
     q->ctrl_mode = f->ctrl_mode;
@@ -214,6 +226,12 @@ typedef struct {
     double last_ref_rad;
     bool pid;
     double kp_pos, kffa, kffv, kpvel, kit, integ;
+    /* Robust mode (mc_rsmc.c in double). */
+    bool rob;
+    double r_lambda, r_k, r_l1, r_l2, r_l3, r_kk, r_v, r_xi, r_n, r_g, r_gmax;
+    double r_jmin, r_jmax, r_j0, r_eps, r_jref, r_tpj, r_tmax;
+    double r_res, r_prev, r_om, r_d, r_j, r_uf, r_up, r_score;
+    bool r_primed;
     uint32_t n, tick;
     int32_t prev;
     bool primed;
@@ -235,6 +253,29 @@ static void dref_init(sim_dref_t *r, const mcq_config_t *q, int32_t counts0)
     r->gamma = (double)q->gamma_urad_s * 1e-6;
     r->u_lim = (double)q->u_limit_mv * 1e-3;
     r->pid = q->ctrl_mode == MC_CTRL_PID;
+    r->rob = q->ctrl_mode == MC_CTRL_ROBUST;
+    {
+        const double wo = (double)q->rob_wo_mrad_s * 1e-3;
+        r->r_lambda = (double)q->rob_lambda_mrad_s * 1e-3;
+        r->r_k = (double)q->rob_k_mrad_s * 1e-3;
+        r->r_l1 = 3.0 * wo;
+        r->r_l2 = 3.0 * wo * wo;
+        r->r_l3 = wo * wo * wo;
+        r->r_kk = k;
+        r->r_v = v;
+        r->r_xi = (double)q->xi_unm * 1e-6;
+        r->r_n = n;
+        r->r_g = (double)q->rob_adapt_milli * 1e-3;
+        r->r_gmax = (double)q->rob_adapt_max_milli_1_s * 1e-3;
+        r->r_jmin = j / 50.0;
+        r->r_jmax = j * 50.0;
+        r->r_j0 = j * (double)q->rob_j0_ratio_ppm * 1e-6;
+        r->r_eps = (double)q->rob_fric_eps_urad_s * 1e-6;
+        r->r_jref = (double)q->rob_j_ref_nkgm2 * 1e-9;
+        r->r_tpj = (double)q->rob_tau_per_j_us * 1e-6;
+        r->r_tmax = (double)q->rob_tau_max_us * 1e-6;
+        r->r_j = r->r_j0;
+    }
     r->kp_pos = (double)q->pid_pos_kp_milli_1_s * 1e-3;
     r->kffa = j * n / k;
     r->kffv = v * n / k;
@@ -245,6 +286,61 @@ static void dref_init(sim_dref_t *r, const mcq_config_t *q, int32_t counts0)
     r->amp = (double)q->traj_amplitude_urad * 1e-6;
     r->n = q->traj_duration_ms;
     r->dur_s = (double)r->n * 1e-3;
+}
+
+static double clampd(double x, double lo, double hi)
+{
+    return x < lo ? lo : (x > hi ? hi : x);
+}
+
+/* mc_rsmc_step in double, same order of operations. */
+static double dref_rsmc(sim_dref_t *r, double theta, double th_ref, double w_ref,
+                        double a_ref)
+{
+    const double t = SIM_TICK_S;
+    if (!r->r_primed) {
+        r->r_res = 0.0;
+        r->r_prev = theta;
+        r->r_primed = true;
+    }
+    const double jn = r->r_j * r->r_n;
+    const double b = r->r_kk / jn, a = r->r_v / r->r_j, mu = r->r_xi / jn;
+    double res = r->r_res - (theta - r->r_prev);
+    const double ez = -res;
+    res += t * r->r_l1 * ez;
+    r->r_om += t * r->r_l2 * ez;
+    r->r_d += t * r->r_l3 * ez;
+    const double e = (theta - th_ref) + res;
+    const double de = r->r_om - w_ref;
+    const double s = de + r->r_lambda * e;
+    const double a_cmd = a_ref - r->r_lambda * de - r->r_k * s;
+    const double w = w_ref - r->r_lambda * e;
+    const double fric = mu * w / (fabs(w) + r->r_eps);
+    const double u_raw = (a_cmd + a * r->r_om + fric - r->r_d) / b;
+    const double tau = clampd(r->r_tpj * (r->r_j / r->r_jref - 1.0), 0.0, r->r_tmax);
+    r->r_uf += (t / (t + tau)) * (u_raw - r->r_uf);
+    r->r_uf = clampd(r->r_uf, -r->u_lim, r->u_lim);
+    const double u = r->r_uf;
+    const double big = 0.3 * r->u_lim;
+    if ((u > big && r->r_up < -big) || (u < -big && r->r_up > big)) {
+        r->r_score += 1.0;
+    }
+    r->r_score *= 0.98;
+    if (r->r_score > 3.0) {
+        r->r_j = clampd(0.5 * r->r_j, r->r_jmin, r->r_jmax);
+        r->r_score = 0.0;
+    }
+    if (fabs(u) > big) {
+        r->r_up = u;
+    }
+    const bool moving = r->r_om * w_ref > 0.0 && fabs(r->r_om) > 0.02;
+    const double g = moving ? clampd(-r->r_g * r->r_d * a_ref, -r->r_gmax, r->r_gmax) : 0.0;
+    r->r_j = clampd(r->r_j * (1.0 + t * g), r->r_jmin, r->r_jmax);
+    const double accm = b * u - a * r->r_om - fric + r->r_d;
+    r->r_res = res + t * r->r_om + 0.5 * t * t * accm;
+    r->r_prev = theta;
+    r->r_om += t * accm;
+    return u;
 }
 
 static void dref_tick(sim_dref_t *r, int32_t counts, double *u_v)
@@ -288,6 +384,8 @@ static void dref_tick(sim_dref_t *r, int32_t counts, double *u_v)
         }
         r->integ = integ;
         u = pre + integ;
+    } else if (r->rob) {
+        u = dref_rsmc(r, theta, th, w, acc);
     } else {
         const double s = r->lambda * (theta - th) + (r->omega - w);
         u = r->k_eq * r->omega - r->rho * s / (fabs(s) + r->gamma);
@@ -396,11 +494,6 @@ static int make_config(const sim_opts_t *o, bool need_fixed, mc_config_t *cfg,
     if (!need_fixed) {
         mcq_config_default(qcfg); /* unused */
         return 0;
-    }
-    if (cfg->ctrl_mode != MC_CTRL_PAPER && cfg->ctrl_mode != MC_CTRL_PID) {
-        set_err(err, errlen,
-                "the fixed-point path implements the paper and pid controllers only");
-        return -1;
     }
     if (sim_config_to_fixed(cfg, qcfg) != 0) {
         set_err(err, errlen,

@@ -23,6 +23,7 @@ cflags=(-mcpu=cortex-m0 -mthumb -mfloat-abi=soft -O2 -std=c99 -ffreestanding
         -Wundef -Ifirmware/core -Ifirmware/app -Ihal/include)
 srcs=(firmware/core/mcq_math.c firmware/core/mcq_config.c firmware/core/mcq_vel.c
       firmware/core/mcq_traj.c firmware/core/mcq_smc.c firmware/core/mcq_pid.c
+      firmware/core/mcq_rsmc.c
       firmware/core/mcq_out.c
       firmware/app/mcq_app.c)
 objs=()

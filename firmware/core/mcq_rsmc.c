@@ -1,0 +1,245 @@
+#include "mcq_rsmc.h"
+
+#include <stddef.h>
+#include "mcq_math.h"
+
+/* The constants of mc_rsmc.c in the fixed path's units. */
+#define MCQ_RSMC_ADAPT_MIN_URAD_S 20000u  /* 0.02 rad/s */
+#define MCQ_RSMC_GUARD_LEAK_Q30 1052266988 /* round(0.98 2^30) */
+#define MCQ_RSMC_GUARD_TRIP_Q30 (3ll << 30)
+#define MCQ_RSMC_T_Q40 1099511628         /* round(1e-3 2^40) */
+#define MCQ_RSMC_HALF_T2_Q50 562949953    /* round(0.5e-6 2^50) */
+#define MCQ_RSMC_TERM_MAX_Q24 (1ll << 50) /* 6.7e7 V: far beyond any limit */
+
+/* X in 1e-9 V (s^k)/rad -> per count, Q48: X 2 pi 2^48 / (cpr 1e9). */
+static bool per_count_q48(uint64_t x_n, uint64_t cpr, uint64_t *out)
+{
+    return mcq_muldiv_u64(x_n, MCQ_TWO_PI_Q40 << 8, cpr * 1000000000u, 1ull << 62, out);
+}
+
+/* An angular rate in 1e-6 rad/s as counts/s Q16 (as mcq_smc's gamma_c). */
+static bool urad_s_to_counts_q16(uint64_t urad_s, uint64_t cpr, uint64_t *out)
+{
+    return mcq_muldiv_u64(urad_s * cpr, 1ull << 56, MCQ_TWO_PI_Q40 * 1000000u, 1ull << 40,
+                          out);
+}
+
+static uint32_t milli_to_q20(uint32_t m)
+{
+    /* m <= 2e6 (validated): < 2^31. */
+    return (uint32_t)((((uint64_t)m << 20) + 500u) / 1000u);
+}
+
+mc_status_t mcq_rsmc_init(mcq_rsmc_t *c, const mcq_config_t *cfg)
+{
+    if (c == NULL) {
+        return MC_ERR_NULL;
+    }
+    const mc_status_t st = mcq_config_validate(cfg);
+    if (st != MC_OK) {
+        return st;
+    }
+    mcq_rsmc_t g = {0};
+    const uint64_t cpr = cfg->enc_counts_per_rev;
+    const uint64_t wo = cfg->rob_wo_mrad_s;
+    const uint64_t jn = (uint64_t)cfg->design_j_nkgm2 * cfg->gear_ratio_milli;
+    uint64_t kj_n, kv_n, kj, kv, kx, y, b, a, eps, amin, x1, gt, tgm, jr0, jref, l1, l2, l3;
+    bool ok =
+        /* J_a n/k and v n/k in 1e-9 V s^2/rad and 1e-9 V s/rad (as mcq_pid). */
+        mcq_muldiv_u64(jn, 1000u, cfg->k_unm_per_v, 1ull << 60, &kj_n) &&
+        mcq_muldiv_u64((uint64_t)cfg->v_nnms * cfg->gear_ratio_milli, 1000u,
+                       cfg->k_unm_per_v, 1ull << 60, &kv_n) &&
+        per_count_q48(kj_n, cpr, &kj) && per_count_q48(kv_n, cpr, &kv) &&
+        mcq_muldiv_u64(cfg->xi_unm, 1ull << 24, cfg->k_unm_per_v, 100ull << 24, &kx) &&
+        /* b_a = k c/(J_a n) = k_u cpr 1e6 / (2 pi J_n n_m): first 2 pi b_a
+         * in Q16, then / 2 pi into Q32. */
+        mcq_muldiv_u64((uint64_t)cfg->k_unm_per_v * cpr, 1000000ull << 16, jn, 1ull << 62,
+                       &y) &&
+        mcq_muldiv_u64(y, 1ull << 56, MCQ_TWO_PI_Q40, 1ull << 62, &b) &&
+        mcq_muldiv_u64(cfg->v_nnms, 1ull << 32, cfg->design_j_nkgm2, 1ull << 62, &a) &&
+        urad_s_to_counts_q16(cfg->rob_fric_eps_urad_s, cpr, &eps) && eps > 0u &&
+        urad_s_to_counts_q16(MCQ_RSMC_ADAPT_MIN_URAD_S, cpr, &amin) &&
+        /* gT = G T (2 pi/cpr)^2 in Q64, G in 1e-3 (T = 1e-3 makes 1e-6):
+         * x1 = G_m 2 pi 2^40 / cpr, then x1 2 pi 2^40 / (cpr 1e6 2^16). */
+        mcq_muldiv_u64(cfg->rob_adapt_milli, MCQ_TWO_PI_Q40, cpr, UINT64_MAX, &x1) &&
+        mcq_muldiv_u64(x1, MCQ_TWO_PI_Q40, cpr * 1000000u * 65536u, 1ull << 62, &gt) &&
+        mcq_muldiv_u64(cfg->rob_adapt_max_milli_1_s, 1ull << 30, 1000000u, 1ull << 30,
+                       &tgm) &&
+        mcq_muldiv_u64(cfg->rob_j0_ratio_ppm, 1ull << 40, 1000000u, 50ull << 40, &jr0) &&
+        mcq_muldiv_u64(cfg->design_j_nkgm2, 1ull << 32, cfg->rob_j_ref_nkgm2, 1ull << 62,
+                       &jref) &&
+        /* Observer gains times T: 3 wo T (Q30), 3 wo^2 T (Q20), wo^3 T (Q12). */
+        mcq_muldiv_u64(3u * wo, 1ull << 30, 1000000u, INT32_MAX, &l1) &&
+        mcq_muldiv_u64(3u * wo * wo, 1ull << 20, 1000000000u, INT32_MAX, &l2) &&
+        mcq_muldiv_u64(wo * wo * wo, 1ull << 12, 1000000000000ull, INT32_MAX, &l3);
+    if (!ok) {
+        return MC_ERR_RANGE;
+    }
+    g.lambda_q20 = milli_to_q20(cfg->rob_lambda_mrad_s);
+    g.k_q20 = milli_to_q20(cfg->rob_k_mrad_s);
+    g.l1t_q30 = (int32_t)l1;
+    g.l2t_q20 = (int32_t)l2;
+    g.l3t_q12 = (int32_t)l3;
+    g.kj_q48 = (int64_t)kj;
+    g.kv_q48 = (int64_t)kv;
+    g.kx_q24 = (int32_t)kx;
+    g.b_q32 = (int64_t)b;
+    g.a_q32 = (int64_t)a;
+    g.eps_q16 = (int64_t)eps;
+    g.adapt_min_q16 = (int64_t)amin;
+    g.gt_q64 = (int64_t)gt;
+    g.tg_max_q30 = (int32_t)tgm;
+    g.jr_min_q40 = 21990232556ll; /* round(2^40 / 50) */
+    g.jr_max_q40 = 50ll << 40;
+    g.jr0_q40 = (int64_t)jr0;
+    g.ja_over_jref_q32 = (int64_t)jref;
+    g.tau_per_j_us = (int32_t)cfg->rob_tau_per_j_us;
+    g.tau_max_q16 = (int64_t)cfg->rob_tau_max_us << 16;
+    g.u_limit_q24 = mcq_mv_to_q24(cfg->u_limit_mv);
+    g.guard_q24 = (int32_t)(((int64_t)g.u_limit_q24 * 3 + 5) / 10); /* 0.3 limit */
+    *c = g;
+    mcq_rsmc_reset(c);
+    return MC_OK;
+}
+
+void mcq_rsmc_reset(mcq_rsmc_t *c)
+{
+    c->res_q32 = 0;
+    c->theta_prev_counts = 0;
+    c->omega_q16 = 0;
+    c->d_q16 = 0;
+    c->jr_q40 = c->jr0_q40;
+    c->u_filt_q24 = 0;
+    c->u_prev_q24 = 0;
+    c->guard_score_q30 = 0;
+    c->guard_trips = 0u;
+    c->primed = false;
+}
+
+/* a + b saturated to +/-(2^63 - 1). */
+static int64_t add_sat(int64_t a, int64_t b)
+{
+    if (b > 0 && a > INT64_MAX - b) {
+        return INT64_MAX;
+    }
+    if (b < 0 && a < -INT64_MAX - b) {
+        return -INT64_MAX;
+    }
+    return a + b;
+}
+
+static int64_t clamp64(int64_t x, int64_t lo, int64_t hi)
+{
+    return x < lo ? lo : (x > hi ? hi : x);
+}
+
+static uint64_t mag64(int64_t x)
+{
+    return (x < 0) ? (uint64_t)(-(x + 1)) + 1u : (uint64_t)x;
+}
+
+mcq_ctrl_out_t mcq_rsmc_step(mcq_rsmc_t *c, const mcq_ctrl_in_t *in)
+{
+    if (!c->primed) {
+        c->res_q32 = 0;
+        c->theta_prev_counts = in->theta_meas_counts;
+        c->primed = true;
+    }
+    /* 1/jr for the model b^ = b_a/jr, a^ = a_a/jr (mu^ = kx b^). */
+    const bool heavy = c->jr_q40 >= (1ll << 40);
+    const uint32_t inv_q = mcq_div_q30(heavy ? (1ull << 40) : (1ull << 34),
+                                       (uint64_t)c->jr_q40);
+    const unsigned inv_sh = heavy ? 30u : 24u;
+
+    /* Observer correction (residual form: res = theta^ - theta_meas). */
+    int32_t dc = (int32_t)((uint32_t)in->theta_meas_counts - (uint32_t)c->theta_prev_counts);
+    dc = (dc == INT32_MIN) ? -INT32_MAX : dc; /* keeps -dc 2^32 inside int64 */
+    int64_t res = add_sat(c->res_q32, -((int64_t)dc * 4294967296ll));
+    const int64_t ez = -res;
+    res = add_sat(res, mcq_mul_s64_s32_rshift(ez, c->l1t_q30, 30));
+    c->omega_q16 = add_sat(c->omega_q16, mcq_mul_s64_s32_rshift(ez, c->l2t_q20, 36));
+    c->d_q16 = add_sat(c->d_q16, mcq_mul_s64_s32_rshift(ez, c->l3t_q12, 28));
+
+    /* Tracking surface and equivalent control (counts, Q16). */
+    const int64_t e = (int64_t)in->theta_meas_counts * 65536 - in->theta_ref_q16 +
+                      mcq_rshift_round_s64(res, 16);
+    const int64_t de = c->omega_q16 - (int64_t)in->omega_ref_q8 * 256;
+    const int64_t le = mcq_mul_s64_s32_rshift(e, (int32_t)c->lambda_q20, 20);
+    const int64_t s = add_sat(de, le);
+    const int64_t a_cmd =
+        add_sat(add_sat((int64_t)in->alpha_ref_q4 * 4096,
+                        -mcq_mul_s64_s32_rshift(de, (int32_t)c->lambda_q20, 20)),
+                -mcq_mul_s64_s32_rshift(s, (int32_t)c->k_q20, 20));
+    /* Friction feed-forward toward omega* - lambda e: r = w/(|w| + eps). */
+    const int64_t w = add_sat((int64_t)in->omega_ref_q8 * 256, -le);
+    const uint64_t wm = mag64(w);
+    const uint32_t rm = mcq_div_q30(wm, wm + (uint64_t)c->eps_q16);
+    const int32_t r_q30 = (w < 0) ? -(int32_t)rm : (int32_t)rm;
+    const int64_t u_x = mcq_mul_s64_s32_rshift(c->kx_q24, r_q30, 30);
+    /* u = kj_a jr (a_cmd - d^) + kv omega^ + kx r, each term V Q24. */
+    const int64_t kjj_q48 = mcq_mul_s64_s64_rshift(c->kj_q48, c->jr_q40, 40);
+    const int64_t u_j = mcq_mul_s64_s64_rshift(kjj_q48, add_sat(a_cmd, -c->d_q16), 40);
+    const int64_t u_v = mcq_mul_s64_s64_rshift(c->kv_q48, c->omega_q16, 40);
+    const int64_t tm = MCQ_RSMC_TERM_MAX_Q24;
+    const int64_t u_raw = clamp64(u_j, -tm, tm) + clamp64(u_v, -tm, tm) + u_x;
+
+    /* Output low-pass scheduled on J^/J_ref, then clamp. */
+    const int64_t excess = mcq_mul_s64_s64_rshift(c->jr_q40, c->ja_over_jref_q32, 32) -
+                           (1ll << 40);
+    const int64_t tau_q16 =
+        (excess > 0) ? clamp64(mcq_mul_s64_s32_rshift(excess, c->tau_per_j_us, 24), 0,
+                               c->tau_max_q16)
+                     : 0;
+    const uint64_t t_q16 = 1000ull << 16;
+    const uint32_t alpha_q30 = mcq_div_q30(t_q16, t_q16 + (uint64_t)tau_q16);
+    const int64_t lim = c->u_limit_q24;
+    c->u_filt_q24 = clamp64(
+        c->u_filt_q24 + mcq_mul_s64_s32_rshift(u_raw - c->u_filt_q24, (int32_t)alpha_q30, 30),
+        -lim, lim);
+    mcq_ctrl_out_t out;
+    out.u_q24 = (int32_t)c->u_filt_q24;
+    out.s_q16 = s;
+
+    /* Gain guard (mc_rsmc.c): large-amplitude reversals score, the score
+     * leaks, past the threshold J^ is halved. */
+    const int32_t big = c->guard_q24;
+    if ((out.u_q24 > big && c->u_prev_q24 < -big) || (out.u_q24 < -big && c->u_prev_q24 > big)) {
+        c->guard_score_q30 += 1ll << 30;
+    }
+    c->guard_score_q30 = mcq_mul_s64_s32_rshift(c->guard_score_q30, MCQ_RSMC_GUARD_LEAK_Q30, 30);
+    if (c->guard_score_q30 > MCQ_RSMC_GUARD_TRIP_Q30) {
+        c->jr_q40 = clamp64(mcq_rshift_round_s64(c->jr_q40, 1), c->jr_min_q40, c->jr_max_q40);
+        c->guard_score_q30 = 0;
+        c->guard_trips++;
+    }
+    if (out.u_q24 > big || out.u_q24 < -big) {
+        c->u_prev_q24 = out.u_q24;
+    }
+
+    /* Inertia adaptation: T g = -gT d^ alpha*, only while moving with the
+     * reference. d^ gT in Q60, times alpha* (Q4) into Q30. */
+    const int64_t om = c->omega_q16;
+    const int64_t wr = in->omega_ref_q8;
+    const bool moving = ((om > 0 && wr > 0) || (om < 0 && wr < 0)) &&
+                        (mag64(om) > (uint64_t)c->adapt_min_q16);
+    if (moving) {
+        const int64_t dg_q60 = mcq_mul_s64_s64_rshift(c->d_q16, c->gt_q64, 20);
+        const int64_t tg = -mcq_mul_s64_s32_rshift(dg_q60, in->alpha_ref_q4, 34);
+        const int32_t tg_q30 = (int32_t)clamp64(tg, -c->tg_max_q30, c->tg_max_q30);
+        c->jr_q40 = clamp64(c->jr_q40 + mcq_mul_s64_s32_rshift(c->jr_q40, tg_q30, 30),
+                            c->jr_min_q40, c->jr_max_q40);
+    }
+
+    /* Observer prediction with the voltage actually applied:
+     * acc = (b_a (u - kx r) - a_a omega^)/jr + d^. */
+    const int64_t ub = (int64_t)out.u_q24 - u_x; /* |.| < 2^32 */
+    const int64_t bu = mcq_mul_s64_s64_rshift(c->b_q32, ub, 40);
+    const int64_t aw = mcq_mul_s64_s64_rshift(c->a_q32, c->omega_q16, 32);
+    const int64_t acc = add_sat(
+        mcq_mul_s64_s32_rshift(add_sat(bu, -aw), (int32_t)inv_q, inv_sh), c->d_q16);
+    res = add_sat(res, mcq_mul_s64_s32_rshift(c->omega_q16, MCQ_RSMC_T_Q40, 24));
+    c->res_q32 = add_sat(res, mcq_mul_s64_s32_rshift(acc, MCQ_RSMC_HALF_T2_Q50, 34));
+    c->theta_prev_counts = in->theta_meas_counts;
+    c->omega_q16 = add_sat(c->omega_q16, mcq_mul_s64_s32_rshift(acc, MCQ_RSMC_T_Q40, 40));
+    return out;
+}

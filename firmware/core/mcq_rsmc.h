@@ -1,0 +1,111 @@
+/*
+ * mcq_rsmc.h - fixed-point twin of mc_rsmc: the robust mode (tracking
+ * sliding surface, third-order ESO in the residual-angle form, inertia
+ * adaptation on d^ theta*'' gated on motion, friction feed-forward toward
+ * the target, J^-scheduled output low-pass, gain guard). Same algorithm and
+ * the same order of operations as mc_rsmc.c (see mc_rsmc.h for the why),
+ * in encoder counts like mcq_smc, with c = cpr / (2 pi) counts/rad.
+ *
+ * The inertia estimate is kept as jr = J^/J_a. The law
+ *     u = (a_cmd + a^ omega^ + mu^ w(.) - d^) / b^
+ * is evaluated without dividing by b^, because 1/b^ = jr J_a n/(k c),
+ * a^/b^ = v n/(k c) and mu^/b^ = xi/k do not depend on J^:
+ *     u = kj jr (a_cmd - d^) + kv omega^ + kx r,   r = w/(|w| + eps_c)
+ * The observer model needs b^ = b_a/jr, a^ = a_a/jr, mu^ = kx b_a/jr:
+ *     acc = (1/jr) (b_a (u - kx r) - a_a omega^) + d^
+ * with one bounded-cost division per tick for 1/jr (mcq_div_q30).
+ *
+ * Formats (quantity, unit, Q, storage):
+ *   res       theta^ - theta_meas, counts Q32, int64 (saturating)
+ *   omega^    counts/s Q16, int64
+ *   d^, acc, a_cmd   counts/s^2 Q16, int64
+ *   e, s, w   counts Q16 / counts/s Q16, int64 (res rounded to Q16 in e)
+ *   jr        J^/J_a Q40, int64, kept in [1/50, 50] (2^40/50 .. 50 2^40)
+ *   1/jr      mcq_div_q30: 2^40/jr (jr >= 1) or 2^34/jr = 1/(64 jr)
+ *             (jr < 1): the Q30 quotient is >= 1/64, so its relative
+ *             error is <= 2^-23 (2 LSB at 1/64, mcq_div_q30's bound)
+ *   lambda, K 1/s Q20, uint32
+ *   l1 T      3 wo T, Q30; l2 T = 3 wo^2 T, 1/s Q20; l3 T = wo^3 T, 1/s^2 Q12
+ *   kj_a      J_a n/(k c), V per count/s^2, Q48, int64
+ *   kv        v n/(k c), V per count/s, Q48, int64
+ *   kx        xi/k, V Q24, int32 (<= 100 V)
+ *   b_a       k c/(J_a n), counts/s^2 per V, Q32, int64
+ *   a_a       v/J_a, 1/s Q32, int64
+ *   eps_c, adapt threshold   counts/s Q16
+ *   gT        adapt_gain T / c^2, per (count/s^2)^2, Q64, int64
+ *   T g       d ln J^ per tick, Q30, clamped to +/-(rate_max T)
+ *   r, filter alpha   Q30 (mcq_div_q30; alpha = T/(T + tau))
+ *   tau       us Q16; J^/J_ref Q40
+ *   u, u_filt, guard level   V Q24 (u_filt in int64, clamped to the limit)
+ *   guard score   Q30, leak round(0.98 2^30)
+ * Step (scaling, rounding, overflow): every product is an exactly rounded
+ * mcq_mul_s64_s32_rshift / mcq_mul_s64_s64_rshift (half away from zero,
+ * saturating at 2^63); sums of int64 terms are saturating; the three
+ * voltage terms are clamped to +/-2^50 (6.7e7 V) before they are added, so
+ * u cannot wrap, and u_filt is clamped to the limit every tick. Where the
+ * float path would produce a non-finite state the fixed path saturates
+ * instead; nothing resets.
+ * Budget against a double evaluation of the same inputs: the per-tick
+ * rounding of every term is below 1e-5 V (0.03 DAC LSB); the states
+ * (omega^, d^, jr) accumulate rounding of 2^-16 counts/s(^2) and 2^-40 per
+ * tick, far below the float path's (float32 theta, 24-bit J^).
+ */
+#ifndef MCQ_RSMC_H
+#define MCQ_RSMC_H
+
+#include <stdbool.h>
+#include <stdint.h>
+#include "mcq_config.h"
+#include "mcq_smc.h"
+
+typedef struct {
+    /* Fixed after init. */
+    uint32_t lambda_q20;
+    uint32_t k_q20;
+    int32_t l1t_q30;
+    int32_t l2t_q20;
+    int32_t l3t_q12;
+    int64_t kj_q48;
+    int64_t kv_q48;
+    int32_t kx_q24;
+    int64_t b_q32;
+    int64_t a_q32;
+    int64_t eps_q16;
+    int64_t adapt_min_q16;
+    int64_t gt_q64;
+    int32_t tg_max_q30;
+    int64_t jr_min_q40;
+    int64_t jr_max_q40;
+    int64_t jr0_q40;
+    int64_t ja_over_jref_q32;
+    int32_t tau_per_j_us;
+    int64_t tau_max_q16;
+    int32_t u_limit_q24;
+    int32_t guard_q24;
+    /* State. */
+    int64_t res_q32;
+    int32_t theta_prev_counts;
+    int64_t omega_q16;
+    int64_t d_q16;
+    int64_t jr_q40;
+    int64_t u_filt_q24;
+    int32_t u_prev_q24;
+    int64_t guard_score_q30;
+    uint32_t guard_trips;
+    bool primed;
+} mcq_rsmc_t;
+
+/* Derive the gains in integers (mcq_muldiv_u64, configuration time only).
+ * MC_ERR_RANGE if cfg is invalid or a derived gain does not fit its
+ * format (b_a above 2^30 counts/s^2 per V, kj_a or kv above 2^62 in Q48,
+ * xi/k above 100 V, gT above 2^62 in Q64, J_a/J_ref above 2^30); c is
+ * untouched then. */
+mc_status_t mcq_rsmc_init(mcq_rsmc_t *c, const mcq_config_t *cfg);
+/* Forget the state (observer, J^ back to J^(0), filter, guard). */
+void mcq_rsmc_reset(mcq_rsmc_t *c);
+/* One step: uses theta_meas_counts and the reference (theta*, omega*,
+ * alpha*); omega_est is not used. Output clamped to the limit, V Q24;
+ * s in counts/s Q16. Cannot fail. */
+mcq_ctrl_out_t mcq_rsmc_step(mcq_rsmc_t *c, const mcq_ctrl_in_t *in);
+
+#endif /* MCQ_RSMC_H */
