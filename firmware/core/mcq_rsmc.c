@@ -63,7 +63,7 @@ mc_status_t mcq_rsmc_init(mcq_rsmc_t *c, const mcq_config_t *cfg)
          * x1 = G_m 2 pi 2^40 / cpr, then x1 2 pi 2^40 / (cpr 1e6 2^16). */
         mcq_muldiv_u64(cfg->rob_adapt_milli, MCQ_TWO_PI_Q40, cpr, UINT64_MAX, &x1) &&
         mcq_muldiv_u64(x1, MCQ_TWO_PI_Q40, cpr * 1000000u * 65536u, 1ull << 62, &gt) &&
-        mcq_muldiv_u64(cfg->rob_adapt_max_milli_1_s, 1ull << 30, 1000000u, 1ull << 30,
+        mcq_muldiv_u64(cfg->rob_adapt_max_milli_1_s, 1ull << 52, 1000000u, 1ull << 52,
                        &tgm) &&
         mcq_muldiv_u64(cfg->rob_j0_ratio_ppm, 1ull << 40, 1000000u, 50ull << 40, &jr0) &&
         mcq_muldiv_u64(cfg->design_j_nkgm2, 1ull << 32, cfg->rob_j_ref_nkgm2, 1ull << 62,
@@ -88,7 +88,7 @@ mc_status_t mcq_rsmc_init(mcq_rsmc_t *c, const mcq_config_t *cfg)
     g.eps_q16 = (int64_t)eps;
     g.adapt_min_q16 = (int64_t)amin;
     g.gt_q64 = (int64_t)gt;
-    g.tg_max_q30 = (int32_t)tgm;
+    g.tg_max_q52 = (int64_t)tgm;
     g.jr_min_q40 = 21990232556ll; /* round(2^40 / 50) */
     g.jr_max_q40 = 50ll << 40;
     g.jr0_q40 = (int64_t)jr0;
@@ -217,16 +217,16 @@ mcq_ctrl_out_t mcq_rsmc_step(mcq_rsmc_t *c, const mcq_ctrl_in_t *in)
     }
 
     /* Inertia adaptation: T g = -gT d^ alpha*, only while moving with the
-     * reference. d^ gT in Q60, times alpha* (Q4) into Q30. */
+     * reference. d^ gT in Q60, times alpha* (Q4) into Q52. */
     const int64_t om = c->omega_q16;
     const int64_t wr = in->omega_ref_q8;
     const bool moving = ((om > 0 && wr > 0) || (om < 0 && wr < 0)) &&
                         (mag64(om) > (uint64_t)c->adapt_min_q16);
     if (moving) {
         const int64_t dg_q60 = mcq_mul_s64_s64_rshift(c->d_q16, c->gt_q64, 20);
-        const int64_t tg = -mcq_mul_s64_s32_rshift(dg_q60, in->alpha_ref_q4, 34);
-        const int32_t tg_q30 = (int32_t)clamp64(tg, -c->tg_max_q30, c->tg_max_q30);
-        c->jr_q40 = clamp64(c->jr_q40 + mcq_mul_s64_s32_rshift(c->jr_q40, tg_q30, 30),
+        const int64_t tg = -mcq_mul_s64_s32_rshift(dg_q60, in->alpha_ref_q4, 12);
+        const int64_t tg_q52 = clamp64(tg, -c->tg_max_q52, c->tg_max_q52);
+        c->jr_q40 = clamp64(c->jr_q40 + mcq_mul_s64_s64_rshift(c->jr_q40, tg_q52, 52),
                             c->jr_min_q40, c->jr_max_q40);
     }
 

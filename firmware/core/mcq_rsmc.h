@@ -33,7 +33,7 @@
  *   a_a       v/J_a, 1/s Q32, int64
  *   eps_c, adapt threshold   counts/s Q16
  *   gT        adapt_gain T / c^2, per (count/s^2)^2, Q64, int64
- *   T g       d ln J^ per tick, Q30, clamped to +/-(rate_max T)
+ *   T g       d ln J^ per tick, Q52, int64, clamped to +/-(rate_max T)
  *   r, filter alpha   Q30 (mcq_div_q30; alpha = T/(T + tau))
  *   tau       us Q16; J^/J_ref Q40
  *   u, u_filt, guard level   V Q24 (u_filt in int64, clamped to the limit)
@@ -73,7 +73,7 @@ typedef struct {
     int64_t eps_q16;
     int64_t adapt_min_q16;
     int64_t gt_q64;
-    int32_t tg_max_q30;
+    int64_t tg_max_q52;
     int64_t jr_min_q40;
     int64_t jr_max_q40;
     int64_t jr0_q40;

@@ -64,8 +64,8 @@ typedef struct {
     int ill_conditioned;
 } equiv_sum_t;
 
-/* A row is ill-conditioned when the float path itself breaks a closed-
- * loop limit under one of the inertia probes: the loop is then at a
+/* A row is ill-conditioned when either path breaks a closed-loop limit
+ * against itself under one of the inertia probes: the loop is then at a
  * bifurcation (stick-slip hunting, chattering with a light payload) and
  * no two arithmetics - nor float against float - can be held to the
  * limit. Such rows are reported with both paths' spreads; asserted there
@@ -77,6 +77,15 @@ static bool ill_conditioned(const equiv_row_t *r)
         if (r->probe[k].stable != r->flt.stable ||
             fabs(r->probe[k].max_error_pct - r->flt.max_error_pct) > EQUIV_MAX_DE_PCT ||
             fabs(r->probe[k].final_error_counts - r->flt.final_error_counts) >
+                EQUIV_MAX_DFINAL_COUNTS) {
+            return true;
+        }
+        /* The same test on the fixed path: its stick-slip bifurcations lie
+         * elsewhere (robust mode, multi, payload delta 3: final 3.47 counts
+         * at J, 2.00 at J (1 +/- 1e-6)). */
+        if (r->probe_fix[k].stable != r->fix.stable ||
+            fabs(r->probe_fix[k].max_error_pct - r->fix.max_error_pct) > EQUIV_MAX_DE_PCT ||
+            fabs(r->probe_fix[k].final_error_counts - r->fix.final_error_counts) >
                 EQUIV_MAX_DFINAL_COUNTS) {
             return true;
         }
@@ -104,7 +113,7 @@ static double lockstep_max(const equiv_row_t *r, bool ref_double)
 }
 
 static void check_row(const char *vary, const char *label, const equiv_row_t *r,
-                      bool ref_double, equiv_sum_t *sum)
+                      bool ref_double, bool lockstep_limit, equiv_sum_t *sum)
 {
     const bool ill = ill_conditioned(r);
     bool spreads_apart = false;
@@ -156,7 +165,7 @@ static void check_row(const char *vary, const char *label, const equiv_row_t *r,
         what = "ill-conditioned row: fixed and float spreads do not overlap";
     } else if (!ill && dfin > EQUIV_MAX_DFINAL_COUNTS) {
         what = "final errors more than 1 count apart";
-    } else if (frac < EQUIV_MIN_FRAC) {
+    } else if (lockstep_limit && frac < EQUIV_MIN_FRAC) {
         what = ref_double ? "|u_fixed - u_double| > 2 LSB on more than 0.1 % of ticks"
                           : "|du| > 2 LSB on more than 0.1 % of ticks";
     }
@@ -172,6 +181,7 @@ int equiv_main(int argc, char **argv)
     sim_opts_default(&o);
     bool vary_design = true, vary_payload = true;
     bool ref_double = false;
+    bool lockstep_limit = true;
     for (int i = 0; i < argc; ++i) {
         const char *a = argv[i];
         const char *val = (i + 1 < argc) ? argv[i + 1] : NULL;
@@ -231,12 +241,20 @@ int equiv_main(int argc, char **argv)
                 cli_error("--trajectory takes move, sine or multi");
                 return 2;
             }
+        } else if (strcmp(a, "--no-lockstep-limit") == 0) {
+            /* Report the lockstep figures but assert the closed-loop limits
+             * only: for the robust mode on sine and multi-segment moves,
+             * whose lockstep comparison is ill-conditioned even double
+             * against double (docs/fixed_point.md). */
+            lockstep_limit = false;
+            continue;
         } else if (strcmp(a, "--noise-seed") == 0) {
             rc = cli_parse_u64(a, val, &o.noise_seed);
         } else if (strcmp(a, "--help") == 0 || strcmp(a, "-h") == 0) {
             puts("usage: host_sim equiv [--vary design|payload|both] [--duration S]\n"
                  "                      [--controller paper|robust|pid] [--trajectory move|sine|multi]\n"
-                 "                      [--lockstep-ref float|double] [--noise-counts RMS]\n"
+                 "                      [--lockstep-ref float|double] [--no-lockstep-limit]\n"
+                 "                      [--noise-counts RMS]\n"
                  "                      [--noise-seed N]\n"
                  "see host_sim --help");
             return 0;
@@ -286,7 +304,7 @@ int equiv_main(int argc, char **argv)
             raw_de = fmax(raw_de, fabs(r.fix.max_error_pct - r.flt.max_error_pct));
             raw_dfin =
                 fmax(raw_dfin, fabs(r.fix.final_error_counts - r.flt.final_error_counts));
-            check_row(vn, sweep_rows[k].label, &r, ref_double, &sum);
+            check_row(vn, sweep_rows[k].label, &r, ref_double, lockstep_limit, &sum);
         }
     }
     printf("\nequiv summary: closed loop, every row: max |dE%%| = %.4f pp, max |d final| = "
@@ -302,6 +320,9 @@ int equiv_main(int argc, char **argv)
     printf("equiv summary: against a double evaluation on the same counts: float max %.3f "
            "LSB, fixed max %.3f LSB\n",
            sum.max_float_ref, sum.max_fixed_ref);
+    if (!lockstep_limit) {
+        printf("equiv: the lockstep limit is reported, not asserted (--no-lockstep-limit)\n");
+    }
     printf("equiv: %s\n", sum.failures == 0 ? "PASS" : "FAIL");
     return sum.failures == 0 ? 0 : 1;
 }

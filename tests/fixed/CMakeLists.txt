@@ -42,3 +42,19 @@ foreach(vary design payload)
              COMMAND host_sim equiv --controller pid --vary ${vary} --lockstep-ref double)
     set_tests_properties(equiv_pid_${vary} PROPERTIES LABELS "sil;fixed;equiv")
 endforeach()
+# Robust mode: per-tick limit against the double evaluation (the float
+# path's ESO integrates its float32 angle's rounding at a standstill, as
+# the float PID does); closed-loop limits against float. On sine and
+# multi-segment moves the lockstep comparison is ill-conditioned even
+# double against double (a 1e-7 change of J^(0) gives 14.6 LSB), so only
+# the closed-loop limits are asserted there (docs/fixed_point.md).
+foreach(vary design payload)
+    add_test(NAME equiv_robust_${vary}
+             COMMAND host_sim equiv --controller robust --vary ${vary} --lockstep-ref double)
+    set_tests_properties(equiv_robust_${vary} PROPERTIES LABELS "sil;fixed;equiv;robust")
+endforeach()
+foreach(traj sine multi)
+    add_test(NAME equiv_robust_${traj}
+             COMMAND host_sim equiv --controller robust --trajectory ${traj} --no-lockstep-limit)
+    set_tests_properties(equiv_robust_${traj} PROPERTIES LABELS "sil;fixed;equiv;robust")
+endforeach()

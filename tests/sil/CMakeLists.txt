@@ -36,6 +36,13 @@ foreach(vary design payload)
         add_test(NAME robust.goals.${vary}.${traj} COMMAND sil_robust_goals ${vary} 1 ${traj})
         set_tests_properties(robust.goals.${vary}.${traj} PROPERTIES LABELS "sil;robust")
     endforeach()
+    # The same goals on the fixed-point path (docs/fixed_point.md).
+    foreach(traj move sine multi)
+        add_test(NAME robust.goals.${vary}.${traj}.fixed
+                 COMMAND sil_robust_goals ${vary} 1 ${traj} fixed)
+        set_tests_properties(robust.goals.${vary}.${traj}.fixed PROPERTIES
+                             LABELS "sil;robust;fixed")
+    endforeach()
 endforeach()
 
 # PID baseline: stable and accurate where it was designed (J_a = J, and

@@ -7,7 +7,8 @@
  * Cases where the goal is not met are listed in `known[]` with the bound
  * this design does reach and why; the test asserts that bound, so a
  * regression still fails.
- * usage: sil_robust_goals design|payload NOISE_COUNTS [move|sine|multi]
+ * usage: sil_robust_goals design|payload NOISE_COUNTS [move|sine|multi [float|fixed]]
+ * (fixed: both the robust and the paper runs on the fixed-point path)
  */
 #include <math.h>
 #include <stdio.h>
@@ -91,11 +92,15 @@ int main(int argc, char **argv)
     } else if (argc > 3 && strcmp(argv[3], "multi") == 0) {
         base.trajectory = SIM_TRAJ_MULTI;
     }
+    if (argc > 4 && strcmp(argv[4], "fixed") == 0) {
+        base.arith = SIM_ARITH_FIXED;
+    }
     const double deltas[] = {20.0, 15.0, 10.0, 7.0, 5.0, 3.0, 2.0, 1.0,
                              1.0 / 2, 1.0 / 3, 1.0 / 5, 1.0 / 7, 1.0 / 10, 1.0 / 15, 1.0 / 20};
     int fails = 0;
-    printf("robust mode, vary %s, noise %.1f counts, trajectory %s\n", sim_vary_name(base.vary),
-           base.noise_counts, sim_traj_name(base.trajectory));
+    printf("robust mode, vary %s, noise %.1f counts, trajectory %s, arith %s\n",
+           sim_vary_name(base.vary), base.noise_counts, sim_traj_name(base.trajectory),
+           sim_arith_name(base.arith));
     for (size_t i = 0; i < sizeof deltas / sizeof deltas[0]; ++i) {
         sim_opts_t o = base;
         o.delta = deltas[i];
