@@ -80,8 +80,7 @@ int64_t mcq_mul_s64_s64_rshift(int64_t a, int64_t b, unsigned sh)
     return signed_sat(r, neg);
 }
 
-/* Number of significant bits of x (0 for 0), 6 fixed steps. */
-static unsigned bit_length_u64(uint64_t x)
+unsigned mcq_bit_length_u64(uint64_t x)
 {
     unsigned n = 0u;
     if (x >> 32) {
@@ -120,7 +119,7 @@ uint32_t mcq_div_q30(uint64_t num, uint64_t den)
         return 1u << 30;
     }
     /* Shift so the divisor is below 2^31: the remainder then fits 32 bits. */
-    const unsigned k = bit_length_u64(den >> 31);
+    const unsigned k = mcq_bit_length_u64(den >> 31);
     const uint32_t d = (uint32_t)(den >> k);
     uint32_t r = (uint32_t)(num >> k);
     uint32_t q = 0u;

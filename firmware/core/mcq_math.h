@@ -39,6 +39,9 @@ int64_t mcq_mul_s64_s32_rshift(int64_t a, int32_t b, unsigned sh);
  * four __aeabi_lmul and shifts, no divide. */
 int64_t mcq_mul_s64_s64_rshift(int64_t a, int64_t b, unsigned sh);
 
+/* Number of significant bits of x (0 for 0); 6 fixed steps, no loop. */
+unsigned mcq_bit_length_u64(uint64_t x);
+
 /* q = round(2^30 * num / den) for 0 <= num <= den, den > 0; q in
  * [0, 2^30]. den (and num with it) is first normalised below 2^31 by a
  * right shift found with a 6-step binary search, then 31 iterations of

@@ -7,14 +7,22 @@
 #define MCQ_RSMC_ADAPT_MIN_URAD_S 20000u  /* 0.02 rad/s */
 #define MCQ_RSMC_GUARD_LEAK_Q30 1052266988 /* round(0.98 2^30) */
 #define MCQ_RSMC_GUARD_TRIP_Q30 (3ll << 30)
-#define MCQ_RSMC_T_Q40 1099511628         /* round(1e-3 2^40) */
-#define MCQ_RSMC_HALF_T2_Q50 562949953    /* round(0.5e-6 2^50) */
-#define MCQ_RSMC_TERM_MAX_Q24 (1ll << 50) /* 6.7e7 V: far beyond any limit */
+/* T and T^2/2 to 1e-16 relative: a coarser T biases the observer's
+ * prediction by T omega^ x its error every tick, and d^ then drifts to
+ * absorb it (2e-10 relative in Q40 made 3e-6 rad/s^2 within 30 ticks). */
+#define MCQ_RSMC_T_Q60 1152921504606847ll      /* round(1e-3 2^60) */
+#define MCQ_RSMC_HALF_T2_Q70 590295810358706ll /* round(0.5e-6 2^70) */
+#define MCQ_RSMC_TERM_MAX_Q32 (1ll << 58) /* 6.7e7 V: far beyond any limit */
 
-/* X in 1e-9 V (s^k)/rad -> per count, Q48: X 2 pi 2^48 / (cpr 1e9). */
-static bool per_count_q48(uint64_t x_n, uint64_t cpr, uint64_t *out)
+/* X n / k per count, Q48, for X = J_a (1e-9 kg m^2) or v (1e-9 N m s):
+ * X_n n_m 2 pi 2^48 / (k_u cpr 1e6), in two exactly rounded steps (the
+ * first keeps 1e6 times the result, so its rounding is 1e-6 LSB). */
+static bool per_count_q48(uint64_t x_n, uint64_t n_m, uint64_t k_u, uint64_t cpr,
+                          uint64_t *out)
 {
-    return mcq_muldiv_u64(x_n, MCQ_TWO_PI_Q40 << 8, cpr * 1000000000u, 1ull << 62, out);
+    uint64_t t;
+    return mcq_muldiv_u64(x_n * n_m, MCQ_TWO_PI_Q40 << 8, k_u * cpr, UINT64_MAX, &t) &&
+           mcq_muldiv_u64(t, 1u, 1000000u, 1ull << 62, out);
 }
 
 /* An angular rate in 1e-6 rad/s as counts/s Q16 (as mcq_smc's gamma_c). */
@@ -43,13 +51,11 @@ mc_status_t mcq_rsmc_init(mcq_rsmc_t *c, const mcq_config_t *cfg)
     const uint64_t cpr = cfg->enc_counts_per_rev;
     const uint64_t wo = cfg->rob_wo_mrad_s;
     const uint64_t jn = (uint64_t)cfg->design_j_nkgm2 * cfg->gear_ratio_milli;
-    uint64_t kj_n, kv_n, kj, kv, kx, y, b, a, eps, amin, x1, gt, tgm, jr0, jref, l1, l2, l3;
+    uint64_t kj, kv, kx, y, b, a, eps, amin, x1, gt, tgm, jr0, jref, l1, l2, l3;
     bool ok =
-        /* J_a n/k and v n/k in 1e-9 V s^2/rad and 1e-9 V s/rad (as mcq_pid). */
-        mcq_muldiv_u64(jn, 1000u, cfg->k_unm_per_v, 1ull << 60, &kj_n) &&
-        mcq_muldiv_u64((uint64_t)cfg->v_nnms * cfg->gear_ratio_milli, 1000u,
-                       cfg->k_unm_per_v, 1ull << 60, &kv_n) &&
-        per_count_q48(kj_n, cpr, &kj) && per_count_q48(kv_n, cpr, &kv) &&
+        /* kj_a = J_a n/(k c), kv = v n/(k c). */
+        per_count_q48(cfg->design_j_nkgm2, cfg->gear_ratio_milli, cfg->k_unm_per_v, cpr, &kj) &&
+        per_count_q48(cfg->v_nnms, cfg->gear_ratio_milli, cfg->k_unm_per_v, cpr, &kv) &&
         mcq_muldiv_u64(cfg->xi_unm, 1ull << 24, cfg->k_unm_per_v, 100ull << 24, &kx) &&
         /* b_a = k c/(J_a n) = k_u cpr 1e6 / (2 pi J_n n_m): first 2 pi b_a
          * in Q16, then / 2 pi into Q32. */
@@ -109,7 +115,7 @@ void mcq_rsmc_reset(mcq_rsmc_t *c)
     c->omega_q16 = 0;
     c->d_q16 = 0;
     c->jr_q40 = c->jr0_q40;
-    c->u_filt_q24 = 0;
+    c->u_filt_q32 = 0;
     c->u_prev_q24 = 0;
     c->guard_score_q30 = 0;
     c->guard_trips = 0u;
@@ -145,11 +151,20 @@ mcq_ctrl_out_t mcq_rsmc_step(mcq_rsmc_t *c, const mcq_ctrl_in_t *in)
         c->theta_prev_counts = in->theta_meas_counts;
         c->primed = true;
     }
-    /* 1/jr for the model b^ = b_a/jr, a^ = a_a/jr (mu^ = kx b^). */
-    const bool heavy = c->jr_q40 >= (1ll << 40);
-    const uint32_t inv_q = mcq_div_q30(heavy ? (1ull << 40) : (1ull << 34),
-                                       (uint64_t)c->jr_q40);
-    const unsigned inv_sh = heavy ? 30u : 24u;
+    /* 1/jr for the model b^ = b_a/jr, a^ = a_a/jr (mu^ = kx b^), to 2^-55:
+     * a 1/jr error eps biases the predicted acceleration by eps b^ u, and
+     * d^ (which drives the adaptation) absorbs it. jr = m 2^(bl-41) with
+     * m in [1, 2); x0 = 2^(bl-1)/jr_q40 in (1/2, 1] by mcq_div_q30 (30
+     * bits), then one Newton step x1 = x0 + x0 (1 - m x0) in Q62 (60 bits),
+     * kept in Q56: 1/jr = x1 2^(41-bl), i.e. a product shift of bl + 15. */
+    const unsigned bl = mcq_bit_length_u64((uint64_t)c->jr_q40); /* 35..46 */
+    const uint32_t x0 = mcq_div_q30(1ull << (bl - 1u), (uint64_t)c->jr_q40);
+    const int64_t m_q62 = c->jr_q40 * (1ll << (63u - bl)); /* [2^62, 2^63) */
+    const int64_t x0_q62 = (int64_t)x0 * (1ll << 32);
+    const int64_t err_q62 = (1ll << 62) - mcq_mul_s64_s32_rshift(m_q62, (int32_t)x0, 30);
+    const int64_t inv_q56 =
+        mcq_rshift_round_s64(x0_q62 + mcq_mul_s64_s64_rshift(x0_q62, err_q62, 62), 6);
+    const unsigned inv_sh = bl + 15u;
 
     /* Observer correction (residual form: res = theta^ - theta_meas). */
     int32_t dc = (int32_t)((uint32_t)in->theta_meas_counts - (uint32_t)c->theta_prev_counts);
@@ -160,11 +175,16 @@ mcq_ctrl_out_t mcq_rsmc_step(mcq_rsmc_t *c, const mcq_ctrl_in_t *in)
     c->omega_q16 = add_sat(c->omega_q16, mcq_mul_s64_s32_rshift(ez, c->l2t_q20, 36));
     c->d_q16 = add_sat(c->d_q16, mcq_mul_s64_s32_rshift(ez, c->l3t_q12, 28));
 
-    /* Tracking surface and equivalent control (counts, Q16). */
-    const int64_t e = (int64_t)in->theta_meas_counts * 65536 - in->theta_ref_q16 +
-                      mcq_rshift_round_s64(res, 16);
+    /* Tracking surface and equivalent control (counts, Q16). e only enters
+     * as lambda e, formed from e in Q32 (the residual's resolution): near
+     * w = 0 the friction term's slope kx/eps makes a Q16 e worth 1e-6 V.
+     * |e| is clamped to 2^30 counts first, so e Q32 fits (the clamp only
+     * acts on errors of thousands of turns). */
+    const int64_t e16 = clamp64((int64_t)in->theta_meas_counts * 65536 - in->theta_ref_q16,
+                                -(1ll << 46), 1ll << 46);
+    const int64_t e = add_sat(e16 * 65536, res); /* counts Q32 */
     const int64_t de = c->omega_q16 - (int64_t)in->omega_ref_q8 * 256;
-    const int64_t le = mcq_mul_s64_s32_rshift(e, (int32_t)c->lambda_q20, 20);
+    const int64_t le = mcq_mul_s64_s32_rshift(e, (int32_t)c->lambda_q20, 36);
     const int64_t s = add_sat(de, le);
     const int64_t a_cmd =
         add_sat(add_sat((int64_t)in->alpha_ref_q4 * 4096,
@@ -175,12 +195,13 @@ mcq_ctrl_out_t mcq_rsmc_step(mcq_rsmc_t *c, const mcq_ctrl_in_t *in)
     const uint64_t wm = mag64(w);
     const uint32_t rm = mcq_div_q30(wm, wm + (uint64_t)c->eps_q16);
     const int32_t r_q30 = (w < 0) ? -(int32_t)rm : (int32_t)rm;
-    const int64_t u_x = mcq_mul_s64_s32_rshift(c->kx_q24, r_q30, 30);
-    /* u = kj_a jr (a_cmd - d^) + kv omega^ + kx r, each term V Q24. */
+    const int64_t u_x = mcq_mul_s64_s32_rshift(c->kx_q24, r_q30, 22); /* V Q32 */
+    /* u = kj_a jr (a_cmd - d^) + kv omega^ + kx r, each term V Q32 (the
+     * observer is driven with this resolution, the output rounded to Q24). */
     const int64_t kjj_q48 = mcq_mul_s64_s64_rshift(c->kj_q48, c->jr_q40, 40);
-    const int64_t u_j = mcq_mul_s64_s64_rshift(kjj_q48, add_sat(a_cmd, -c->d_q16), 40);
-    const int64_t u_v = mcq_mul_s64_s64_rshift(c->kv_q48, c->omega_q16, 40);
-    const int64_t tm = MCQ_RSMC_TERM_MAX_Q24;
+    const int64_t u_j = mcq_mul_s64_s64_rshift(kjj_q48, add_sat(a_cmd, -c->d_q16), 32);
+    const int64_t u_v = mcq_mul_s64_s64_rshift(c->kv_q48, c->omega_q16, 32);
+    const int64_t tm = MCQ_RSMC_TERM_MAX_Q32;
     const int64_t u_raw = clamp64(u_j, -tm, tm) + clamp64(u_v, -tm, tm) + u_x;
 
     /* Output low-pass scheduled on J^/J_ref, then clamp. */
@@ -192,12 +213,12 @@ mcq_ctrl_out_t mcq_rsmc_step(mcq_rsmc_t *c, const mcq_ctrl_in_t *in)
                      : 0;
     const uint64_t t_q16 = 1000ull << 16;
     const uint32_t alpha_q30 = mcq_div_q30(t_q16, t_q16 + (uint64_t)tau_q16);
-    const int64_t lim = c->u_limit_q24;
-    c->u_filt_q24 = clamp64(
-        c->u_filt_q24 + mcq_mul_s64_s32_rshift(u_raw - c->u_filt_q24, (int32_t)alpha_q30, 30),
+    const int64_t lim = (int64_t)c->u_limit_q24 * 256;
+    c->u_filt_q32 = clamp64(
+        c->u_filt_q32 + mcq_mul_s64_s32_rshift(u_raw - c->u_filt_q32, (int32_t)alpha_q30, 30),
         -lim, lim);
     mcq_ctrl_out_t out;
-    out.u_q24 = (int32_t)c->u_filt_q24;
+    out.u_q24 = (int32_t)mcq_rshift_round_s64(c->u_filt_q32, 8);
     out.s_q16 = s;
 
     /* Gain guard (mc_rsmc.c): large-amplitude reversals score, the score
@@ -232,14 +253,14 @@ mcq_ctrl_out_t mcq_rsmc_step(mcq_rsmc_t *c, const mcq_ctrl_in_t *in)
 
     /* Observer prediction with the voltage actually applied:
      * acc = (b_a (u - kx r) - a_a omega^)/jr + d^. */
-    const int64_t ub = (int64_t)out.u_q24 - u_x; /* |.| < 2^32 */
-    const int64_t bu = mcq_mul_s64_s64_rshift(c->b_q32, ub, 40);
+    const int64_t ub = c->u_filt_q32 - u_x; /* V Q32, |.| < 2^40 */
+    const int64_t bu = mcq_mul_s64_s64_rshift(c->b_q32, ub, 48);
     const int64_t aw = mcq_mul_s64_s64_rshift(c->a_q32, c->omega_q16, 32);
     const int64_t acc = add_sat(
-        mcq_mul_s64_s32_rshift(add_sat(bu, -aw), (int32_t)inv_q, inv_sh), c->d_q16);
-    res = add_sat(res, mcq_mul_s64_s32_rshift(c->omega_q16, MCQ_RSMC_T_Q40, 24));
-    c->res_q32 = add_sat(res, mcq_mul_s64_s32_rshift(acc, MCQ_RSMC_HALF_T2_Q50, 34));
+        mcq_mul_s64_s64_rshift(add_sat(bu, -aw), inv_q56, inv_sh), c->d_q16);
+    res = add_sat(res, mcq_mul_s64_s64_rshift(c->omega_q16, MCQ_RSMC_T_Q60, 44));
+    c->res_q32 = add_sat(res, mcq_mul_s64_s64_rshift(acc, MCQ_RSMC_HALF_T2_Q70, 54));
     c->theta_prev_counts = in->theta_meas_counts;
-    c->omega_q16 = add_sat(c->omega_q16, mcq_mul_s64_s32_rshift(acc, MCQ_RSMC_T_Q40, 40));
+    c->omega_q16 = add_sat(c->omega_q16, mcq_mul_s64_s64_rshift(acc, MCQ_RSMC_T_Q60, 60));
     return out;
 }

@@ -19,11 +19,13 @@
  *   res       theta^ - theta_meas, counts Q32, int64 (saturating)
  *   omega^    counts/s Q16, int64
  *   d^, acc, a_cmd   counts/s^2 Q16, int64
- *   e, s, w   counts Q16 / counts/s Q16, int64 (res rounded to Q16 in e)
+ *   e         theta_meas - theta* + res, counts Q32, int64 (|e| clamped
+ *             to 2^30 counts); it enters as lambda e only, rounded to Q16
+ *   s, w      counts/s Q16, int64
  *   jr        J^/J_a Q40, int64, kept in [1/50, 50] (2^40/50 .. 50 2^40)
- *   1/jr      mcq_div_q30: 2^40/jr (jr >= 1) or 2^34/jr = 1/(64 jr)
- *             (jr < 1): the Q30 quotient is >= 1/64, so its relative
- *             error is <= 2^-23 (2 LSB at 1/64, mcq_div_q30's bound)
+ *   1/jr      normalised mantissa in (1/2, 1], Q56, and a shift: a 30-bit
+ *             mcq_div_q30 quotient refined by one Newton step (relative
+ *             error ~2^-55), see mcq_rsmc_step
  *   lambda, K 1/s Q20, uint32
  *   l1 T      3 wo T, Q30; l2 T = 3 wo^2 T, 1/s Q20; l3 T = wo^3 T, 1/s^2 Q12
  *   kj_a      J_a n/(k c), V per count/s^2, Q48, int64
@@ -36,12 +38,13 @@
  *   T g       d ln J^ per tick, Q52, int64, clamped to +/-(rate_max T)
  *   r, filter alpha   Q30 (mcq_div_q30; alpha = T/(T + tau))
  *   tau       us Q16; J^/J_ref Q40
- *   u, u_filt, guard level   V Q24 (u_filt in int64, clamped to the limit)
+ *   u terms, u_filt   V Q32, int64 (u_filt clamped to the limit; it also
+ *             drives the observer); the output u and the guard level V Q24
  *   guard score   Q30, leak round(0.98 2^30)
  * Step (scaling, rounding, overflow): every product is an exactly rounded
  * mcq_mul_s64_s32_rshift / mcq_mul_s64_s64_rshift (half away from zero,
  * saturating at 2^63); sums of int64 terms are saturating; the three
- * voltage terms are clamped to +/-2^50 (6.7e7 V) before they are added, so
+ * voltage terms are clamped to +/-2^58 in Q32 (6.7e7 V) before they are added, so
  * u cannot wrap, and u_filt is clamped to the limit every tick. Where the
  * float path would produce a non-finite state the fixed path saturates
  * instead; nothing resets.
@@ -88,7 +91,7 @@ typedef struct {
     int64_t omega_q16;
     int64_t d_q16;
     int64_t jr_q40;
-    int64_t u_filt_q24;
+    int64_t u_filt_q32;
     int32_t u_prev_q24;
     int64_t guard_score_q30;
     uint32_t guard_trips;

@@ -1,0 +1,309 @@
+/* mcq_rsmc (robust mode, fixed point) against a double-precision
+ * evaluation of mc_rsmc's equations on the same inputs, plus the 64x64
+ * product helper and the robust configuration ranges. */
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <stdlib.h>
+#include <math.h>
+#include <cmocka.h>
+
+#include "mcq_config.h"
+#include "mcq_math.h"
+#include "mcq_rsmc.h"
+#include "mcq_traj.h"
+
+#define TEST_PI 3.14159265358979323846
+#define TEST_LSB_V (20.0 / 65536.0)
+
+static uint64_t rng_state = 0x9E3779B97F4A7C15ull;
+static uint64_t rng(void)
+{
+    rng_state ^= rng_state << 13;
+    rng_state ^= rng_state >> 7;
+    rng_state ^= rng_state << 17;
+    return rng_state;
+}
+
+/* Exact reference: round half away from zero of a*b/2^sh, saturated. */
+static int64_t ref_mul(int64_t a, int64_t b, unsigned sh)
+{
+    const __int128 p = (__int128)a * b;
+    const unsigned __int128 m = (unsigned __int128)(p < 0 ? -p : p);
+    const unsigned __int128 r = (m + ((unsigned __int128)1 << (sh - 1u))) >> sh;
+    const unsigned __int128 lim = (unsigned __int128)INT64_MAX;
+    const int64_t v = (int64_t)(r > lim ? lim : r);
+    return p < 0 ? -v : v;
+}
+
+static void test_mul_s64_s64(void **state)
+{
+    (void)state;
+    const int64_t edge[] = {0, 1, -1, INT64_MAX, -INT64_MAX, INT64_MIN, 1ll << 40,
+                            -(1ll << 62), 3037000499ll, 0x7FFFFFFFll, -0x80000000ll};
+    const unsigned shs[] = {1u, 16u, 32u, 40u, 52u, 62u};
+    for (size_t i = 0; i < sizeof edge / sizeof edge[0]; ++i) {
+        for (size_t j = 0; j < sizeof edge / sizeof edge[0]; ++j) {
+            for (size_t k = 0; k < sizeof shs / sizeof shs[0]; ++k) {
+                assert_true(mcq_mul_s64_s64_rshift(edge[i], edge[j], shs[k]) ==
+                            ref_mul(edge[i], edge[j], shs[k]));
+            }
+        }
+    }
+    for (int n = 0; n < 400000; ++n) {
+        /* Random magnitudes of random bit lengths, both signs. */
+        const int64_t a = (int64_t)(rng() >> (1u + rng() % 63u)) * ((rng() & 1u) ? -1 : 1);
+        const int64_t b = (int64_t)(rng() >> (1u + rng() % 63u)) * ((rng() & 1u) ? -1 : 1);
+        const unsigned sh = 1u + (unsigned)(rng() % 62u);
+        assert_true(mcq_mul_s64_s64_rshift(a, b, sh) == ref_mul(a, b, sh));
+    }
+}
+
+static void test_config_robust_ranges(void **state)
+{
+    (void)state;
+    mcq_config_t c;
+    mcq_config_default(&c);
+    c.ctrl_mode = MC_CTRL_ROBUST;
+    assert_int_equal(mcq_config_validate(&c), MC_OK);
+    struct {
+        uint32_t *field;
+        uint32_t bad;
+    } cases[] = {
+        {&c.xi_unm, 100000001u},          {&c.rob_lambda_mrad_s, 0u},
+        {&c.rob_lambda_mrad_s, 2000001u}, {&c.rob_k_mrad_s, 0u},
+        {&c.rob_wo_mrad_s, 500001u},      {&c.rob_wo_mrad_s, 0u},
+        {&c.rob_adapt_milli, 1000001u},   {&c.rob_adapt_max_milli_1_s, 1000001u},
+        {&c.rob_j0_ratio_ppm, 19999u},    {&c.rob_j0_ratio_ppm, 50000001u},
+        {&c.rob_fric_eps_urad_s, 0u},     {&c.rob_j_ref_nkgm2, 0u},
+        {&c.rob_tau_per_j_us, 1000001u},  {&c.rob_tau_max_us, 1000001u},
+    };
+    for (size_t i = 0; i < sizeof cases / sizeof cases[0]; ++i) {
+        mcq_config_default(&c);
+        c.ctrl_mode = MC_CTRL_ROBUST;
+        *cases[i].field = cases[i].bad;
+        assert_int_equal(mcq_config_validate(&c), MC_ERR_RANGE);
+        mcq_rsmc_t r;
+        assert_int_equal(mcq_rsmc_init(&r, &c), MC_ERR_RANGE);
+    }
+    /* A derived gain beyond its format: b_a = k c/(J_a n) above 2^30
+     * counts/s^2 per V (huge k, tiny J and n, fine encoder). */
+    mcq_config_default(&c);
+    c.k_unm_per_v = 100000000u;
+    c.design_j_nkgm2 = 1u;
+    c.gear_ratio_milli = 1000u;
+    c.enc_counts_per_rev = 524288u;
+    mcq_rsmc_t r;
+    r.kx_q24 = 12345;
+    assert_int_equal(mcq_rsmc_init(&r, &c), MC_ERR_RANGE);
+    assert_int_equal(r.kx_q24, 12345); /* untouched */
+    assert_int_equal(mcq_rsmc_init(NULL, &c), MC_ERR_NULL);
+}
+
+/* The configured gains against double, over designs and encoders. */
+static void test_rsmc_gains(void **state)
+{
+    (void)state;
+    const uint32_t js[] = {3435u, 68700u, 1374000u};
+    const uint32_t cprs[] = {4096u, 90000u, 524288u};
+    for (size_t a = 0; a < 3; ++a) {
+        for (size_t b = 0; b < 3; ++b) {
+            mcq_config_t c;
+            mcq_config_default(&c);
+            c.design_j_nkgm2 = js[a];
+            c.enc_counts_per_rev = cprs[b];
+            mcq_rsmc_t r;
+            assert_int_equal(mcq_rsmc_init(&r, &c), MC_OK);
+            const double j = js[a] * 1e-9, n = 50.0, k = 0.21, v = 1.041e-3, xi = 0.119;
+            const double cc = cprs[b] / (2.0 * TEST_PI);
+            const double kj = j * n / (k * cc) * 0x1p48, kv = v * n / (k * cc) * 0x1p48;
+            const double bb = k * cc / (j * n) * 0x1p32, aa = v / j * 0x1p32;
+            const double gt = 3.0 * 1e-3 / (cc * cc) * 0x1p64;
+            assert_true(fabs((double)r.kj_q48 - kj) <= 1e-9 * kj + 1.0);
+            assert_true(fabs((double)r.kv_q48 - kv) <= 1e-9 * kv + 1.0);
+            assert_true(fabs((double)r.b_q32 - bb) <= 1e-9 * bb + 1.0);
+            assert_true(fabs((double)r.a_q32 - aa) <= 1e-9 * aa + 1.0);
+            assert_true(fabs((double)r.gt_q64 - gt) <= 1e-9 * gt + 1.0);
+            assert_true(fabs((double)r.kx_q24 - xi / k * 0x1p24) <= 0.5);
+            assert_true(fabs((double)r.eps_q16 - 0.004 * cc * 65536.0) <= 0.5);
+            assert_true(fabs((double)r.l3t_q12 - 250.0 * 250.0 * 250.0 * 1e-3 * 4096.0) <= 0.5);
+        }
+    }
+}
+
+/* mc_rsmc_step in double (radians), the same order of operations. */
+typedef struct {
+    double lambda, kk, l1, l2, l3, k, v, xi, n, g, gmax, jmin, jmax, eps, jref, tpj, tmax,
+        ulim;
+    double res, prev, om, d, j, uf, up, score;
+    int primed;
+    unsigned trips;
+} dmodel_t;
+
+static void dmodel_init(dmodel_t *m, const mcq_config_t *q)
+{
+    const double ja = q->design_j_nkgm2 * 1e-9;
+    const double wo = q->rob_wo_mrad_s * 1e-3;
+    *m = (dmodel_t){0};
+    m->lambda = q->rob_lambda_mrad_s * 1e-3;
+    m->kk = q->rob_k_mrad_s * 1e-3;
+    m->l1 = 3.0 * wo;
+    m->l2 = 3.0 * wo * wo;
+    m->l3 = wo * wo * wo;
+    m->k = q->k_unm_per_v * 1e-6;
+    m->v = q->v_nnms * 1e-9;
+    m->xi = q->xi_unm * 1e-6;
+    m->n = q->gear_ratio_milli * 1e-3;
+    m->g = q->rob_adapt_milli * 1e-3;
+    m->gmax = q->rob_adapt_max_milli_1_s * 1e-3;
+    m->jmin = ja / 50.0;
+    m->jmax = ja * 50.0;
+    m->j = ja * q->rob_j0_ratio_ppm * 1e-6;
+    m->eps = q->rob_fric_eps_urad_s * 1e-6;
+    m->jref = q->rob_j_ref_nkgm2 * 1e-9;
+    m->tpj = q->rob_tau_per_j_us * 1e-6;
+    m->tmax = q->rob_tau_max_us * 1e-6;
+    m->ulim = q->u_limit_mv * 1e-3;
+}
+
+static double clampd(double x, double lo, double hi)
+{
+    return x < lo ? lo : (x > hi ? hi : x);
+}
+
+static double dmodel_step(dmodel_t *m, double theta, double th_ref, double w_ref, double a_ref)
+{
+    const double t = 1e-3;
+    if (!m->primed) {
+        m->res = 0.0;
+        m->prev = theta;
+        m->primed = 1;
+    }
+    const double jn = m->j * m->n;
+    const double b = m->k / jn, a = m->v / m->j, mu = m->xi / jn;
+    double res = m->res - (theta - m->prev);
+    const double ez = -res;
+    res += t * m->l1 * ez;
+    m->om += t * m->l2 * ez;
+    m->d += t * m->l3 * ez;
+    const double e = (theta - th_ref) + res;
+    const double de = m->om - w_ref;
+    const double s = de + m->lambda * e;
+    const double a_cmd = a_ref - m->lambda * de - m->kk * s;
+    const double w = w_ref - m->lambda * e;
+    const double fric = mu * w / (fabs(w) + m->eps);
+    const double u_raw = (a_cmd + a * m->om + fric - m->d) / b;
+    const double tau = clampd(m->tpj * (m->j / m->jref - 1.0), 0.0, m->tmax);
+    m->uf = clampd(m->uf + (t / (t + tau)) * (u_raw - m->uf), -m->ulim, m->ulim);
+    const double u = m->uf, big = 0.3 * m->ulim;
+    if ((u > big && m->up < -big) || (u < -big && m->up > big)) {
+        m->score += 1.0;
+    }
+    m->score *= 0.98;
+    if (m->score > 3.0) {
+        m->j = clampd(0.5 * m->j, m->jmin, m->jmax);
+        m->score = 0.0;
+        m->trips++;
+    }
+    if (fabs(u) > big) {
+        m->up = u;
+    }
+    const int moving = m->om * w_ref > 0.0 && fabs(m->om) > 0.02;
+    const double g = moving ? clampd(-m->g * m->d * a_ref, -m->gmax, m->gmax) : 0.0;
+    m->j = clampd(m->j * (1.0 + t * g), m->jmin, m->jmax);
+    const double acc = b * u - a * m->om - fric + m->d;
+    m->res = res + t * m->om + 0.5 * t * t * acc;
+    m->prev = theta;
+    m->om += t * acc;
+    return u;
+}
+
+/* A move of 1 rad in 1 s and a hold, on a friction-free plant of inertia
+ * j_scale J driven by the fixed output; the double model runs on the very
+ * same counts and references (converted exactly). */
+static void run_lockstep(double j_scale, uint32_t ticks, double *max_du_lsb, double *max_dj)
+{
+    mcq_config_t c;
+    mcq_config_default(&c);
+    c.ctrl_mode = MC_CTRL_ROBUST;
+    mcq_rsmc_t r;
+    mcq_traj_t tr;
+    assert_int_equal(mcq_rsmc_init(&r, &c), MC_OK);
+    assert_int_equal(mcq_traj_init(&tr, &c, 0), MC_OK);
+    dmodel_t m;
+    dmodel_init(&m, &c);
+    const double rpc = 2.0 * TEST_PI / c.enc_counts_per_rev;
+    const double jp = 6.87e-5 * j_scale, b = 0.21 / (jp * 50.0), a = 1.041e-3 / jp;
+    double th = 0.0, om = 0.0;
+    *max_du_lsb = 0.0;
+    *max_dj = 0.0;
+    for (uint32_t k = 0; k < ticks; ++k) {
+        const int32_t counts = (int32_t)lround(th / rpc);
+        const mcq_ref_t ref = mcq_traj_step(&tr);
+        const mcq_ctrl_in_t in = {ref.theta_q16, ref.omega_q8, ref.alpha_q4, counts, 0};
+        const mcq_ctrl_out_t out = mcq_rsmc_step(&r, &in);
+        const double ud = dmodel_step(&m, counts * rpc, (double)ref.theta_q16 / 65536.0 * rpc,
+                                      ref.omega_q8 / 256.0 * rpc, ref.alpha_q4 / 16.0 * rpc);
+        const double uq = out.u_q24 / 16777216.0;
+        *max_du_lsb = fmax(*max_du_lsb, fabs(uq - ud) / TEST_LSB_V);
+        const double jq = (double)r.jr_q40 / 0x1p40 * 6.87e-5;
+        *max_dj = fmax(*max_dj, fabs(jq - m.j) / m.j);
+        assert_int_equal(r.guard_trips, m.trips);
+        /* Plant: exact step of theta'' = b u - a omega over 1 ms. */
+        const double ea = exp(-a * 1e-3), w_inf = b * uq / a;
+        th += w_inf * 1e-3 + (om - w_inf) * (1.0 - ea) / a;
+        om = w_inf + (om - w_inf) * ea;
+    }
+}
+
+static void test_rsmc_vs_double(void **state)
+{
+    (void)state;
+    const double scales[] = {1.0, 0.05, 5.0, 20.0};
+    for (size_t i = 0; i < sizeof scales / sizeof scales[0]; ++i) {
+        double du, dj;
+        run_lockstep(scales[i], 3000u, &du, &dj);
+        print_message("J x %g: max |u_fixed - u_double| = %.4f LSB, max |dJ^|/J^ = %.2e\n",
+                      scales[i], du, dj);
+        /* Budget: per-tick rounding of the terms below 0.03 LSB, plus the
+         * states' accumulated rounding; the float path is not held to it. */
+        assert_true(du < 0.25);
+        assert_true(dj < 1e-6);
+    }
+}
+
+/* Wild inputs (a 2^31 count jump, a far reference) saturate; the output
+ * stays within the limit and nothing traps (run under UBSan too). */
+static void test_rsmc_saturates(void **state)
+{
+    (void)state;
+    mcq_config_t c;
+    mcq_config_default(&c);
+    mcq_rsmc_t r;
+    assert_int_equal(mcq_rsmc_init(&r, &c), MC_OK);
+    const int32_t lim = mcq_mv_to_q24(c.u_limit_mv);
+    const int32_t counts[] = {0, INT32_MAX, INT32_MIN, 0, INT32_MAX, -5, 7};
+    for (int rep = 0; rep < 200; ++rep) {
+        const int32_t cn = counts[(size_t)rep % (sizeof counts / sizeof counts[0])];
+        const mcq_ctrl_in_t in = {(rep & 1) ? (1ll << 47) : -(1ll << 47),
+                                  (rep & 2) ? INT32_MAX : INT32_MIN,
+                                  (rep & 4) ? INT32_MAX : INT32_MIN, cn, 0};
+        const mcq_ctrl_out_t out = mcq_rsmc_step(&r, &in);
+        assert_true(out.u_q24 <= lim && out.u_q24 >= -lim);
+        assert_true(r.jr_q40 >= r.jr_min_q40 && r.jr_q40 <= r.jr_max_q40);
+    }
+    mcq_rsmc_reset(&r);
+    assert_true(r.jr_q40 == r.jr0_q40);
+    assert_false(r.primed);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_mul_s64_s64),       cmocka_unit_test(test_config_robust_ranges),
+        cmocka_unit_test(test_rsmc_gains),        cmocka_unit_test(test_rsmc_vs_double),
+        cmocka_unit_test(test_rsmc_saturates),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
