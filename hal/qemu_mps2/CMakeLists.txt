@@ -17,4 +17,4 @@ target_compile_options(hal_port PRIVATE ${MC_FW_WARNINGS})
 mc_add_image(mc_pil
     LINKER_SCRIPT ${CMAKE_CURRENT_SOURCE_DIR}/mps2.ld
     SOURCES pil_main.c
-    LIBS mc_app hal_port)
+    LIBS mc_drive mc_core hal_port)

@@ -23,7 +23,7 @@
  * function of its state and the latched encoder count; the HAL calls it
  * makes are idempotent), and the copy loop alone, timed once at start, is
  * subtracted: resolution 40 / BENCH_REPS = 1 instruction. The printed
- * figures are instructions of mc_app_tick including its HAL calls.
+ * figures are instructions of mc_drive_tick including its HAL calls.
  * Exit status: 0 when the run completed, 2 on bad arguments or set-up.
  */
 #include <math.h>
@@ -36,8 +36,8 @@
 #include "hal.h"
 #include "hal_main.h"
 #include "hal_qemu_mps2.h"
-#include "mc_app.h"
 #include "mc_config.h"
+#include "mc_drive.h"
 #include "semihost.h"
 
 #define PIL_FINAL_TICKS 100u
@@ -45,8 +45,8 @@
 #define BENCH_HIST 8192u
 #define NS_PER_SYSTICK (1000000000u / HAL_QEMU_SYSCLK_HZ)
 
-/* The image links the float application (mc_app); the JSON says so. */
-#define MC_PIL_ARITH "float"
+/* The image links mc_drive, the arithmetic MC_ARITH chose (float: mc_app,
+ * fixed: mcq_app); the JSON says which. */
 
 #if defined(__ARM_ARCH_7EM__)
 #define PIL_CPU "cortex-m4"
@@ -65,8 +65,8 @@ typedef struct {
 } pil_args_t;
 
 typedef struct {
-    mc_app_t app;
-    mc_app_t snap;
+    mc_drive_t app;
+    mc_drive_t snap;
     bool bench;
     uint32_t n;
     uint32_t k;
@@ -285,7 +285,7 @@ __attribute__((noinline)) static uint32_t bench_reps(pil_t *p, bool run_tick)
     for (uint32_t i = 0; i < BENCH_REPS; ++i) {
         p->app = p->snap;
         if (run_tick) {
-            mc_app_tick(&p->app);
+            mc_drive_tick(&p->app);
         }
         __asm volatile("" ::: "memory");
     }
@@ -305,7 +305,7 @@ static void pil_tick(void *ctx)
 {
     pil_t *p = (pil_t *)ctx;
     if (!p->bench) {
-        mc_app_tick(&p->app);
+        mc_drive_tick(&p->app);
         return;
     }
     p->snap = p->app;
@@ -329,11 +329,18 @@ static void pil_tick(void *ctx)
 static void pil_observe(void *ctx)
 {
     pil_t *p = (pil_t *)ctx;
-    const mc_app_telemetry_t *t = &p->app.tel;
     const double theta = hal_qemu_plant_theta_rad();
+#if MC_ARITH_FIXED
+    const mcq_app_telemetry_t *t = &p->app.tel;
+    const double ref =
+        (double)t->theta_ref_q16 / 65536.0 * hal_qemu_encoder_rad_per_count();
+    const double u = (double)t->u_q24 / 16777216.0;
+#else
+    const mc_app_telemetry_t *t = &p->app.tel;
     const double ref = (double)t->theta_ref_rad;
-    const double e = ref - theta;
     const double u = (double)t->u_v;
+#endif
+    const double e = ref - theta;
     if (!isfinite(theta) || !isfinite(u) || fabs(theta) > p->bound_rad) {
         p->finite_bounded = false;
     }
@@ -357,6 +364,27 @@ static uint32_t hist_median(const pil_t *p, uint32_t count)
         }
     }
     return BENCH_HIST - 1u;
+}
+
+/* Build the drive from cfg. The fixed path takes the scaled integers host_sim
+ * derives (sim_config_to_fixed), with the exact design inertia rather than
+ * its float32 rounding; the float path takes cfg itself, as before. */
+static mc_status_t drive_init(const pil_args_t *a, const mc_config_t *cfg, double j_plant)
+{
+#if MC_ARITH_FIXED
+    mcq_config_t q;
+    mcq_config_default(&q);
+    if (!a->vary_payload) {
+        q.design_j_nkgm2 = (uint32_t)lround(a->delta * j_plant * 1e9);
+    }
+    q.traj_kind = cfg->traj_kind;
+    q.traj_duration_ms = (uint32_t)lround((double)cfg->traj_duration_s * 1e3);
+    return mc_drive_init(&pil.app, &q);
+#else
+    (void)a;
+    (void)j_plant;
+    return mc_app_init(&pil.app, cfg);
+#endif
 }
 
 static __attribute__((noreturn)) void fail(const char *msg)
@@ -390,7 +418,7 @@ int main(void)
         cfg.traj_duration_s = 2.0f;
     }
     if (mc_config_validate(&cfg) != MC_OK || hal_qemu_setup(&pp, cfg.enc_counts_per_rev) != 0 ||
-        hal_init() != HAL_OK || mc_app_init(&pil.app, &cfg) != MC_OK) {
+        hal_init() != HAL_OK || drive_init(&a, &cfg, pp.j_kg_m2) != MC_OK) {
         fail("set-up rejected");
     }
 
@@ -402,7 +430,7 @@ int main(void)
     pil.finite_bounded = true;
     pil.instr_min = UINT32_MAX;
 
-    if (mc_app_start(&pil.app) != MC_OK) {
+    if (mc_drive_start(&pil.app) != MC_OK) {
         fail("application failed to start");
     }
     hal_qemu_set_observer(pil_observe, &pil);
@@ -421,8 +449,9 @@ int main(void)
         (pil.final_acc / (double)nf) / hal_qemu_encoder_rad_per_count();
     const bool stable = pil.finite_bounded && fabs(pil.last_err) < 0.05 * pil.theta_amp;
 
-    out_str("{\"controller\": \"paper\", \"arith\": \"" MC_PIL_ARITH "\", \"cpu\": \"" PIL_CPU
-            "\", \"delta\": ");
+    out_str("{\"controller\": \"paper\", \"arith\": \"");
+    out_str(mc_drive_arith());
+    out_str("\", \"cpu\": \"" PIL_CPU "\", \"delta\": ");
     out_fixed(a.delta, 9);
     out_str(a.vary_payload ? ", \"vary\": \"payload\"" : ", \"vary\": \"design\"");
     out_str(a.sine ? ", \"trajectory\": \"sine\"" : ", \"trajectory\": \"move\"");
