@@ -28,9 +28,11 @@ TOL_E_PP = 0.05
 TOL_FINAL_COUNTS = 1.0
 
 
-def run_pil(qemu, machine, image, delta, vary, duration, traj, bench, timeout):
+def run_pil(qemu, machine, image, delta, vary, duration, traj, bench, timeout, ctrl="paper"):
     args = ["arg=pil", f"arg=delta={delta}", f"arg=vary={vary}", f"arg=duration={duration}",
             f"arg=traj={traj}"]
+    if ctrl != "paper":
+        args.append(f"arg=ctrl={ctrl}")
     if bench:
         args.append("arg=bench=1")
     cmd = [qemu, "-M", machine, "-nographic", "-monitor", "none", "-serial", "none",
@@ -59,6 +61,7 @@ def main():
     ap.add_argument("--duration", default="8")
     ap.add_argument("--trajectory", default="move", choices=["move", "sine"])
     ap.add_argument("--bench", action="store_true")
+    ap.add_argument("--controller", default="paper", choices=["paper", "robust", "pid"])
     ap.add_argument("--no-compare", action="store_true")
     ap.add_argument("--report-only", action="store_true",
                     help="print the comparison but exit 0 on a mismatch (informational rows)")
@@ -75,7 +78,7 @@ def main():
 
     try:
         pil, _ = run_pil(qemu, a.machine, a.image, a.delta, a.vary, a.duration,
-                         a.trajectory, a.bench, a.timeout)
+                         a.trajectory, a.bench, a.timeout, a.controller)
     except (RuntimeError, subprocess.TimeoutExpired, json.JSONDecodeError) as e:
         print(f"FAIL: {e}")
         return 1
@@ -87,7 +90,8 @@ def main():
         return 2
 
     hcmd = [a.host_sim, "run", "--delta", a.delta, "--vary", a.vary,
-            "--duration", a.duration, "--trajectory", a.trajectory, "--json"]
+            "--duration", a.duration, "--trajectory", a.trajectory, "--json",
+            "--controller", a.controller]
     if pil.get("arith", "float") != "float":
         hcmd += ["--arith", pil["arith"]]
     h = subprocess.run(hcmd, capture_output=True, text=True, timeout=a.timeout)
@@ -127,7 +131,7 @@ def main():
     if pil.get("overruns", 0) != 0:
         print(f"FAIL: {pil['overruns']} tick overruns in QEMU")
         ok = False
-    if a.host_ref:
+    if a.host_ref and a.controller == "paper":  # pil_host_ref runs the paper mode
         r = subprocess.run([a.host_ref, a.delta, a.vary, a.duration, a.trajectory], capture_output=True,
                            text=True, timeout=a.timeout)
         if r.returncode == 0:

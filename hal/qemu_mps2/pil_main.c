@@ -12,6 +12,7 @@
  *   traj=move|sine  quintic move of 1 rad in 1 s, or the raised-cosine sine
  *                of period 2 s (host_sim's --trajectory defaults) (move)
  *   bench=1      also time every tick (see below)
+ *   ctrl=paper|robust|pid  controller mode (paper)
  * Metrics are computed exactly as host_sim/src/sim.c does (max_error_pct on
  * the true angle, final_error_counts on the measured angle over the last
  * 100 ticks, stable = bounded and |e| < 5 % of Theta at the end).
@@ -62,6 +63,7 @@ typedef struct {
     double duration_s;
     bool sine;
     bool bench;
+    mc_ctrl_mode_t ctrl;
 } pil_args_t;
 
 typedef struct {
@@ -154,6 +156,7 @@ static bool parse_args(pil_args_t *a)
     a->duration_s = 8.0;
     a->sine = false;
     a->bench = false;
+    a->ctrl = MC_CTRL_PAPER;
     const int len = semihost_cmdline(line, sizeof line);
     if (len < 0) {
         return true; /* no command line: defaults */
@@ -213,6 +216,16 @@ static bool parse_args(pil_args_t *a)
             }
         } else if (word_is(w, eq, "bench")) {
             a->bench = word_is(v, vlen, "1");
+        } else if (word_is(w, eq, "ctrl")) {
+            if (word_is(v, vlen, "paper")) {
+                a->ctrl = MC_CTRL_PAPER;
+            } else if (word_is(v, vlen, "robust")) {
+                a->ctrl = MC_CTRL_ROBUST;
+            } else if (word_is(v, vlen, "pid")) {
+                a->ctrl = MC_CTRL_PID;
+            } else {
+                return false;
+            }
         } else {
             return false;
         }
@@ -378,6 +391,7 @@ static mc_status_t drive_init(const pil_args_t *a, const mc_config_t *cfg, doubl
         q.design_j_nkgm2 = (uint32_t)lround(a->delta * j_plant * 1e9);
     }
     q.traj_kind = cfg->traj_kind;
+    q.ctrl_mode = cfg->ctrl_mode;
     q.traj_duration_ms = (uint32_t)lround((double)cfg->traj_duration_s * 1e3);
     return mc_drive_init(&pil.app, &q);
 #else
@@ -400,7 +414,7 @@ int main(void)
     pil_args_t a;
     if (!parse_args(&a)) {
         fail("bad arguments (delta=D vary=design|payload duration=S traj=move|sine "
-             "bench=0|1)");
+             "bench=0|1 ctrl=paper|robust|pid)");
     }
 
     /* Same configuration as host_sim/src/sim.c sim_run(). */
@@ -413,6 +427,7 @@ int main(void)
     } else {
         cfg.design_j_kg_m2 = (float)(a.delta * pp.j_kg_m2);
     }
+    cfg.ctrl_mode = a.ctrl;
     if (a.sine) {
         cfg.traj_kind = MC_TRAJ_SINE;
         cfg.traj_duration_s = 2.0f;
@@ -449,7 +464,9 @@ int main(void)
         (pil.final_acc / (double)nf) / hal_qemu_encoder_rad_per_count();
     const bool stable = pil.finite_bounded && fabs(pil.last_err) < 0.05 * pil.theta_amp;
 
-    out_str("{\"controller\": \"paper\", \"arith\": \"");
+    out_str("{\"controller\": \"");
+    out_str(a.ctrl == MC_CTRL_ROBUST ? "robust" : (a.ctrl == MC_CTRL_PID ? "pid" : "paper"));
+    out_str("\", \"arith\": \"");
     out_str(mc_drive_arith());
     out_str("\", \"cpu\": \"" PIL_CPU "\", \"delta\": ");
     out_fixed(a.delta, 9);

@@ -40,4 +40,19 @@ foreach(spec m4:mps2-an386:pil-m4 m3:mps2-an385:pil-m3)
                 --delta ${delta} --vary ${vary})
         set_tests_properties(${t} PROPERTIES LABELS "pil" SKIP_RETURN_CODE 77 TIMEOUT 300)
     endforeach()
+    # The robust mode on the target ISA (pil-m3 links the fixed path).
+    foreach(row design:1 payload:1/20)
+        string(REPLACE ":" ";" r "${row}")
+        list(GET r 0 vary)
+        list(GET r 1 delta)
+        string(REPLACE "/" "_" dname "${delta}")
+        set(t pil_${tag}_robust_${vary}_delta_${dname})
+        add_test(NAME ${t}
+            COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tools/pil_run.py
+                --qemu ${MC_QEMU_ARM} --machine ${machine}
+                --image ${MC_PIL_BUILD_ROOT}/${preset}/bin/mc_pil.elf
+                --host-sim $<TARGET_FILE:host_sim> --controller robust
+                --delta ${delta} --vary ${vary})
+        set_tests_properties(${t} PROPERTIES LABELS "pil" SKIP_RETURN_CODE 77 TIMEOUT 300)
+    endforeach()
 endforeach()
