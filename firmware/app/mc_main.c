@@ -1,18 +1,20 @@
 /*
  * mc_main.c - the firmware's main() on an MCU port.
  *
- * hal_init -> mc_app_init(defaults) -> mc_app_start (the configured move) ->
- * hal_tick_start(1 ms, mc_app_tick) -> idle. All control work happens in
- * the tick interrupt; the idle loop only waits. Any start-up failure keeps
- * the drive in its safe state (0 V, amplifier off) and never starts the
- * tick, so the watchdog is never started either.
+ * hal_init -> mc_drive_init(defaults) -> mc_drive_start (the configured
+ * move) -> hal_tick_start(1 ms, mc_drive_tick) -> idle. mc_drive is the
+ * arithmetic the image was built with (MC_ARITH: float mc_app or fixed
+ * mcq_app, firmware/app/mc_drive.h). All control work happens in the tick
+ * interrupt; the idle loop only waits. Any start-up failure keeps the drive
+ * in its safe state (0 V, amplifier off) and never starts the tick, so the
+ * watchdog is never started either.
  */
 #include "hal.h"
 #include "hal_main.h"
-#include "mc_app.h"
-#include "mc_config.h"
+#include "mc_drive.h"
+#include "mcq_config.h"
 
-static mc_app_t mc_main_app;
+static mc_drive_t mc_main_drive;
 
 int main(void)
 {
@@ -22,14 +24,14 @@ int main(void)
             hal_idle();
         }
     }
-    mc_config_t cfg;
-    mc_config_default(&cfg);
-    mc_status_t st = mc_app_init(&mc_main_app, &cfg);
+    mcq_config_t cfg;
+    mcq_config_default(&cfg);
+    mc_status_t st = mc_drive_init(&mc_main_drive, &cfg);
     if (st == MC_OK) {
-        st = mc_app_start(&mc_main_app);
+        st = mc_drive_start(&mc_main_drive);
     }
-    if (st != MC_OK || hal_tick_start(MC_TICK_US, mc_app_tick, &mc_main_app) != HAL_OK) {
-        mc_app_stop(&mc_main_app);
+    if (st != MC_OK || hal_tick_start(MC_TICK_US, mc_drive_tick, &mc_main_drive) != HAL_OK) {
+        mc_drive_stop(&mc_main_drive);
         for (;;) {
             hal_idle();
         }

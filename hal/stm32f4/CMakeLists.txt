@@ -8,7 +8,7 @@ target_compile_options(hal_port PRIVATE ${MC_FW_WARNINGS})
 mc_add_image(mc_stm32f4
     LINKER_SCRIPT ${CMAKE_CURRENT_SOURCE_DIR}/stm32f446re.ld
     SOURCES ${PROJECT_SOURCE_DIR}/firmware/app/mc_main.c
-    LIBS mc_app hal_port)
+    LIBS mc_drive hal_port)
 # The vector table lives in hal_port; keep it even though nothing calls it.
 target_link_options(mc_stm32f4 PRIVATE -Wl,--undefined=stm32f446_irq_vectors)
 
