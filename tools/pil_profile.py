@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """pil_profile.py - where the instructions of the control tick go, per function.
 
-  pil_profile.py --machine mps2-an386 --image mc_pil.elf [--duration 2] [--root mc_app_tick]
+  pil_profile.py --machine mps2-an386 --image mc_pil.elf [--duration 2] [--root mc_drive_tick] [--controller paper|robust|pid]
 
 Finds every function reachable from ROOT in the image's call graph (the
 same disassembly walk as fw_budget.py), runs the PIL image in QEMU with one
@@ -44,7 +44,8 @@ def main():
     ap.add_argument("--image", required=True)
     ap.add_argument("--duration", default="2")
     ap.add_argument("--delta", default="1")
-    ap.add_argument("--root", default="mc_app_tick")
+    ap.add_argument("--root", default="mc_drive_tick")
+    ap.add_argument("--controller", default="paper", choices=["paper", "robust", "pid"])
     ap.add_argument("--prefix", default="arm-none-eabi-")
     a = ap.parse_args()
 
@@ -66,7 +67,9 @@ def main():
         cmd = [a.qemu, "-M", a.machine, "-nographic", "-monitor", "none", "-serial", "none",
                "-singlestep", "-d", "exec,nochain", "-dfilter", ",".join(ranges), "-D", fifo,
                "-semihosting-config",
-               f"enable=on,target=native,arg=pil,arg=delta={a.delta},arg=duration={a.duration}" + (",arg=bench=1" if os.environ.get("PIL_PROFILE_BENCH") else ""),
+               f"enable=on,target=native,arg=pil,arg=delta={a.delta},arg=duration={a.duration}"
+               + (f",arg=ctrl={a.controller}" if a.controller != "paper" else "")
+               + (",arg=bench=1" if os.environ.get("PIL_PROFILE_BENCH") else ""),
                "-kernel", a.image]
         proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
         result = {}
