@@ -50,6 +50,7 @@ add_library(mcq_core STATIC
     core/mcq_traj.c
     core/mcq_smc.c
     core/mcq_pid.c
+    core/mcq_rsmc.c
     core/mcq_out.c
     core/mcq_sup.c
 )

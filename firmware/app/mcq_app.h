@@ -18,6 +18,7 @@
 #include <stdint.h>
 #include "mcq_config.h"
 #include "mcq_pid.h"
+#include "mcq_rsmc.h"
 #include "mcq_smc.h"
 #include "mcq_sup.h"
 #include "mcq_traj.h"
@@ -40,6 +41,7 @@ typedef struct {
     mcq_traj_t traj;
     mcq_smc_t smc;          /* paper mode */
     mcq_pid_t pid;          /* PID baseline */
+    mcq_rsmc_t rsmc;        /* robust mode */
     int32_t u_limit_q24;
     mcq_sup_t sup;
     int32_t ramp_q24_per_tick;  /* V Q24; 0: cut at once */

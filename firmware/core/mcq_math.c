@@ -57,8 +57,30 @@ int64_t mcq_mul_s64_s32_rshift(int64_t a, int32_t b, unsigned sh)
     return signed_sat(r, neg);
 }
 
-/* Number of significant bits of x (0 for 0), 6 fixed steps. */
-static unsigned bit_length_u64(uint64_t x)
+int64_t mcq_mul_s64_s64_rshift(int64_t a, int64_t b, unsigned sh)
+{
+    const bool neg = (a < 0) != (b < 0);
+    const uint64_t ua = mag_s64(a), ub = mag_s64(b);
+    const uint64_t a0 = ua & 0xFFFFFFFFull, a1 = ua >> 32;
+    const uint64_t b0 = ub & 0xFFFFFFFFull, b1 = ub >> 32;
+    const uint64_t p00 = a0 * b0, p01 = a0 * b1, p10 = a1 * b0, p11 = a1 * b1;
+    /* 128-bit hi:lo; a1, b1 <= 2^31, so hi < 2^62 and nothing wraps. */
+    const uint64_t mid = (p00 >> 32) + (p01 & 0xFFFFFFFFull) + (p10 & 0xFFFFFFFFull);
+    uint64_t lo = (p00 & 0xFFFFFFFFull) | (mid << 32);
+    uint64_t hi = p11 + (p01 >> 32) + (p10 >> 32) + (mid >> 32);
+    const uint64_t half = 1ull << (sh - 1u);
+    lo += half;
+    if (lo < half) {
+        hi++;
+    }
+    if ((hi >> sh) != 0u) {
+        return signed_sat(UINT64_MAX, neg);
+    }
+    const uint64_t r = (hi << (64u - sh)) | (lo >> sh);
+    return signed_sat(r, neg);
+}
+
+unsigned mcq_bit_length_u64(uint64_t x)
 {
     unsigned n = 0u;
     if (x >> 32) {
@@ -97,7 +119,7 @@ uint32_t mcq_div_q30(uint64_t num, uint64_t den)
         return 1u << 30;
     }
     /* Shift so the divisor is below 2^31: the remainder then fits 32 bits. */
-    const unsigned k = bit_length_u64(den >> 31);
+    const unsigned k = mcq_bit_length_u64(den >> 31);
     const uint32_t d = (uint32_t)(den >> k);
     uint32_t r = (uint32_t)(num >> k);
     uint32_t q = 0u;

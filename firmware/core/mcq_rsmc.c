@@ -1,0 +1,266 @@
+#include "mcq_rsmc.h"
+
+#include <stddef.h>
+#include "mcq_math.h"
+
+/* The constants of mc_rsmc.c in the fixed path's units. */
+#define MCQ_RSMC_ADAPT_MIN_URAD_S 20000u  /* 0.02 rad/s */
+#define MCQ_RSMC_GUARD_LEAK_Q30 1052266988 /* round(0.98 2^30) */
+#define MCQ_RSMC_GUARD_TRIP_Q30 (3ll << 30)
+/* T and T^2/2 to 1e-16 relative: a coarser T biases the observer's
+ * prediction by T omega^ x its error every tick, and d^ then drifts to
+ * absorb it (2e-10 relative in Q40 made 3e-6 rad/s^2 within 30 ticks). */
+#define MCQ_RSMC_T_Q60 1152921504606847ll      /* round(1e-3 2^60) */
+#define MCQ_RSMC_HALF_T2_Q70 590295810358706ll /* round(0.5e-6 2^70) */
+#define MCQ_RSMC_TERM_MAX_Q32 (1ll << 58) /* 6.7e7 V: far beyond any limit */
+
+/* X n / k per count, Q48, for X = J_a (1e-9 kg m^2) or v (1e-9 N m s):
+ * X_n n_m 2 pi 2^48 / (k_u cpr 1e6), in two exactly rounded steps (the
+ * first keeps 1e6 times the result, so its rounding is 1e-6 LSB). */
+static bool per_count_q48(uint64_t x_n, uint64_t n_m, uint64_t k_u, uint64_t cpr,
+                          uint64_t *out)
+{
+    uint64_t t;
+    return mcq_muldiv_u64(x_n * n_m, MCQ_TWO_PI_Q40 << 8, k_u * cpr, UINT64_MAX, &t) &&
+           mcq_muldiv_u64(t, 1u, 1000000u, 1ull << 62, out);
+}
+
+/* An angular rate in 1e-6 rad/s as counts/s Q16 (as mcq_smc's gamma_c). */
+static bool urad_s_to_counts_q16(uint64_t urad_s, uint64_t cpr, uint64_t *out)
+{
+    return mcq_muldiv_u64(urad_s * cpr, 1ull << 56, MCQ_TWO_PI_Q40 * 1000000u, 1ull << 40,
+                          out);
+}
+
+static uint32_t milli_to_q20(uint32_t m)
+{
+    /* m <= 2e6 (validated): < 2^31. */
+    return (uint32_t)((((uint64_t)m << 20) + 500u) / 1000u);
+}
+
+mc_status_t mcq_rsmc_init(mcq_rsmc_t *c, const mcq_config_t *cfg)
+{
+    if (c == NULL) {
+        return MC_ERR_NULL;
+    }
+    const mc_status_t st = mcq_config_validate(cfg);
+    if (st != MC_OK) {
+        return st;
+    }
+    mcq_rsmc_t g = {0};
+    const uint64_t cpr = cfg->enc_counts_per_rev;
+    const uint64_t wo = cfg->rob_wo_mrad_s;
+    const uint64_t jn = (uint64_t)cfg->design_j_nkgm2 * cfg->gear_ratio_milli;
+    uint64_t kj, kv, kx, y, b, a, eps, amin, x1, gt, tgm, jr0, jref, l1, l2, l3;
+    bool ok =
+        /* kj_a = J_a n/(k c), kv = v n/(k c). */
+        per_count_q48(cfg->design_j_nkgm2, cfg->gear_ratio_milli, cfg->k_unm_per_v, cpr, &kj) &&
+        per_count_q48(cfg->v_nnms, cfg->gear_ratio_milli, cfg->k_unm_per_v, cpr, &kv) &&
+        mcq_muldiv_u64(cfg->xi_unm, 1ull << 24, cfg->k_unm_per_v, 100ull << 24, &kx) &&
+        /* b_a = k c/(J_a n) = k_u cpr 1e6 / (2 pi J_n n_m): first 2 pi b_a
+         * in Q16, then / 2 pi into Q32. */
+        mcq_muldiv_u64((uint64_t)cfg->k_unm_per_v * cpr, 1000000ull << 16, jn, 1ull << 62,
+                       &y) &&
+        mcq_muldiv_u64(y, 1ull << 56, MCQ_TWO_PI_Q40, 1ull << 62, &b) &&
+        mcq_muldiv_u64(cfg->v_nnms, 1ull << 32, cfg->design_j_nkgm2, 1ull << 62, &a) &&
+        urad_s_to_counts_q16(cfg->rob_fric_eps_urad_s, cpr, &eps) && eps > 0u &&
+        urad_s_to_counts_q16(MCQ_RSMC_ADAPT_MIN_URAD_S, cpr, &amin) &&
+        /* gT = G T (2 pi/cpr)^2 in Q64, G in 1e-3 (T = 1e-3 makes 1e-6):
+         * x1 = G_m 2 pi 2^40 / cpr, then x1 2 pi 2^40 / (cpr 1e6 2^16). */
+        mcq_muldiv_u64(cfg->rob_adapt_milli, MCQ_TWO_PI_Q40, cpr, UINT64_MAX, &x1) &&
+        mcq_muldiv_u64(x1, MCQ_TWO_PI_Q40, cpr * 1000000u * 65536u, 1ull << 62, &gt) &&
+        mcq_muldiv_u64(cfg->rob_adapt_max_milli_1_s, 1ull << 52, 1000000u, 1ull << 52,
+                       &tgm) &&
+        mcq_muldiv_u64(cfg->rob_j0_ratio_ppm, 1ull << 40, 1000000u, 50ull << 40, &jr0) &&
+        mcq_muldiv_u64(cfg->design_j_nkgm2, 1ull << 32, cfg->rob_j_ref_nkgm2, 1ull << 62,
+                       &jref) &&
+        /* Observer gains times T: 3 wo T (Q30), 3 wo^2 T (Q20), wo^3 T (Q12). */
+        mcq_muldiv_u64(3u * wo, 1ull << 30, 1000000u, INT32_MAX, &l1) &&
+        mcq_muldiv_u64(3u * wo * wo, 1ull << 20, 1000000000u, INT32_MAX, &l2) &&
+        mcq_muldiv_u64(wo * wo * wo, 1ull << 12, 1000000000000ull, INT32_MAX, &l3);
+    if (!ok) {
+        return MC_ERR_RANGE;
+    }
+    g.lambda_q20 = milli_to_q20(cfg->rob_lambda_mrad_s);
+    g.k_q20 = milli_to_q20(cfg->rob_k_mrad_s);
+    g.l1t_q30 = (int32_t)l1;
+    g.l2t_q20 = (int32_t)l2;
+    g.l3t_q12 = (int32_t)l3;
+    g.kj_q48 = (int64_t)kj;
+    g.kv_q48 = (int64_t)kv;
+    g.kx_q24 = (int32_t)kx;
+    g.b_q32 = (int64_t)b;
+    g.a_q32 = (int64_t)a;
+    g.eps_q16 = (int64_t)eps;
+    g.adapt_min_q16 = (int64_t)amin;
+    g.gt_q64 = (int64_t)gt;
+    g.tg_max_q52 = (int64_t)tgm;
+    g.jr_min_q40 = 21990232556ll; /* round(2^40 / 50) */
+    g.jr_max_q40 = 50ll << 40;
+    g.jr0_q40 = (int64_t)jr0;
+    g.ja_over_jref_q32 = (int64_t)jref;
+    g.tau_per_j_us = (int32_t)cfg->rob_tau_per_j_us;
+    g.tau_max_q16 = (int64_t)cfg->rob_tau_max_us << 16;
+    g.u_limit_q24 = mcq_mv_to_q24(cfg->u_limit_mv);
+    g.guard_q24 = (int32_t)(((int64_t)g.u_limit_q24 * 3 + 5) / 10); /* 0.3 limit */
+    *c = g;
+    mcq_rsmc_reset(c);
+    return MC_OK;
+}
+
+void mcq_rsmc_reset(mcq_rsmc_t *c)
+{
+    c->res_q32 = 0;
+    c->theta_prev_counts = 0;
+    c->omega_q16 = 0;
+    c->d_q16 = 0;
+    c->jr_q40 = c->jr0_q40;
+    c->u_filt_q32 = 0;
+    c->u_prev_q24 = 0;
+    c->guard_score_q30 = 0;
+    c->guard_trips = 0u;
+    c->primed = false;
+}
+
+/* a + b saturated to +/-(2^63 - 1). */
+static int64_t add_sat(int64_t a, int64_t b)
+{
+    if (b > 0 && a > INT64_MAX - b) {
+        return INT64_MAX;
+    }
+    if (b < 0 && a < -INT64_MAX - b) {
+        return -INT64_MAX;
+    }
+    return a + b;
+}
+
+static int64_t clamp64(int64_t x, int64_t lo, int64_t hi)
+{
+    return x < lo ? lo : (x > hi ? hi : x);
+}
+
+static uint64_t mag64(int64_t x)
+{
+    return (x < 0) ? (uint64_t)(-(x + 1)) + 1u : (uint64_t)x;
+}
+
+mcq_ctrl_out_t mcq_rsmc_step(mcq_rsmc_t *c, const mcq_ctrl_in_t *in)
+{
+    if (!c->primed) {
+        c->res_q32 = 0;
+        c->theta_prev_counts = in->theta_meas_counts;
+        c->primed = true;
+    }
+    /* 1/jr for the model b^ = b_a/jr, a^ = a_a/jr (mu^ = kx b^), to 2^-55:
+     * a 1/jr error eps biases the predicted acceleration by eps b^ u, and
+     * d^ (which drives the adaptation) absorbs it. jr = m 2^(bl-41) with
+     * m in [1, 2); x0 = 2^(bl-1)/jr_q40 in (1/2, 1] by mcq_div_q30 (30
+     * bits), then one Newton step x1 = x0 + x0 (1 - m x0) in Q62 (60 bits),
+     * kept in Q56: 1/jr = x1 2^(41-bl), i.e. a product shift of bl + 15. */
+    const unsigned bl = mcq_bit_length_u64((uint64_t)c->jr_q40); /* 35..46 */
+    const uint32_t x0 = mcq_div_q30(1ull << (bl - 1u), (uint64_t)c->jr_q40);
+    const int64_t m_q62 = c->jr_q40 * (1ll << (63u - bl)); /* [2^62, 2^63) */
+    const int64_t x0_q62 = (int64_t)x0 * (1ll << 32);
+    const int64_t err_q62 = (1ll << 62) - mcq_mul_s64_s32_rshift(m_q62, (int32_t)x0, 30);
+    const int64_t inv_q56 =
+        mcq_rshift_round_s64(x0_q62 + mcq_mul_s64_s64_rshift(x0_q62, err_q62, 62), 6);
+    const unsigned inv_sh = bl + 15u;
+
+    /* Observer correction (residual form: res = theta^ - theta_meas). */
+    int32_t dc = (int32_t)((uint32_t)in->theta_meas_counts - (uint32_t)c->theta_prev_counts);
+    dc = (dc == INT32_MIN) ? -INT32_MAX : dc; /* keeps -dc 2^32 inside int64 */
+    int64_t res = add_sat(c->res_q32, -((int64_t)dc * 4294967296ll));
+    const int64_t ez = -res;
+    res = add_sat(res, mcq_mul_s64_s32_rshift(ez, c->l1t_q30, 30));
+    c->omega_q16 = add_sat(c->omega_q16, mcq_mul_s64_s32_rshift(ez, c->l2t_q20, 36));
+    c->d_q16 = add_sat(c->d_q16, mcq_mul_s64_s32_rshift(ez, c->l3t_q12, 28));
+
+    /* Tracking surface and equivalent control (counts, Q16). e only enters
+     * as lambda e, formed from e in Q32 (the residual's resolution): near
+     * w = 0 the friction term's slope kx/eps makes a Q16 e worth 1e-6 V.
+     * |e| is clamped to 2^30 counts first, so e Q32 fits (the clamp only
+     * acts on errors of thousands of turns). */
+    const int64_t e16 = clamp64((int64_t)in->theta_meas_counts * 65536 - in->theta_ref_q16,
+                                -(1ll << 46), 1ll << 46);
+    const int64_t e = add_sat(e16 * 65536, res); /* counts Q32 */
+    const int64_t de = c->omega_q16 - (int64_t)in->omega_ref_q8 * 256;
+    const int64_t le = mcq_mul_s64_s32_rshift(e, (int32_t)c->lambda_q20, 36);
+    const int64_t s = add_sat(de, le);
+    const int64_t a_cmd =
+        add_sat(add_sat((int64_t)in->alpha_ref_q4 * 4096,
+                        -mcq_mul_s64_s32_rshift(de, (int32_t)c->lambda_q20, 20)),
+                -mcq_mul_s64_s32_rshift(s, (int32_t)c->k_q20, 20));
+    /* Friction feed-forward toward omega* - lambda e: r = w/(|w| + eps). */
+    const int64_t w = add_sat((int64_t)in->omega_ref_q8 * 256, -le);
+    const uint64_t wm = mag64(w);
+    const uint32_t rm = mcq_div_q30(wm, wm + (uint64_t)c->eps_q16);
+    const int32_t r_q30 = (w < 0) ? -(int32_t)rm : (int32_t)rm;
+    const int64_t u_x = mcq_mul_s64_s32_rshift(c->kx_q24, r_q30, 22); /* V Q32 */
+    /* u = kj_a jr (a_cmd - d^) + kv omega^ + kx r, each term V Q32 (the
+     * observer is driven with this resolution, the output rounded to Q24). */
+    const int64_t kjj_q48 = mcq_mul_s64_s64_rshift(c->kj_q48, c->jr_q40, 40);
+    const int64_t u_j = mcq_mul_s64_s64_rshift(kjj_q48, add_sat(a_cmd, -c->d_q16), 32);
+    const int64_t u_v = mcq_mul_s64_s64_rshift(c->kv_q48, c->omega_q16, 32);
+    const int64_t tm = MCQ_RSMC_TERM_MAX_Q32;
+    const int64_t u_raw = clamp64(u_j, -tm, tm) + clamp64(u_v, -tm, tm) + u_x;
+
+    /* Output low-pass scheduled on J^/J_ref, then clamp. */
+    const int64_t excess = mcq_mul_s64_s64_rshift(c->jr_q40, c->ja_over_jref_q32, 32) -
+                           (1ll << 40);
+    const int64_t tau_q16 =
+        (excess > 0) ? clamp64(mcq_mul_s64_s32_rshift(excess, c->tau_per_j_us, 24), 0,
+                               c->tau_max_q16)
+                     : 0;
+    const uint64_t t_q16 = 1000ull << 16;
+    const uint32_t alpha_q30 = mcq_div_q30(t_q16, t_q16 + (uint64_t)tau_q16);
+    const int64_t lim = (int64_t)c->u_limit_q24 * 256;
+    c->u_filt_q32 = clamp64(
+        c->u_filt_q32 + mcq_mul_s64_s32_rshift(u_raw - c->u_filt_q32, (int32_t)alpha_q30, 30),
+        -lim, lim);
+    mcq_ctrl_out_t out;
+    out.u_q24 = (int32_t)mcq_rshift_round_s64(c->u_filt_q32, 8);
+    out.s_q16 = s;
+
+    /* Gain guard (mc_rsmc.c): large-amplitude reversals score, the score
+     * leaks, past the threshold J^ is halved. */
+    const int32_t big = c->guard_q24;
+    if ((out.u_q24 > big && c->u_prev_q24 < -big) || (out.u_q24 < -big && c->u_prev_q24 > big)) {
+        c->guard_score_q30 += 1ll << 30;
+    }
+    c->guard_score_q30 = mcq_mul_s64_s32_rshift(c->guard_score_q30, MCQ_RSMC_GUARD_LEAK_Q30, 30);
+    if (c->guard_score_q30 > MCQ_RSMC_GUARD_TRIP_Q30) {
+        c->jr_q40 = clamp64(mcq_rshift_round_s64(c->jr_q40, 1), c->jr_min_q40, c->jr_max_q40);
+        c->guard_score_q30 = 0;
+        c->guard_trips++;
+    }
+    if (out.u_q24 > big || out.u_q24 < -big) {
+        c->u_prev_q24 = out.u_q24;
+    }
+
+    /* Inertia adaptation: T g = -gT d^ alpha*, only while moving with the
+     * reference. d^ gT in Q60, times alpha* (Q4) into Q52. */
+    const int64_t om = c->omega_q16;
+    const int64_t wr = in->omega_ref_q8;
+    const bool moving = ((om > 0 && wr > 0) || (om < 0 && wr < 0)) &&
+                        (mag64(om) > (uint64_t)c->adapt_min_q16);
+    if (moving) {
+        const int64_t dg_q60 = mcq_mul_s64_s64_rshift(c->d_q16, c->gt_q64, 20);
+        const int64_t tg = -mcq_mul_s64_s32_rshift(dg_q60, in->alpha_ref_q4, 12);
+        const int64_t tg_q52 = clamp64(tg, -c->tg_max_q52, c->tg_max_q52);
+        c->jr_q40 = clamp64(c->jr_q40 + mcq_mul_s64_s64_rshift(c->jr_q40, tg_q52, 52),
+                            c->jr_min_q40, c->jr_max_q40);
+    }
+
+    /* Observer prediction with the voltage actually applied:
+     * acc = (b_a (u - kx r) - a_a omega^)/jr + d^. */
+    const int64_t ub = c->u_filt_q32 - u_x; /* V Q32, |.| < 2^40 */
+    const int64_t bu = mcq_mul_s64_s64_rshift(c->b_q32, ub, 48);
+    const int64_t aw = mcq_mul_s64_s64_rshift(c->a_q32, c->omega_q16, 32);
+    const int64_t acc = add_sat(
+        mcq_mul_s64_s64_rshift(add_sat(bu, -aw), inv_q56, inv_sh), c->d_q16);
+    res = add_sat(res, mcq_mul_s64_s64_rshift(c->omega_q16, MCQ_RSMC_T_Q60, 44));
+    c->res_q32 = add_sat(res, mcq_mul_s64_s64_rshift(acc, MCQ_RSMC_HALF_T2_Q70, 54));
+    c->theta_prev_counts = in->theta_meas_counts;
+    c->omega_q16 = add_sat(c->omega_q16, mcq_mul_s64_s64_rshift(acc, MCQ_RSMC_T_Q60, 60));
+    return out;
+}
