@@ -14,7 +14,9 @@ echo "==> host build (preset host)"
 cmake --preset host >/dev/null
 cmake --build --preset host
 echo "==> host tests"
-ctest --preset host
+# The PIL cases run in check.d/30-pil.sh, after their QEMU images are
+# rebuilt from this tree (images left from an older tree would be stale).
+ctest --preset host -LE pil
 
 for step in tools/check.d/*.sh; do
     [ -e "$step" ] || continue
