@@ -1,5 +1,6 @@
 #include "mcq_config.h"
 
+#include <stdbool.h>
 #include <stddef.h>
 
 void mcq_config_default(mcq_config_t *cfg)
@@ -27,9 +28,9 @@ void mcq_config_default(mcq_config_t *cfg)
     cfg->pid_vel_ti_us = 27000u;        /* 27 ms */
 }
 
-static int in_range(uint32_t x, uint32_t lo, uint32_t hi)
+static bool in_range(uint32_t x, uint32_t lo, uint32_t hi)
 {
-    return x >= lo && x <= hi;
+    return (x >= lo) && (x <= hi);
 }
 
 mc_status_t mcq_config_validate(const mcq_config_t *cfg)
@@ -38,14 +39,14 @@ mc_status_t mcq_config_validate(const mcq_config_t *cfg)
         return MC_ERR_NULL;
     }
     const int32_t a = cfg->traj_amplitude_urad;
-    const int ok = in_range(cfg->design_j_nkgm2, 1u, 100000000u) &&
+    const bool ok = in_range(cfg->design_j_nkgm2, 1u, 100000000u) &&
                    in_range(cfg->k_unm_per_v, 1u, 100000000u) &&
                    in_range(cfg->v_nnms, 1u, 1000000000u) &&
                    in_range(cfg->gear_ratio_milli, 1000u, 1000000u) &&
                    in_range(cfg->lambda_mrad_s, 1u, 2000000u) &&
                    in_range(cfg->rho_mv, 1u, 100000u) &&
                    in_range(cfg->gamma_urad_s, 1u, 10000000u) &&
-                   cfg->vel_tau_us <= 1000000u && a >= -1000000000 && a <= 1000000000 &&
+                   (cfg->vel_tau_us <= 1000000u) && (a >= -1000000000) && (a <= 1000000000) &&
                    in_range(cfg->traj_duration_ms, 1u, 3600000u) &&
                    in_range(cfg->enc_counts_per_rev, 4u, 524288u) &&
                    in_range(cfg->u_limit_mv, 1u, 10000u) &&
@@ -55,11 +56,11 @@ mc_status_t mcq_config_validate(const mcq_config_t *cfg)
     if (!ok) {
         return MC_ERR_RANGE;
     }
-    if (cfg->ctrl_mode != MC_CTRL_PAPER && cfg->ctrl_mode != MC_CTRL_PID) {
+    if ((cfg->ctrl_mode != MC_CTRL_PAPER) && (cfg->ctrl_mode != MC_CTRL_PID)) {
         return MC_ERR_RANGE;
     }
-    if (cfg->traj_kind != MC_TRAJ_MOVE && cfg->traj_kind != MC_TRAJ_SINE &&
-        cfg->traj_kind != MC_TRAJ_HOLD) {
+    if ((cfg->traj_kind != MC_TRAJ_MOVE) && (cfg->traj_kind != MC_TRAJ_SINE) &&
+        (cfg->traj_kind != MC_TRAJ_HOLD)) {
         return MC_ERR_RANGE;
     }
     return MC_OK;

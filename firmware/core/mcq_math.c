@@ -14,23 +14,23 @@ int32_t mcq_sat_s32(int64_t x)
 /* |x| as unsigned, defined for INT64_MIN too. */
 static uint64_t mag_s64(int64_t x)
 {
-    return (x < 0) ? (uint64_t)(-(x + 1)) + 1u : (uint64_t)x;
+    return (x < 0) ? ((uint64_t)(-(x + 1)) + 1u) : (uint64_t)x;
 }
 
 /* Apply a sign to a magnitude, saturating to +/-(2^63 - 1). */
 static int64_t signed_sat(uint64_t m, bool neg)
 {
-    if (m > (uint64_t)INT64_MAX) {
-        m = (uint64_t)INT64_MAX;
-    }
-    return neg ? -(int64_t)m : (int64_t)m;
+    const uint64_t ms = (m > (uint64_t)INT64_MAX) ? (uint64_t)INT64_MAX : m;
+    return neg ? -(int64_t)ms : (int64_t)ms;
 }
 
 int64_t mcq_rshift_round_s64(int64_t x, unsigned sh)
 {
     const uint64_t m = mag_s64(x);
     /* m <= 2^63, so m + 2^(sh-1) <= 2^63 + 2^61 cannot wrap. */
-    const uint64_t r = (m + (1ull << (sh - 1u))) >> sh;
+    const unsigned sh_half = sh - 1u;
+    const uint64_t half = (uint64_t)1u << sh_half;
+    const uint64_t r = (m + half) >> sh;
     return signed_sat(r, x < 0);
 }
 
@@ -40,48 +40,54 @@ int64_t mcq_mul_s64_s32_rshift(int64_t a, int32_t b, unsigned sh)
     const uint64_t ua = mag_s64(a);
     const uint64_t ub = (b < 0) ? (uint64_t)(-(int64_t)b) : (uint64_t)b;
     const uint64_t ph = (ua >> 32) * ub;          /* <= 2^31 * 2^31 */
-    const uint64_t pl = (ua & 0xFFFFFFFFull) * ub; /* < 2^32 * 2^31 */
+    const uint64_t pl = (ua & 0xFFFFFFFFULL) * ub; /* < 2^32 * 2^31 */
     uint64_t r;
     if (sh <= 32u) {
         const unsigned up = 32u - sh;
         if (ph > ((uint64_t)INT64_MAX >> up)) {
             return signed_sat(UINT64_MAX, neg);
         }
-        r = (ph << up) + ((pl + (1ull << (sh - 1u))) >> sh);
+        const unsigned sh_half = sh - 1u;
+        const uint64_t half = (uint64_t)1u << sh_half;
+        r = (ph << up) + ((pl + half) >> sh);
     } else {
         /* p = T 2^32 + low with low < 2^32: the low word cannot change
          * floor((p + 2^(sh-1)) / 2^sh). */
         const uint64_t t = ph + (pl >> 32);
-        r = (t + (1ull << (sh - 33u))) >> (sh - 32u);
+        const unsigned sh_t = sh - 32u;
+        const unsigned sh_half = sh - 33u;
+        const uint64_t half = (uint64_t)1u << sh_half;
+        r = (t + half) >> sh_t;
     }
     return signed_sat(r, neg);
 }
 
 /* Number of significant bits of x (0 for 0), 6 fixed steps. */
-static unsigned bit_length_u64(uint64_t x)
+static unsigned bit_length_u64(uint64_t x_in)
 {
+    uint64_t x = x_in;
     unsigned n = 0u;
-    if (x >> 32) {
+    if ((x >> 32) != 0u) {
         x >>= 32;
         n += 32u;
     }
-    if (x >> 16) {
+    if ((x >> 16) != 0u) {
         x >>= 16;
         n += 16u;
     }
-    if (x >> 8) {
+    if ((x >> 8) != 0u) {
         x >>= 8;
         n += 8u;
     }
-    if (x >> 4) {
+    if ((x >> 4) != 0u) {
         x >>= 4;
         n += 4u;
     }
-    if (x >> 2) {
+    if ((x >> 2) != 0u) {
         x >>= 2;
         n += 2u;
     }
-    if (x >> 1) {
+    if ((x >> 1) != 0u) {
         x >>= 1;
         n += 1u;
     }
@@ -94,7 +100,7 @@ uint32_t mcq_div_q30(uint64_t num, uint64_t den)
         return 0u;
     }
     if (num >= den) {
-        return 1u << 30;
+        return (uint32_t)1u << 30;
     }
     /* Shift so the divisor is below 2^31: the remainder then fits 32 bits. */
     const unsigned k = bit_length_u64(den >> 31);
@@ -113,13 +119,12 @@ uint32_t mcq_div_q30(uint64_t num, uint64_t den)
     return (q + 1u) >> 1;
 }
 
-/* c_k = round(2^30 (pi/2)^(2k+1) / (2k+1)!), k = 0..6. */
-static const int64_t sin_coef_q30[7] = {1686629713, 693598668, 85569306, 5026995,
-                                        172272,     3864,      61};
-
 /* sin(pi x / 2) for x = f / 2^30 in [0, 1], Q30 in and out. */
 static int64_t sin_quarter_q30(int64_t f)
 {
+    /* c_k = round(2^30 (pi/2)^(2k+1) / (2k+1)!), k = 0..6. */
+    static const int64_t sin_coef_q30[7] = {1686629713, 693598668, 85569306, 5026995,
+                                            172272,     3864,      61};
     const int64_t x2 = mcq_rshift_round_s64(f * f, 30);
     int64_t y = sin_coef_q30[6];
     for (int k = 5; k >= 0; --k) {
@@ -131,19 +136,20 @@ static int64_t sin_quarter_q30(int64_t f)
 int32_t mcq_sin_q30(uint32_t phase_q32)
 {
     const uint32_t quadrant = phase_q32 >> 30;
-    int64_t f = (int64_t)(phase_q32 & 0x3FFFFFFFu);
-    if (quadrant == 1u || quadrant == 3u) {
-        f = (1ll << 30) - f; /* sin(pi/2 + y) = sin(pi/2 - y) */
+    const uint32_t f_u = phase_q32 & 0x3FFFFFFFu;
+    int64_t f = (int64_t)f_u;
+    if ((quadrant == 1u) || (quadrant == 3u)) {
+        f = MCQ_ONE_Q30 - f; /* sin(pi/2 + y) = sin(pi/2 - y) */
     }
     int64_t s = sin_quarter_q30(f);
     /* The rounded coefficients overshoot 1 by one LSB at a quarter turn. */
-    s = (s > (1ll << 30)) ? (1ll << 30) : ((s < 0) ? 0 : s);
+    s = (s > MCQ_ONE_Q30) ? MCQ_ONE_Q30 : ((s < 0) ? 0 : s);
     return (int32_t)((quadrant >= 2u) ? -s : s);
 }
 
 int32_t mcq_cos_q30(uint32_t phase_q32)
 {
-    return mcq_sin_q30(phase_q32 + (1u << 30)); /* wraps modulo 2^32 */
+    return mcq_sin_q30(phase_q32 + ((uint32_t)1u << 30)); /* wraps modulo 2^32 */
 }
 
 bool mcq_muldiv_u64(uint64_t a, uint64_t b, uint64_t c, uint64_t max, uint64_t *out)
@@ -151,12 +157,17 @@ bool mcq_muldiv_u64(uint64_t a, uint64_t b, uint64_t c, uint64_t max, uint64_t *
     if (c == 0u) {
         return false;
     }
-    const uint64_t a0 = a & 0xFFFFFFFFull, a1 = a >> 32;
-    const uint64_t b0 = b & 0xFFFFFFFFull, b1 = b >> 32;
-    const uint64_t p00 = a0 * b0, p01 = a0 * b1, p10 = a1 * b0, p11 = a1 * b1;
+    const uint64_t a0 = a & 0xFFFFFFFFULL;
+    const uint64_t a1 = a >> 32;
+    const uint64_t b0 = b & 0xFFFFFFFFULL;
+    const uint64_t b1 = b >> 32;
+    const uint64_t p00 = a0 * b0;
+    const uint64_t p01 = a0 * b1;
+    const uint64_t p10 = a1 * b0;
+    const uint64_t p11 = a1 * b1;
     /* 128-bit sum hi:lo of p11 2^64 + (p01 + p10) 2^32 + p00. */
-    const uint64_t mid = (p00 >> 32) + (p01 & 0xFFFFFFFFull) + (p10 & 0xFFFFFFFFull);
-    uint64_t lo = (p00 & 0xFFFFFFFFull) | (mid << 32);
+    const uint64_t mid = (p00 >> 32) + (p01 & 0xFFFFFFFFULL) + (p10 & 0xFFFFFFFFULL);
+    uint64_t lo = (p00 & 0xFFFFFFFFULL) | (mid << 32);
     uint64_t hi = p11 + (p01 >> 32) + (p10 >> 32) + (mid >> 32);
     /* + c/2 for round-half-up. */
     const uint64_t half = c >> 1;
@@ -174,7 +185,7 @@ bool mcq_muldiv_u64(uint64_t a, uint64_t b, uint64_t c, uint64_t max, uint64_t *
         r = (r << 1) | (lo >> 63);
         lo <<= 1;
         q <<= 1;
-        if (carry || r >= c) {
+        if (carry || (r >= c)) {
             r -= c;
             q |= 1u;
         }

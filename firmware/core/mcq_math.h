@@ -16,7 +16,9 @@
 
 /* 2*pi in Q40: round(2 pi 2^40), relative error 4e-14. 43 bits, so
  * 2 pi 1e6 (Q40) still fits 64 bits for the configuration-time muldivs. */
-#define MCQ_TWO_PI_Q40 6908435304715ull
+#define MCQ_TWO_PI_Q40 6908435304715ULL
+/* 1.0 in Q30 (2^30), signed 64-bit. */
+#define MCQ_ONE_Q30 1073741824LL
 
 /* Saturate to int32. */
 int32_t mcq_sat_s32(int64_t x);

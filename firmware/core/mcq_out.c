@@ -16,8 +16,8 @@ uint16_t mcq_out_dac_code(int32_t u_q24)
     const uint64_t m = (u_q24 < 0) ? (uint64_t)(-(int64_t)u_q24) : (uint64_t)u_q24;
     /* floor((m + 2560) / 5120) = floor(floor((m + 2560) / 1024) / 5). */
     const uint64_t y = (m + 2560u) >> 10;               /* < 2^22 */
-    const int64_t off = (int64_t)((y * 0xCCCCCCCDull) >> 34);
-    const int64_t c = (u_q24 < 0) ? 32768 - off : 32768 + off;
+    const int64_t off = (int64_t)((y * 0xCCCCCCCDULL) >> 34);
+    const int64_t c = 32768 + ((u_q24 < 0) ? -off : off);
     if (c <= 0) {
         return 0u;
     }

@@ -4,8 +4,8 @@
 #include <stddef.h>
 #include "mcq_math.h"
 
-#define Q30_ONE (1ll << 30)
-#define MAX_AMP_Q16 (1ll << 47)
+#define Q30_ONE MCQ_ONE_Q30
+#define MAX_AMP_Q16 140737488355328LL /* 2^47 */
 
 static int64_t apply_sign(uint64_t m, bool neg)
 {
@@ -16,12 +16,12 @@ mc_status_t mcq_traj_urad_to_q16(int64_t urad, uint32_t cpr, int64_t *out_q16)
 {
     const bool neg = urad < 0;
     const uint64_t m = neg ? (uint64_t)(-urad) : (uint64_t)urad;
-    if (m > 4000000000000ull) { /* 4e6 rad: keeps m * cpr below 2^64 */
+    if (m > 4000000000000ULL) { /* 4e6 rad: keeps m * cpr below 2^64 */
         return MC_ERR_RANGE;
     }
     uint64_t q;
     /* urad cpr 2^56 / (2 pi 2^40 1e6) = urad 1e-6 cpr 2^16 / (2 pi) */
-    if (!mcq_muldiv_u64(m * cpr, 1ull << 56, MCQ_TWO_PI_Q40 * 1000000u,
+    if (!mcq_muldiv_u64(m * cpr, 1ULL << 56, MCQ_TWO_PI_Q40 * 1000000u,
                         (uint64_t)MAX_AMP_Q16, &q)) {
         return MC_ERR_RANGE;
     }
@@ -35,11 +35,12 @@ mc_status_t mcq_traj_start_q16(mcq_traj_t *tr, mc_traj_kind_t kind, int64_t thet
     if (tr == NULL) {
         return MC_ERR_NULL;
     }
-    if (duration_ms < 1u || duration_ms > 3600000u || amp_q16 >= MAX_AMP_Q16 ||
-        amp_q16 <= -MAX_AMP_Q16 || theta0_q16 >= MAX_AMP_Q16 || theta0_q16 <= -MAX_AMP_Q16) {
+    if ((duration_ms < 1u) || (duration_ms > 3600000u) || (amp_q16 >= MAX_AMP_Q16) ||
+        (amp_q16 <= -MAX_AMP_Q16) || (theta0_q16 >= MAX_AMP_Q16) ||
+        (theta0_q16 <= -MAX_AMP_Q16)) {
         return MC_ERR_RANGE;
     }
-    if (kind != MC_TRAJ_MOVE && kind != MC_TRAJ_SINE && kind != MC_TRAJ_HOLD) {
+    if ((kind != MC_TRAJ_MOVE) && (kind != MC_TRAJ_SINE) && (kind != MC_TRAJ_HOLD)) {
         return MC_ERR_RANGE;
     }
     const bool neg = amp_q16 < 0;
@@ -48,7 +49,7 @@ mc_status_t mcq_traj_start_q16(mcq_traj_t *tr, mc_traj_kind_t kind, int64_t thet
     /* Peak omega* must fit the Q8 velocity format with margin: 1.875 A/D
      * (MOVE) or pi A/D (SINE) below 2^22 counts/s, i.e. the gains below
      * 2^37 in Q16. */
-    const uint64_t gain_max = 1ull << 37;
+    const uint64_t gain_max = 1ULL << 37;
     uint64_t vel_gain;
     bool ok;
     if (kind == MC_TRAJ_SINE) {
@@ -58,10 +59,12 @@ mc_status_t mcq_traj_start_q16(mcq_traj_t *tr, mc_traj_kind_t kind, int64_t thet
         ok = mcq_muldiv_u64(amp_m, 1000u, n, gain_max, &vel_gain);
     }
     uint64_t acc_gain = 0u;
-    if (ok && kind == MC_TRAJ_SINE) {
-        ok = mcq_muldiv_u64(vel_gain, MCQ_TWO_PI_Q40 * 1000u, n << 40, 1ull << 62, &acc_gain);
+    if (ok && (kind == MC_TRAJ_SINE)) {
+        ok = mcq_muldiv_u64(vel_gain, MCQ_TWO_PI_Q40 * 1000u, n << 40, 1ULL << 62, &acc_gain);
     } else if (ok) {
-        ok = mcq_muldiv_u64(amp_m, 1000000u, n * n, 1ull << 62, &acc_gain);
+        ok = mcq_muldiv_u64(amp_m, 1000000u, n * n, 1ULL << 62, &acc_gain);
+    } else {
+        /* the velocity gain is out of range: reported below */
     }
     if (!ok) {
         return MC_ERR_RANGE;
@@ -73,7 +76,7 @@ mc_status_t mcq_traj_start_q16(mcq_traj_t *tr, mc_traj_kind_t kind, int64_t thet
     tr->vel_gain_q16 = apply_sign(vel_gain, neg);
     tr->acc_gain_q16 = apply_sign(acc_gain, neg);
     tr->duration_ticks = (uint32_t)n;
-    tr->inv_n_q52 = ((1ull << 52) + n / 2u) / n;
+    tr->inv_n_q52 = ((1ULL << 52) + (n / 2u)) / n;
     tr->tick = 0u;
     tr->phase_tick = 0u;
     return MC_OK;
@@ -125,11 +128,12 @@ static mcq_ref_t quintic(const mcq_traj_t *tr)
         return r;
     }
     /* tick < N <= 3.6e6 and inv_n <= 2^52: the product is below 2^53. */
-    const int64_t x_in = (int64_t)(((uint64_t)tr->tick * tr->inv_n_q52 + (1ull << 21)) >> 22);
+    const uint64_t x_in_u = (((uint64_t)tr->tick * tr->inv_n_q52) + (1ULL << 21)) >> 22;
+    const int64_t x_in = (int64_t)x_in_u;
     /* As mc_traj: the second half is evaluated at y = 1 - x with
      * p(x) = 1 - p(y), p'(x) = p'(y), where the powers are small. */
-    const bool mirror = x_in > (Q30_ONE >> 1);
-    const int64_t x = mirror ? Q30_ONE - x_in : x_in;
+    const bool mirror = x_in > (Q30_ONE / 2);
+    const int64_t x = (!mirror) ? x_in : (Q30_ONE - x_in);
     /* Powers in Q40 from the exact Q60 square (x <= 2^29 fits int32):
      * each rounded to 0.5 LSB of Q40, so p and p' carry < 30 LSB of Q40
      * (2.7e-11) before their final rounding to Q30. */
@@ -139,13 +143,14 @@ static mcq_ref_t quintic(const mcq_traj_t *tr)
     const int64_t x4 = mcq_mul_s64_s32_rshift(x3, (int32_t)x, 30);
     const int64_t x5 = mcq_mul_s64_s32_rshift(x4, (int32_t)x, 30);
     /* p in [0, 1], p' in [0, 1.875]: both fit int32 in Q30. */
-    int64_t p = mcq_rshift_round_s64(10 * x3 - 15 * x4 + 6 * x5, 10);
-    int64_t dp = mcq_rshift_round_s64(30 * x2 - 60 * x3 + 30 * x4, 10);
-    /* p'' = 60 x - 180 x^2 + 120 x^3 in [-5.78, 5.78]: Q28 fits int32. */
-    int64_t ddp = mcq_rshift_round_s64(60 * (x << 10) - 180 * x2 + 120 * x3, 12);
+    int64_t p = mcq_rshift_round_s64(((10 * x3) - (15 * x4)) + (6 * x5), 10);
+    int64_t dp = mcq_rshift_round_s64(((30 * x2) - (60 * x3)) + (30 * x4), 10);
+    /* p'' = 60 x - 180 x^2 + 120 x^3 in [-5.78, 5.78]: Q28 fits int32.
+     * 60 x in Q40 is 60 * 2^10 * x (x >= 0, so no shift of a signed value). */
+    int64_t ddp = mcq_rshift_round_s64(((61440 * x) - (180 * x2)) + (120 * x3), 12);
     ddp = mirror ? -ddp : ddp;
     p = (p < 0) ? 0 : ((p > Q30_ONE) ? Q30_ONE : p);
-    p = mirror ? Q30_ONE - p : p;
+    p = (!mirror) ? p : (Q30_ONE - p);
     dp = (dp < 0) ? 0 : dp;
     r.theta_q16 = tr->theta0_q16 + mul_q30(tr->amp_q16, p);
     r.omega_q8 = mcq_sat_s32(mcq_mul_s64_s32_rshift(tr->vel_gain_q16, (int32_t)dp, 38));
@@ -159,7 +164,7 @@ static mcq_ref_t raised_cosine(const mcq_traj_t *tr)
     /* phase_tick < N, so the product is below 2^52 and the phase < 2^32
      * except when rounding reaches a full turn, which wraps to 0. */
     const uint32_t ph =
-        (uint32_t)(((uint64_t)tr->phase_tick * tr->inv_n_q52 + (1ull << 19)) >> 20);
+        (uint32_t)((((uint64_t)tr->phase_tick * tr->inv_n_q52) + (1ULL << 19)) >> 20);
     const int64_t c = mcq_cos_q30(ph);
     const int64_t s = mcq_sin_q30(ph);
     /* (A/2)(1 - c) = A/2 - (A/2) c: 1 - c reaches 2^31, beyond int32. */
@@ -189,7 +194,8 @@ mcq_ref_t mcq_traj_step(mcq_traj_t *tr)
     if (tr->tick < UINT32_MAX) {
         tr->tick++;
     }
-    tr->phase_tick = (tr->phase_tick + 1u >= tr->duration_ticks) ? 0u : tr->phase_tick + 1u;
+    tr->phase_tick =
+        ((tr->phase_tick + 1u) >= tr->duration_ticks) ? 0u : (tr->phase_tick + 1u);
     return r;
 }
 
@@ -199,7 +205,7 @@ int mcq_traj_done(const mcq_traj_t *tr)
         return 1;
     }
     if (tr->kind == MC_TRAJ_MOVE) {
-        return tr->tick >= tr->duration_ticks ? 1 : 0;
+        return (tr->tick >= tr->duration_ticks) ? 1 : 0;
     }
     return 0;
 }

@@ -14,7 +14,8 @@ mc_status_t mcq_vel_init(mcq_vel_t *vel, const mcq_config_t *cfg)
     }
     /* Configuration time: one integer division, rounded to nearest. */
     const uint64_t den = (uint64_t)cfg->vel_tau_us + 1000u;
-    vel->alpha_q30 = (int32_t)((((uint64_t)1000u << 30) + den / 2u) / den);
+    const uint64_t alpha_q30 = (((uint64_t)1000u << 30) + (den / 2u)) / den;
+    vel->alpha_q30 = (int32_t)alpha_q30;
     mcq_vel_reset(vel);
     return MC_OK;
 }
@@ -34,9 +35,11 @@ int32_t mcq_vel_step(mcq_vel_t *vel, int32_t counts)
         return vel->omega_q8;
     }
     /* Modular difference: correct across the int32 wrap of the counter. */
-    const int32_t dc = (int32_t)((uint32_t)counts - (uint32_t)vel->prev_counts);
+    const uint32_t dc_u = (uint32_t)counts - (uint32_t)vel->prev_counts;
+    const int32_t dc = (int32_t)dc_u;
     vel->prev_counts = counts;
-    const int32_t raw_q8 = mcq_sat_s32((int64_t)dc * (1000 << MCQ_OMEGA_FRAC_BITS));
+    const uint32_t ticks_per_s_q8 = 1000u << MCQ_OMEGA_FRAC_BITS;
+    const int32_t raw_q8 = mcq_sat_s32((int64_t)dc * (int64_t)ticks_per_s_q8);
     const int64_t diff = (int64_t)raw_q8 - vel->omega_q8;
     const int64_t step = mcq_rshift_round_s64(diff * vel->alpha_q30, 30);
     vel->omega_q8 = mcq_sat_s32((int64_t)vel->omega_q8 + step);

@@ -10,12 +10,12 @@
 #define SYST_CSR (*(volatile uint32_t *)0xE000E010u)
 #define SYST_RVR (*(volatile uint32_t *)0xE000E014u)
 #define SYST_CVR (*(volatile uint32_t *)0xE000E018u)
-#define SYST_CSR_ENABLE (1u << 0)
-#define SYST_CSR_TICKINT (1u << 1)
-#define SYST_CSR_CLKSOURCE_CPU (1u << 2)
+#define SYST_CSR_ENABLE ((uint32_t)1u << 0)
+#define SYST_CSR_TICKINT ((uint32_t)1u << 1)
+#define SYST_CSR_CLKSOURCE_CPU ((uint32_t)1u << 2)
 #define SCB_ICSR (*(volatile uint32_t *)0xE000ED04u)
-#define SCB_ICSR_PENDSTSET (1u << 26)
-#define SCB_ICSR_PENDSTCLR (1u << 25)
+#define SCB_ICSR_PENDSTSET ((uint32_t)1u << 26)
+#define SCB_ICSR_PENDSTCLR ((uint32_t)1u << 25)
 #define SCB_CPACR (*(volatile uint32_t *)0xE000ED88u)
 #define SCB_SHPR3 (*(volatile uint32_t *)0xE000ED20u)
 
@@ -43,7 +43,7 @@ static hal_qemu_state_t hal_q;
 void cm_early_init(void)
 {
 #if defined(__ARM_FP)
-    SCB_CPACR |= 0xFu << 20; /* CP10/CP11 full access: FPU on (M4F) */
+    SCB_CPACR |= (uint32_t)0xFu << 20; /* CP10/CP11 full access: FPU on (M4F) */
     __asm volatile("dsb\n\tisb" ::: "memory");
 #endif
 }

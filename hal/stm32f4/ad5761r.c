@@ -76,7 +76,7 @@ bool ad5761r_init(void)
     /* Master, 8-bit frames, MSB first, software NSS, f_PCLK2 / 8 =
      * 11.25 MHz (the AD5761R allows 50 MHz), mode 2. */
     SPI_CR1(SPI1_BASE) = SPI_CR1_MSTR | SPI_CR1_SSM | SPI_CR1_SSI | SPI_CR1_CPOL |
-                         (2u << SPI_CR1_BR_POS);
+                         ((uint32_t)2u << SPI_CR1_BR_POS);
     SPI_CR1(SPI1_BASE) |= SPI_CR1_SPE;
 
     short_delay(2000u); /* /RESET low pulse: > 10 ns; generous */

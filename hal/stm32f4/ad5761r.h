@@ -29,10 +29,10 @@
 #define AD5761R_CMD_READ_CTRL 0xCu
 #define AD5761R_CMD_SW_FULL_RESET 0xFu
 
-#define AD5761R_CTRL_CV_MID (1u << 9)
-#define AD5761R_CTRL_ETS (1u << 6)
-#define AD5761R_CTRL_IRO (1u << 5)
-#define AD5761R_CTRL_PV_MID (1u << 3)
+#define AD5761R_CTRL_CV_MID ((uint32_t)1u << 9)
+#define AD5761R_CTRL_ETS ((uint32_t)1u << 6)
+#define AD5761R_CTRL_IRO ((uint32_t)1u << 5)
+#define AD5761R_CTRL_PV_MID ((uint32_t)1u << 3)
 #define AD5761R_CTRL_RA_PM10V 0u
 #define AD5761R_CTRL_VALUE                                                         \
     (AD5761R_CTRL_CV_MID | AD5761R_CTRL_ETS | AD5761R_CTRL_IRO | AD5761R_CTRL_PV_MID | \

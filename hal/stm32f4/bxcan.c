@@ -58,8 +58,8 @@ bool bxcan_init(void)
     }
     /* Automatic bus-off recovery; transmit in request order. */
     CAN_MCR = CAN_MCR_INRQ | CAN_MCR_ABOM | CAN_MCR_TXFP;
-    CAN_BTR = (2u << CAN_BTR_BRP_POS) | (11u << CAN_BTR_TS1_POS) | (1u << CAN_BTR_TS2_POS) |
-              (0u << CAN_BTR_SJW_POS);
+    CAN_BTR = ((uint32_t)2u << CAN_BTR_BRP_POS) | ((uint32_t)11u << CAN_BTR_TS1_POS) | ((uint32_t)1u << CAN_BTR_TS2_POS) |
+              ((uint32_t)0u << CAN_BTR_SJW_POS);
 
     CAN_FMR |= CAN_FMR_FINIT;
     CAN_FA1R &= ~1u;

@@ -68,11 +68,11 @@ static bool clock_init(void)
     }
     RCC_APB1ENR |= RCC_APB1ENR_PWREN;
     (void)RCC_APB1ENR;
-    PWR_CR = (PWR_CR & ~(3u << 14)) | PWR_CR_VOS_SCALE1;
+    PWR_CR = (PWR_CR & ~((uint32_t)3u << 14)) | PWR_CR_VOS_SCALE1;
 
-    RCC_PLLCFGR = (4u << RCC_PLLCFGR_M_POS) | (180u << RCC_PLLCFGR_N_POS) |
-                  (0u << RCC_PLLCFGR_P_POS) | RCC_PLLCFGR_SRC_HSE |
-                  (8u << RCC_PLLCFGR_Q_POS) | (2u << RCC_PLLCFGR_R_POS);
+    RCC_PLLCFGR = ((uint32_t)4u << RCC_PLLCFGR_M_POS) | ((uint32_t)180u << RCC_PLLCFGR_N_POS) |
+                  ((uint32_t)0u << RCC_PLLCFGR_P_POS) | RCC_PLLCFGR_SRC_HSE |
+                  ((uint32_t)8u << RCC_PLLCFGR_Q_POS) | ((uint32_t)2u << RCC_PLLCFGR_R_POS);
     RCC_CR |= RCC_CR_PLLON;
     if (!wait_set(&RCC_CR, RCC_CR_PLLRDY, RCC_CR_PLLRDY)) {
         return false;
@@ -89,7 +89,7 @@ static bool clock_init(void)
     if ((FLASH_ACR & FLASH_ACR_LATENCY_MASK) != 5u) {
         return false;
     }
-    RCC_CFGR = (RCC_CFGR & ~((0xFu << 4) | (7u << 10) | (7u << 13))) | RCC_CFGR_HPRE_DIV1 |
+    RCC_CFGR = (RCC_CFGR & ~(((uint32_t)0xFu << 4) | ((uint32_t)7u << 10) | ((uint32_t)7u << 13))) | RCC_CFGR_HPRE_DIV1 |
                RCC_CFGR_PPRE1_DIV4 | RCC_CFGR_PPRE2_DIV2;
     RCC_CFGR = (RCC_CFGR & ~RCC_CFGR_SW_MASK) | RCC_CFGR_SW_PLLP;
     return wait_set(&RCC_CFGR, RCC_CFGR_SWS_MASK, RCC_CFGR_SWS_PLLP);
@@ -117,8 +117,8 @@ static void encoder_init(void)
     gpio_pull(PIN_ENC_B_PORT, PIN_ENC_B, GPIO_PULL_UP);
     TIM_CR1(TIM2_BASE) = 0u;
     /* IC1F = IC2F = 0011: f_CK_INT, N = 8 (89 ns at 90 MHz) glitch filter. */
-    TIM_CCMR1(TIM2_BASE) = TIM_CCMR1_CC1S_TI1 | (3u << TIM_CCMR1_IC1F_POS) |
-                           TIM_CCMR1_CC2S_TI2 | (3u << TIM_CCMR1_IC2F_POS);
+    TIM_CCMR1(TIM2_BASE) = TIM_CCMR1_CC1S_TI1 | ((uint32_t)3u << TIM_CCMR1_IC1F_POS) |
+                           TIM_CCMR1_CC2S_TI2 | ((uint32_t)3u << TIM_CCMR1_IC2F_POS);
     TIM_CCER(TIM2_BASE) = 0u; /* non-inverted inputs */
     TIM_SMCR(TIM2_BASE) = TIM_SMCR_SMS_ENC3;
     TIM_ARR(TIM2_BASE) = 0xFFFFFFFFu;
@@ -142,13 +142,13 @@ static void time_base_init(void)
 static void nvic_enable(uint32_t irq, uint32_t prio)
 {
     NVIC_IPR8(irq) = NVIC_PRIO(prio);
-    NVIC_ICPR(irq / 32u) = 1u << (irq % 32u);
-    NVIC_ISER(irq / 32u) = 1u << (irq % 32u);
+    NVIC_ICPR(irq / 32u) = (uint32_t)1u << (irq % 32u);
+    NVIC_ISER(irq / 32u) = (uint32_t)1u << (irq % 32u);
 }
 
 static void nvic_disable(uint32_t irq)
 {
-    NVIC_ICER(irq / 32u) = 1u << (irq % 32u);
+    NVIC_ICER(irq / 32u) = (uint32_t)1u << (irq % 32u);
     __asm volatile("dsb\n\tisb" ::: "memory");
 }
 
