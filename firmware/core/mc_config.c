@@ -92,7 +92,7 @@ mc_status_t mc_config_validate(const mc_config_t *cfg)
                          cfg->rob_adapt_max_1_s, cfg->rob_j0_ratio, cfg->rob_fric_eps_rad_s,
                          cfg->rob_j_ref_kg_m2, cfg->rob_tau_per_j_s, cfg->rob_tau_max_s,
                          cfg->pid_pos_kp_1_s, cfg->pid_vel_bw_rad_s, cfg->pid_vel_ti_s};
-    for (size_t i = 0; i < sizeof all / sizeof all[0]; ++i) {
+    for (size_t i = 0; i < (sizeof(all) / sizeof(all[0])); ++i) {
         if (!isfinite(all[i])) {
             return MC_ERR_NONFINITE;
         }
@@ -103,41 +103,41 @@ mc_status_t mc_config_validate(const mc_config_t *cfg)
         !is_pos_finite(cfg->gamma_rad_s)) {
         return MC_ERR_RANGE;
     }
-    if (cfg->vel_tau_s < 0.0f || cfg->vel_tau_s > 1.0f) {
+    if ((cfg->vel_tau_s < 0.0f) || (cfg->vel_tau_s > 1.0f)) {
         return MC_ERR_RANGE;
     }
-    if (cfg->traj_duration_s < MC_TICK_S || cfg->traj_duration_s > 3600.0f ||
-        fabsf(cfg->traj_amplitude_rad) > 1000.0f) {
+    if ((cfg->traj_duration_s < MC_TICK_S) || (cfg->traj_duration_s > 3600.0f) ||
+        (fabsf(cfg->traj_amplitude_rad) > 1000.0f)) {
         return MC_ERR_RANGE;
     }
-    if (cfg->enc_counts_per_rev < 4u || cfg->enc_counts_per_rev > 100000000u) {
+    if ((cfg->enc_counts_per_rev < 4u) || (cfg->enc_counts_per_rev > 100000000u)) {
         return MC_ERR_RANGE;
     }
-    if (!(cfg->u_limit_v > 0.0f) || cfg->u_limit_v > MC_U_MAX_V) {
+    if (!(cfg->u_limit_v > 0.0f) || (cfg->u_limit_v > MC_U_MAX_V)) {
         return MC_ERR_RANGE;
     }
-    if (cfg->ctrl_mode != MC_CTRL_PAPER && cfg->ctrl_mode != MC_CTRL_ROBUST &&
-        cfg->ctrl_mode != MC_CTRL_PID) {
+    if ((cfg->ctrl_mode != MC_CTRL_PAPER) && (cfg->ctrl_mode != MC_CTRL_ROBUST) &&
+        (cfg->ctrl_mode != MC_CTRL_PID)) {
         return MC_ERR_RANGE;
     }
-    if (cfg->xi_nm < 0.0f || !is_pos_finite(cfg->rob_lambda_rad_s) ||
+    if ((cfg->xi_nm < 0.0f) || !is_pos_finite(cfg->rob_lambda_rad_s) ||
         !is_pos_finite(cfg->rob_k_rad_s) || !is_pos_finite(cfg->rob_j_ref_kg_m2) ||
-        !is_pos_finite(cfg->rob_fric_eps_rad_s) || cfg->rob_adapt_s3_rad2 < 0.0f ||
-        cfg->rob_adapt_max_1_s < 0.0f || cfg->rob_tau_per_j_s < 0.0f ||
-        cfg->rob_tau_max_s < 0.0f || cfg->rob_tau_max_s > 1.0f ||
-        !(cfg->rob_j0_ratio >= 0.02f && cfg->rob_j0_ratio <= 50.0f)) {
+        !is_pos_finite(cfg->rob_fric_eps_rad_s) || (cfg->rob_adapt_s3_rad2 < 0.0f) ||
+        (cfg->rob_adapt_max_1_s < 0.0f) || (cfg->rob_tau_per_j_s < 0.0f) ||
+        (cfg->rob_tau_max_s < 0.0f) || (cfg->rob_tau_max_s > 1.0f) ||
+        !((cfg->rob_j0_ratio >= 0.02f) && (cfg->rob_j0_ratio <= 50.0f))) {
         return MC_ERR_RANGE;
     }
     /* The discrete observer needs wo T < 0.5 (its gains 3 wo T must stay < 1.5). */
-    if (!(cfg->rob_wo_rad_s > 0.0f && cfg->rob_wo_rad_s * MC_TICK_S <= 0.5f)) {
+    if (!((cfg->rob_wo_rad_s > 0.0f) && ((cfg->rob_wo_rad_s * MC_TICK_S) <= 0.5f))) {
         return MC_ERR_RANGE;
     }
     if (!is_pos_finite(cfg->pid_pos_kp_1_s) || !is_pos_finite(cfg->pid_vel_bw_rad_s) ||
-        !is_pos_finite(cfg->pid_vel_ti_s) || cfg->pid_vel_bw_rad_s * MC_TICK_S > 1.0f) {
+        !is_pos_finite(cfg->pid_vel_ti_s) || ((cfg->pid_vel_bw_rad_s * MC_TICK_S) > 1.0f)) {
         return MC_ERR_RANGE;
     }
-    if (cfg->traj_kind != MC_TRAJ_MOVE && cfg->traj_kind != MC_TRAJ_SINE &&
-        cfg->traj_kind != MC_TRAJ_HOLD) {
+    if ((cfg->traj_kind != MC_TRAJ_MOVE) && (cfg->traj_kind != MC_TRAJ_SINE) &&
+        (cfg->traj_kind != MC_TRAJ_HOLD)) {
         return MC_ERR_RANGE;
     }
     return MC_OK;

@@ -4,7 +4,7 @@
 
 float mc_out_clamp_v(float u_v, float limit_v)
 {
-    if (isnan(u_v)) {
+    if (isnan(u_v) != 0) {
         return 0.0f;
     }
     if (u_v > limit_v) {
@@ -18,7 +18,7 @@ float mc_out_clamp_v(float u_v, float limit_v)
 
 uint16_t mc_out_dac_code(float u_v)
 {
-    if (isnan(u_v)) {
+    if (isnan(u_v) != 0) {
         return (uint16_t)MC_DAC_CODE_ZERO;
     }
     /* (u + 10) * 65536 / 20 = u * 3276.8 + 32768; clamp before converting

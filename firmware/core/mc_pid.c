@@ -30,11 +30,12 @@ void mc_pid_reset(mc_pid_t *p)
 mc_ctrl_out_t mc_pid_step(mc_pid_t *p, const mc_ctrl_in_t *in)
 {
     const float omega_cmd =
-        in->omega_ref_rad_s + p->kp_pos_1_s * (in->theta_ref_rad - in->theta_meas_rad);
+        in->omega_ref_rad_s + (p->kp_pos_1_s * (in->theta_ref_rad - in->theta_meas_rad));
     const float ew = omega_cmd - in->omega_est_rad_s;
-    const float ff = p->kff_a_v_s2_rad * in->alpha_ref_rad_s2 + p->kff_v_v_s_rad * in->omega_ref_rad_s;
-    const float pre = ff + p->kp_vel_v_s_rad * ew;
-    float integ = p->integ_v + p->ki_vel_v_rad * MC_TICK_S * ew;
+    const float ff =
+        (p->kff_a_v_s2_rad * in->alpha_ref_rad_s2) + (p->kff_v_v_s_rad * in->omega_ref_rad_s);
+    const float pre = ff + (p->kp_vel_v_s_rad * ew);
+    float integ = p->integ_v + (p->ki_vel_v_rad * MC_TICK_S * ew);
     /* Anti-windup: keep only the part of the integrator the output can use. */
     const float hi = p->u_limit_v - pre;
     const float lo = -p->u_limit_v - pre;
@@ -42,6 +43,8 @@ mc_ctrl_out_t mc_pid_step(mc_pid_t *p, const mc_ctrl_in_t *in)
         integ = (hi > 0.0f) ? hi : 0.0f;
     } else if (integ < lo) {
         integ = (lo < 0.0f) ? lo : 0.0f;
+    } else {
+        /* inside [lo, hi]: the integrator is kept as is */
     }
     p->integ_v = integ;
     float u = pre + integ;
@@ -49,6 +52,8 @@ mc_ctrl_out_t mc_pid_step(mc_pid_t *p, const mc_ctrl_in_t *in)
         u = p->u_limit_v;
     } else if (u < -p->u_limit_v) {
         u = -p->u_limit_v;
+    } else {
+        /* inside the limits */
     }
     mc_ctrl_out_t out = {u, ew};
     return out;

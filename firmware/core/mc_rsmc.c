@@ -1,6 +1,7 @@
 #include "mc_rsmc.h"
 
 #include <math.h>
+#include <stdbool.h>
 #include <stddef.h>
 
 /* Below this estimated speed the shaft counts as stuck for adaptation. */
@@ -91,17 +92,19 @@ mc_ctrl_out_t mc_rsmc_step(mc_rsmc_t *c, const mc_ctrl_in_t *in)
     const float e = (in->theta_meas_rad - in->theta_ref_rad) + res;
     const float de = c->omega_hat_rad_s - in->omega_ref_rad_s;
     mc_ctrl_out_t out;
-    out.s_rad_s = de + c->lambda_rad_s * e;
-    const float a_cmd = in->alpha_ref_rad_s2 - c->lambda_rad_s * de - c->k_rad_s * out.s_rad_s;
+    out.s_rad_s = de + (c->lambda_rad_s * e);
+    const float a_cmd =
+        (in->alpha_ref_rad_s2 - (c->lambda_rad_s * de)) - (c->k_rad_s * out.s_rad_s);
     /* Friction feed-forward in the direction the surface wants to move,
      * omega* - lambda e: the reference's while it moves, toward the target
      * at standstill, so a shaft stuck a few counts off breaks away. */
-    const float w = in->omega_ref_rad_s - c->lambda_rad_s * e;
+    const float w = in->omega_ref_rad_s - (c->lambda_rad_s * e);
     const float fric = mu_hat * w / (fabsf(w) + c->fric_eps_rad_s);
-    const float u_raw = (a_cmd + a_hat * c->omega_hat_rad_s + fric - c->d_hat_rad_s2) / b_hat;
+    const float u_raw =
+        (((a_cmd + (a_hat * c->omega_hat_rad_s)) + fric) - c->d_hat_rad_s2) / b_hat;
 
     /* Output low-pass scheduled on J^ (heavy loads only), then clamp. */
-    const float excess = c->j_hat_kg_m2 / c->j_ref_kg_m2 - 1.0f;
+    const float excess = (c->j_hat_kg_m2 / c->j_ref_kg_m2) - 1.0f;
     const float tau = clampf(c->tau_per_j_s * excess, 0.0f, c->tau_max_s);
     c->u_filt_v += (t_s / (t_s + tau)) * (u_raw - c->u_filt_v);
     c->u_filt_v = clampf(c->u_filt_v, -c->u_limit_v, c->u_limit_v);
@@ -114,7 +117,7 @@ mc_ctrl_out_t mc_rsmc_step(mc_rsmc_t *c, const mc_ctrl_in_t *in)
      * J^ is halved. Harmless when the loop is healthy: it never reverses
      * at large amplitude. */
     const float big = MC_RSMC_GUARD_LEVEL * c->u_limit_v;
-    if ((out.u_v > big && c->u_prev_v < -big) || (out.u_v < -big && c->u_prev_v > big)) {
+    if (((out.u_v > big) && (c->u_prev_v < -big)) || ((out.u_v < -big) && (c->u_prev_v > big))) {
         c->guard_score += 1.0f;
     }
     c->guard_score *= MC_RSMC_GUARD_LEAK;
@@ -131,14 +134,16 @@ mc_ctrl_out_t mc_rsmc_step(mc_rsmc_t *c, const mc_ctrl_in_t *in)
      * while the shaft moves the way the reference does: at standstill d^
      * holds the static friction, which says nothing about inertia. */
     const float g_raw = -c->adapt_gain * c->d_hat_rad_s2 * in->alpha_ref_rad_s2;
-    const int moving = (c->omega_hat_rad_s * in->omega_ref_rad_s > 0.0f) &&
+    const bool moving = ((c->omega_hat_rad_s * in->omega_ref_rad_s) > 0.0f) &&
                        (fabsf(c->omega_hat_rad_s) > MC_RSMC_ADAPT_MIN_RAD_S);
     const float g = moving ? clampf(g_raw, -c->adapt_max_1_s, c->adapt_max_1_s) : 0.0f;
-    c->j_hat_kg_m2 = clampf(c->j_hat_kg_m2 * (1.0f + t_s * g), c->j_min_kg_m2, c->j_max_kg_m2);
+    c->j_hat_kg_m2 =
+        clampf(c->j_hat_kg_m2 * (1.0f + (t_s * g)), c->j_min_kg_m2, c->j_max_kg_m2);
 
     /* Observer prediction with the voltage actually applied. */
-    const float acc = b_hat * out.u_v - a_hat * c->omega_hat_rad_s - fric + c->d_hat_rad_s2;
-    c->res_rad = res + t_s * c->omega_hat_rad_s + 0.5f * t_s * t_s * acc;
+    const float acc =
+        (((b_hat * out.u_v) - (a_hat * c->omega_hat_rad_s)) - fric) + c->d_hat_rad_s2;
+    c->res_rad = (res + (t_s * c->omega_hat_rad_s)) + (0.5f * t_s * t_s * acc);
     c->theta_prev_rad = in->theta_meas_rad;
     c->omega_hat_rad_s += t_s * acc;
 

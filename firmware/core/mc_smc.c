@@ -22,7 +22,7 @@ mc_status_t mc_smc_init(mc_smc_t *smc, const mc_config_t *cfg)
     smc->s2 = 1.0f;
     smc->s1_rad_s = smc->s2 * smc->m_rad_s;
     /* -(SB)^-1 S A x = -(s2 b)^-1 (s1 - s2 a) omega. */
-    smc->k_eq_v_s_rad = -(smc->s1_rad_s - smc->s2 * a) / (smc->s2 * b);
+    smc->k_eq_v_s_rad = -(smc->s1_rad_s - (smc->s2 * a)) / (smc->s2 * b);
     smc->rho_v = cfg->rho_v;
     smc->gamma_rad_s = cfg->gamma_rad_s;
     return MC_OK;
@@ -38,7 +38,7 @@ mc_ctrl_out_t mc_smc_step(const mc_smc_t *smc, const mc_ctrl_in_t *in)
     mc_ctrl_out_t out;
     const float e_rad = in->theta_meas_rad - in->theta_ref_rad;
     const float de_rad_s = in->omega_est_rad_s - in->omega_ref_rad_s;
-    out.s_rad_s = smc->s1_rad_s * e_rad + smc->s2 * de_rad_s;
+    out.s_rad_s = (smc->s1_rad_s * e_rad) + (smc->s2 * de_rad_s);
     const float u_eq_v = smc->k_eq_v_s_rad * in->omega_est_rad_s;
     const float u_n_v =
         -smc->rho_v * out.s_rad_s / (fabsf(out.s_rad_s) + smc->gamma_rad_s);

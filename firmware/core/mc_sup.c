@@ -17,7 +17,7 @@ void mc_sup_limits_default(mc_sup_limits_t *lim)
 
 mc_status_t mc_sup_init(mc_sup_t *sup, const mc_sup_limits_t *lim)
 {
-    if (sup == NULL || lim == NULL) {
+    if ((sup == NULL) || (lim == NULL)) {
         return MC_ERR_NULL;
     }
     if (!isfinite(lim->following_limit_rad) || !isfinite(lim->stale_u_v) ||
@@ -25,8 +25,8 @@ mc_status_t mc_sup_init(mc_sup_t *sup, const mc_sup_limits_t *lim)
         !isfinite(lim->pos_max_rad)) {
         return MC_ERR_NONFINITE;
     }
-    if (lim->following_limit_rad < 0.0f || !(lim->stale_u_v > 0.0f) || lim->stale_ticks == 0u ||
-        lim->jump_counts <= 0 || !(lim->overspeed_rad_s > 0.0f) ||
+    if ((lim->following_limit_rad < 0.0f) || !(lim->stale_u_v > 0.0f) ||
+        (lim->stale_ticks == 0u) || (lim->jump_counts <= 0) || !(lim->overspeed_rad_s > 0.0f) ||
         !(lim->pos_min_rad < lim->pos_max_rad)) {
         return MC_ERR_RANGE;
     }
@@ -68,7 +68,7 @@ mc_status_t mc_sup_stop(mc_sup_t *sup)
 
 mc_status_t mc_sup_disable(mc_sup_t *sup)
 {
-    if (sup->state != MC_SUP_READY && sup->state != MC_SUP_RUNNING) {
+    if ((sup->state != MC_SUP_READY) && (sup->state != MC_SUP_RUNNING)) {
         return MC_ERR_STATE;
     }
     sup->state = MC_SUP_DISABLED;
@@ -77,7 +77,7 @@ mc_status_t mc_sup_disable(mc_sup_t *sup)
 
 mc_status_t mc_sup_clear(mc_sup_t *sup)
 {
-    if (sup->state != MC_SUP_FAULT || sup->present != 0u) {
+    if ((sup->state != MC_SUP_FAULT) || (sup->present != 0u)) {
         return MC_ERR_STATE;
     }
     sup->latched = 0u;
@@ -100,16 +100,18 @@ uint16_t mc_sup_check(mc_sup_t *sup, const mc_sup_input_t *in)
     const bool driving = sup->state == MC_SUP_RUNNING;
 
     if (!isfinite(in->theta_meas_rad) || !isfinite(in->theta_ref_rad) ||
-        !isfinite(in->omega_est_rad_s) || !isfinite(in->u_cmd_v) || fabsf(in->u_cmd_v) > 1.0e3f) {
+        !isfinite(in->omega_est_rad_s) || !isfinite(in->u_cmd_v) ||
+        (fabsf(in->u_cmd_v) > 1.0e3f)) {
         f |= MC_FAULT_NONFINITE;
     }
     if (sup->primed) {
         /* Modular difference, as the estimator takes it. */
-        const int32_t dc = (int32_t)((uint32_t)in->enc_counts - (uint32_t)sup->prev_counts);
-        if (dc > l->jump_counts || dc < -l->jump_counts) {
+        const uint32_t dc_u = (uint32_t)in->enc_counts - (uint32_t)sup->prev_counts;
+        const int32_t dc = (int32_t)dc_u;
+        if ((dc > l->jump_counts) || (dc < -l->jump_counts)) {
             f |= MC_FAULT_ENC_JUMP;
         }
-        if (driving && fabsf(in->u_cmd_v) >= l->stale_u_v && dc == 0) {
+        if (driving && (fabsf(in->u_cmd_v) >= l->stale_u_v) && (dc == 0)) {
             if (sup->stale_run < UINT32_MAX) {
                 sup->stale_run++;
             }
@@ -123,14 +125,14 @@ uint16_t mc_sup_check(mc_sup_t *sup, const mc_sup_input_t *in)
     sup->prev_counts = in->enc_counts;
     sup->primed = true;
 
-    if (driving && l->following_limit_rad > 0.0f &&
-        fabsf(in->theta_ref_rad - in->theta_meas_rad) > l->following_limit_rad) {
+    if (driving && (l->following_limit_rad > 0.0f) &&
+        (fabsf(in->theta_ref_rad - in->theta_meas_rad) > l->following_limit_rad)) {
         f |= MC_FAULT_FOLLOWING;
     }
     if (fabsf(in->omega_est_rad_s) > l->overspeed_rad_s) {
         f |= MC_FAULT_OVERSPEED;
     }
-    if (in->theta_meas_rad < l->pos_min_rad || in->theta_meas_rad > l->pos_max_rad) {
+    if ((in->theta_meas_rad < l->pos_min_rad) || (in->theta_meas_rad > l->pos_max_rad)) {
         f |= MC_FAULT_POS_LIMIT;
     }
     if (in->amp_fault_line) {
@@ -144,8 +146,10 @@ uint16_t mc_sup_check(mc_sup_t *sup, const mc_sup_input_t *in)
         sup->host_silence = 0u;
     } else if (sup->host_silence < UINT32_MAX) {
         sup->host_silence++;
+    } else {
+        /* silence counter saturated */
     }
-    if (driving && l->cmd_timeout_ticks > 0u && sup->host_silence >= l->cmd_timeout_ticks) {
+    if (driving && (l->cmd_timeout_ticks > 0u) && (sup->host_silence >= l->cmd_timeout_ticks)) {
         f |= MC_FAULT_CMD_TIMEOUT;
     }
     if (in->param_corrupt) {

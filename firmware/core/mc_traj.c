@@ -13,10 +13,10 @@ mc_status_t mc_traj_start(mc_traj_t *tr, mc_traj_kind_t kind, float theta0_rad,
     if (!isfinite(theta0_rad) || !isfinite(amplitude_rad) || !isfinite(duration_s)) {
         return MC_ERR_NONFINITE;
     }
-    if (duration_s < MC_TICK_S || duration_s > 3600.0f) {
+    if ((duration_s < MC_TICK_S) || (duration_s > 3600.0f)) {
         return MC_ERR_RANGE;
     }
-    if (kind != MC_TRAJ_MOVE && kind != MC_TRAJ_SINE && kind != MC_TRAJ_HOLD) {
+    if ((kind != MC_TRAJ_MOVE) && (kind != MC_TRAJ_SINE) && (kind != MC_TRAJ_HOLD)) {
         return MC_ERR_RANGE;
     }
     tr->kind = kind;
@@ -59,17 +59,17 @@ static mc_ref_t quintic(const mc_traj_t *tr)
      * and ~60 ulp in p', which the steep boundary layer of eq. (11) turns
      * into ~10 DAC LSB (docs/fixed_point.md). */
     const bool mirror = x_in > 0.5f;
-    const float x = mirror ? 1.0f - x_in : x_in;
+    const float x = (!mirror) ? x_in : (1.0f - x_in);
     const float x2 = x * x;
     const float x3 = x2 * x;
     const float inv_d = tr->inv_duration_s;
     /* Horner forms of p, p', p'' with p = 10x^3 - 15x^4 + 6x^5. */
-    const float p_x = x3 * (10.0f + x * (-15.0f + 6.0f * x));
-    const float dp = x2 * (30.0f + x * (-60.0f + 30.0f * x));
-    const float ddp_x = x * (60.0f + x * (-180.0f + 120.0f * x));
-    const float p = mirror ? 1.0f - p_x : p_x;
+    const float p_x = x3 * (10.0f + (x * (-15.0f + (6.0f * x))));
+    const float dp = x2 * (30.0f + (x * (-60.0f + (30.0f * x))));
+    const float ddp_x = x * (60.0f + (x * (-180.0f + (120.0f * x))));
+    const float p = (!mirror) ? p_x : (1.0f - p_x);
     const float ddp = mirror ? -ddp_x : ddp_x;
-    r.theta_rad = tr->theta0_rad + tr->amplitude_rad * p;
+    r.theta_rad = tr->theta0_rad + (tr->amplitude_rad * p);
     r.omega_rad_s = tr->amplitude_rad * dp * inv_d;
     r.alpha_rad_s2 = tr->amplitude_rad * ddp * inv_d * inv_d;
     return r;
@@ -83,7 +83,7 @@ static void sincos_turn(uint32_t k, uint32_t n, float *s, float *c)
 {
     const uint32_t k4 = 4u * k; /* k < n <= 3.6e6: no wrap */
     const uint32_t q = k4 / n;
-    const uint32_t rem = k4 - q * n;
+    const uint32_t rem = k4 - (q * n);
     const float a = (0.5f * MC_PI_F) * ((float)rem / (float)n);
     const float sa = sinf(a);
     const float ca = cosf(a);
@@ -112,10 +112,11 @@ static mc_ref_t raised_cosine(const mc_traj_t *tr)
     mc_ref_t r;
     const uint32_t k = tr->tick % tr->duration_ticks;
     const float w_rad_s = MC_TWO_PI_F * tr->inv_duration_s;
-    float sn, cs;
+    float sn;
+    float cs;
     sincos_turn(k, tr->duration_ticks, &sn, &cs);
     const float half_a = 0.5f * tr->amplitude_rad;
-    r.theta_rad = tr->theta0_rad + half_a * (1.0f - cs);
+    r.theta_rad = tr->theta0_rad + (half_a * (1.0f - cs));
     r.omega_rad_s = half_a * w_rad_s * sn;
     r.alpha_rad_s2 = half_a * w_rad_s * w_rad_s * cs;
     return r;
@@ -150,7 +151,7 @@ int mc_traj_done(const mc_traj_t *tr)
         return 1;
     }
     if (tr->kind == MC_TRAJ_MOVE) {
-        return tr->tick >= tr->duration_ticks ? 1 : 0;
+        return (tr->tick >= tr->duration_ticks) ? 1 : 0;
     }
     return 0;
 }

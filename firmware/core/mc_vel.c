@@ -33,7 +33,8 @@ float mc_vel_step(mc_vel_t *vel, int32_t counts)
         return vel->omega_rad_s;
     }
     /* Modular difference: correct across the int32 wrap of the counter. */
-    const int32_t dc = (int32_t)((uint32_t)counts - (uint32_t)vel->prev_counts);
+    const uint32_t dc_u = (uint32_t)counts - (uint32_t)vel->prev_counts;
+    const int32_t dc = (int32_t)dc_u;
     vel->prev_counts = counts;
     const float raw_rad_s = (float)dc * vel->rad_per_count * vel->inv_t_1_s;
     vel->omega_rad_s += vel->alpha * (raw_rad_s - vel->omega_rad_s);
