@@ -28,7 +28,7 @@ static hil_hw_t hw;
 void hal_can_hil_setup(const hal_can_hil_bus_t *bus, uint32_t node)
 {
     const hal_can_hil_bus_t b = *bus;
-    memset(&hw, 0, sizeof hw);
+    (void)memset(&hw, 0, sizeof hw);
     hw.bus = b;
     hw.node = node;
     hw.dac_code = 0x8000u;
@@ -39,7 +39,7 @@ hal_status_t hal_init(void)
     hw.dac_code = 0x8000u;
     hw.amp_on = false;
     hw.rx_count = 0u;
-    return hw.bus.send != NULL ? HAL_OK : HAL_ERR_HW;
+    return (hw.bus.send != NULL) ? HAL_OK : HAL_ERR_HW;
 }
 
 int32_t hal_enc_read_counts(void)
@@ -67,7 +67,7 @@ bool hal_amp_fault(void)
 
 hal_status_t hal_tick_start(uint32_t period_us, hal_tick_fn_t fn, void *ctx)
 {
-    if (fn == NULL || period_us == 0u) {
+    if ((fn == NULL) || (period_us == 0u)) {
         return HAL_ERR_PARAM;
     }
     if (hw.tick_fn != NULL) {
@@ -91,15 +91,15 @@ uint32_t hal_tick_overruns(void)
 
 uint32_t hal_time_us(void)
 {
-    return hw.bus.time_us != NULL ? hw.bus.time_us(hw.bus.ctx) : 0u;
+    return (hw.bus.time_us != NULL) ? hw.bus.time_us(hw.bus.ctx) : 0u;
 }
 
 hal_status_t hal_can_send(const hal_can_frame_t *frame)
 {
-    if (frame == NULL || frame->id > 0x7FFu || frame->dlc > 8u) {
+    if ((frame == NULL) || (frame->id > 0x7FFu) || (frame->dlc > 8u)) {
         return HAL_ERR_PARAM;
     }
-    if (hw.bus.send == NULL || hw.bus.send(hw.bus.ctx, frame) != 0) {
+    if ((hw.bus.send == NULL) || (hw.bus.send(hw.bus.ctx, frame) != 0)) {
         hw.st.tx_dropped++;
         return HAL_ERR_BUSY;
     }
@@ -108,7 +108,7 @@ hal_status_t hal_can_send(const hal_can_frame_t *frame)
 
 bool hal_can_recv(hal_can_frame_t *frame)
 {
-    if (frame == NULL || hw.rx_count == 0u) {
+    if ((frame == NULL) || (hw.rx_count == 0u)) {
         return false;
     }
     *frame = hw.rx[hw.rx_head];
@@ -125,7 +125,7 @@ hal_can_hil_rx_t hal_can_hil_on_frame(const hal_can_frame_t *f)
             hw.st.rx_dropped++;
             return HAL_CAN_HIL_DROPPED;
         }
-        if (hw.have_enc && e.tick == hw.st.last_tick) {
+        if (hw.have_enc && (e.tick == hw.st.last_tick)) {
             hw.st.enc_resends++;
             if (hw.have_dac) {
                 (void)hal_can_send(&hw.last_dac);

@@ -27,6 +27,8 @@ __attribute__((weak)) void cm_safe_state(void)
 {
 }
 
+/* MISRA-DEV-07: a weak default that a port may replace (rule 8.6). */
+// cppcheck-suppress misra-c2012-8.6
 __attribute__((weak)) void cm_early_init(void)
 {
 }
@@ -72,12 +74,21 @@ const cm_vector_t cm_core_vectors[16] = {
 void Reset_Handler(void)
 {
     cm_early_init();
+    /* MISRA-DEV-08: the bounds are linker symbols of one RAM region, not
+     * distinct C objects (cppcheck comparePointers, rule 18.3). */
     const uint32_t *src = &_sidata;
-    for (uint32_t *dst = &_sdata; dst < &_edata; ++dst) {
-        *dst = *src++;
+    uint32_t *dst = &_sdata;
+    // cppcheck-suppress comparePointers
+    while (dst < &_edata) {
+        *dst = *src;
+        ++dst;
+        ++src;
     }
-    for (uint32_t *dst = &_sbss; dst < &_ebss; ++dst) {
+    dst = &_sbss;
+    // cppcheck-suppress comparePointers
+    while (dst < &_ebss) {
         *dst = 0u;
+        ++dst;
     }
     (void)main();
     cm_default_handler();

@@ -23,7 +23,12 @@ void Reset_Handler(void);
 void HardFault_Handler(void);
 void SysTick_Handler(void);
 
-/* Section attribute for a port's table of device interrupt vectors. */
+/* The core exception table (cm_startup.c), placed by the linker script. */
+extern const cm_vector_t cm_core_vectors[16];
+
+/* Section attribute for a port's table of device interrupt vectors.
+ * MISRA-DEV-05: unused by ports without a device vector table (qemu_mps2). */
+// cppcheck-suppress misra-c2012-2.5
 #define CM_IRQ_VECTORS __attribute__((section(".isr_vector.irq"), used))
 
 #endif /* CM_STARTUP_H */

@@ -76,7 +76,7 @@ bool hal_amp_fault(void)
 
 hal_status_t hal_tick_start(uint32_t period_us, hal_tick_fn_t fn, void *ctx)
 {
-    if (fn == NULL || period_us == 0u) {
+    if ((fn == NULL) || (period_us == 0u)) {
         return HAL_ERR_PARAM;
     }
     if (hw.tick_fn != NULL) {
@@ -172,7 +172,7 @@ static bool queue_pop(can_queue_t *q, hal_can_frame_t *f)
 
 hal_status_t hal_can_send(const hal_can_frame_t *frame)
 {
-    if (frame == NULL || frame->id > 0x7FFu || frame->dlc > 8u) {
+    if ((frame == NULL) || (frame->id > 0x7FFu) || (frame->dlc > 8u)) {
         return HAL_ERR_PARAM;
     }
     return queue_push(&hw.can_tx, frame) ? HAL_OK : HAL_ERR_BUSY;

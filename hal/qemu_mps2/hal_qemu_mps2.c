@@ -40,6 +40,8 @@ typedef struct {
 
 static hal_qemu_state_t hal_q;
 
+/* MISRA-DEV-07: replaces the weak default of cm_startup.c (rule 8.6). */
+// cppcheck-suppress misra-c2012-8.6
 void cm_early_init(void)
 {
 #if defined(__ARM_FP)
@@ -89,7 +91,7 @@ bool hal_amp_fault(void)
 
 hal_status_t hal_tick_start(uint32_t period_us, hal_tick_fn_t fn, void *ctx)
 {
-    if (fn == NULL || period_us == 0u || period_us > 600000u) {
+    if ((fn == NULL) || (period_us == 0u) || (period_us > 600000u)) {
         return HAL_ERR_PARAM;
     }
     if (hal_q.tick_fn != NULL) {
@@ -126,7 +128,7 @@ uint32_t hal_time_us(void)
 /* The PIL board has no CAN: nothing to send to, nothing received. */
 hal_status_t hal_can_send(const hal_can_frame_t *frame)
 {
-    if (frame == NULL || frame->id > 0x7FFu || frame->dlc > 8u) {
+    if ((frame == NULL) || (frame->id > 0x7FFu) || (frame->dlc > 8u)) {
         return HAL_ERR_PARAM;
     }
     return HAL_ERR_BUSY;
@@ -161,7 +163,7 @@ uint32_t hal_qemu_ticks(void)
 
 int hal_qemu_done(void)
 {
-    return (hal_q.tick_limit != 0u && hal_q.ticks >= hal_q.tick_limit) ? 1 : 0;
+    return ((hal_q.tick_limit != 0u) && (hal_q.ticks >= hal_q.tick_limit)) ? 1 : 0;
 }
 
 double hal_qemu_plant_theta_rad(void)
@@ -182,7 +184,11 @@ uint32_t hal_qemu_systick_now(void)
 uint32_t hal_qemu_systick_elapsed(uint32_t earlier, uint32_t later)
 {
     /* Down-counter over [0, reload - 1]: at most one wrap in between. */
-    return earlier >= later ? earlier - later : earlier + hal_q.reload - later;
+    uint32_t d = earlier - later;
+    if (earlier < later) {
+        d += hal_q.reload; /* the counter reloaded in between */
+    }
+    return d;
 }
 
 void SysTick_Handler(void)
@@ -205,7 +211,7 @@ void SysTick_Handler(void)
     if ((SCB_ICSR & SCB_ICSR_PENDSTSET) != 0u) {
         hal_q.overruns++; /* the next tick came due while this one ran */
     }
-    if (hal_qemu_done()) {
+    if (hal_qemu_done() != 0) {
         SYST_CSR = 0u;
         SCB_ICSR = SCB_ICSR_PENDSTCLR;
     }

@@ -83,8 +83,6 @@ typedef struct {
     uint16_t hist[BENCH_HIST];      /* per-tick instructions, saturating */
 } pil_t;
 
-static pil_t pil;
-
 /* ---- argument parsing (no libc number parsing: strtod may allocate) ---- */
 
 static bool parse_decimal(const char *s, size_t len, double *out)
@@ -98,13 +96,15 @@ static bool parse_decimal(const char *s, size_t len, double *out)
     bool dot = false;
     for (size_t i = 0; i < len; ++i) {
         const char c = s[i];
-        if (c == '.' && !dot) {
+        if ((c == '.') && !dot) {
             dot = true;
-        } else if (c >= '0' && c <= '9') {
-            if (++digits > 15u) {
+        } else if ((c >= '0') && (c <= '9')) {
+            ++digits;
+            if (digits > 15u) {
                 return false;
             }
-            mant = mant * 10u + (uint64_t)(c - '0');
+            const uint32_t digit = (uint32_t)c - (uint32_t)'0';
+            mant = (mant * 10u) + digit;
             if (dot) {
                 frac++;
             }
@@ -129,7 +129,7 @@ static bool parse_number(const char *s, size_t len, double *out)
         if (s[i] == '/') {
             double num;
             double den;
-            if (!parse_decimal(s, i, &num) || !parse_decimal(s + i + 1, len - i - 1u, &den) ||
+            if (!parse_decimal(s, i, &num) || !parse_decimal(&s[i + 1u], (len - i) - 1u, &den) ||
                 !(den > 0.0)) {
                 return false;
             }
@@ -143,7 +143,15 @@ static bool parse_number(const char *s, size_t len, double *out)
 static bool word_is(const char *w, size_t len, const char *lit)
 {
     const size_t n = strlen(lit);
-    return len == n && memcmp(w, lit, n) == 0;
+    if (len != n) {
+        return false;
+    }
+    for (size_t i = 0u; i < n; ++i) {
+        if (w[i] != lit[i]) {
+            return false;
+        }
+    }
+    return true;
 }
 
 static bool parse_args(pil_args_t *a)
@@ -160,16 +168,16 @@ static bool parse_args(pil_args_t *a)
     }
     size_t i = 0;
     bool first = true;
-    while (i < (size_t)len && line[i] != '\0') {
-        while (i < (size_t)len && line[i] == ' ') {
+    while ((i < (size_t)len) && (line[i] != '\0')) {
+        while ((i < (size_t)len) && (line[i] == ' ')) {
             i++;
         }
         const size_t start = i;
-        while (i < (size_t)len && line[i] != ' ' && line[i] != '\0') {
+        while ((i < (size_t)len) && (line[i] != ' ') && (line[i] != '\0')) {
             i++;
         }
         const size_t wlen = i - start;
-        const char *w = line + start;
+        const char *w = &line[start];
         if (wlen == 0u) {
             break;
         }
@@ -178,21 +186,21 @@ static bool parse_args(pil_args_t *a)
             continue;
         }
         size_t eq = 0;
-        while (eq < wlen && w[eq] != '=') {
+        while ((eq < wlen) && (w[eq] != '=')) {
             eq++;
         }
         if (eq == wlen) {
             return false;
         }
-        const char *v = w + eq + 1;
-        const size_t vlen = wlen - eq - 1u;
+        const char *v = &w[eq + 1u];
+        const size_t vlen = (wlen - eq) - 1u;
         if (word_is(w, eq, "delta")) {
             if (!parse_number(v, vlen, &a->delta) || !(a->delta > 0.0)) {
                 return false;
             }
         } else if (word_is(w, eq, "duration")) {
-            if (!parse_number(v, vlen, &a->duration_s) || a->duration_s < 0.2 ||
-                a->duration_s > 1000.0) {
+            if (!parse_number(v, vlen, &a->duration_s) || (a->duration_s < 0.2) ||
+                (a->duration_s > 1000.0)) {
                 return false;
             }
         } else if (word_is(w, eq, "vary")) {
@@ -223,24 +231,30 @@ static bool parse_args(pil_args_t *a)
 /* ---- output (no stdio) -------------------------------------------------- */
 
 static char out_buf[768];
-static size_t out_len;
 
 static void out_str(const char *s)
 {
-    while (*s != '\0' && out_len + 1u < sizeof out_buf) {
-        out_buf[out_len++] = *s++;
+    static size_t out_len;
+    size_t i = 0u;
+    while ((s[i] != '\0') && ((out_len + 1u) < sizeof(out_buf))) {
+        out_buf[out_len] = s[i];
+        out_len++;
+        i++;
     }
     out_buf[out_len] = '\0';
 }
 
-static void out_u64(uint64_t v)
+static void out_u64(uint64_t v_in)
 {
+    static const char digit_chars[10] = {'0', '1', '2', '3', '4', '5', '6', '7', '8', '9'};
+    uint64_t v = v_in;
     char tmp[21];
     size_t n = 0;
     do {
-        tmp[n++] = (char)('0' + (int)(v % 10u));
+        tmp[n] = digit_chars[v % 10u];
+        n++;
         v /= 10u;
-    } while (v != 0u && n < sizeof tmp);
+    } while ((v != 0u) && (n < sizeof(tmp)));
     char rev[22];
     for (size_t i = 0; i < n; ++i) {
         rev[i] = tmp[n - 1u - i];
@@ -251,9 +265,10 @@ static void out_u64(uint64_t v)
 
 /* Fixed-point decimal with 'decimals' digits, rounded half away from
  * zero; JSON null for NaN, infinity or |v| >= 1e12. */
-static void out_fixed(double v, uint32_t decimals)
+static void out_fixed(double v_in, uint32_t decimals)
 {
-    if (!isfinite(v) || fabs(v) >= 1.0e12) {
+    double v = v_in;
+    if (!isfinite(v) || (fabs(v) >= 1.0e12)) {
         out_str("null");
         return;
     }
@@ -265,7 +280,8 @@ static void out_fixed(double v, uint32_t decimals)
         out_str("-");
         v = -v;
     }
-    const uint64_t q = (uint64_t)(v * (double)scale + 0.5);
+    const double q_d = (v * (double)scale) + 0.5;
+    const uint64_t q = (uint64_t)q_d;
     out_u64(q / scale);
     if (decimals > 0u) {
         out_str(".");
@@ -314,10 +330,10 @@ static void pil_tick(void *ctx)
         p->copy_clocks = bench_reps(p, false);
     }
     const uint32_t clocks = bench_reps(p, true);
-    const uint32_t net = clocks > p->copy_clocks ? clocks - p->copy_clocks : 0u;
+    const uint32_t net = (clocks <= p->copy_clocks) ? 0u : (clocks - p->copy_clocks);
     /* instructions = ns at shift 0; rounded to the nearest instruction */
-    const uint32_t instr = (net * NS_PER_SYSTICK + BENCH_REPS / 2u) / BENCH_REPS;
-    p->hist[instr < BENCH_HIST ? instr : BENCH_HIST - 1u]++;
+    const uint32_t instr = ((net * NS_PER_SYSTICK) + (BENCH_REPS / 2u)) / BENCH_REPS;
+    p->hist[(instr < BENCH_HIST) ? instr : (BENCH_HIST - 1u)]++;
     if (instr < p->instr_min) {
         p->instr_min = instr;
     }
@@ -340,8 +356,8 @@ static void pil_observe(void *ctx)
     if (fabs(e) > p->max_err) {
         p->max_err = fabs(e);
     }
-    if (p->k + PIL_FINAL_TICKS >= p->n) {
-        p->final_acc += fabs(ref - (double)t->enc_counts * hal_qemu_encoder_rad_per_count());
+    if ((p->k + PIL_FINAL_TICKS) >= p->n) {
+        p->final_acc += fabs(ref - ((double)t->enc_counts * hal_qemu_encoder_rad_per_count()));
     }
     p->last_err = e;
     p->k++;
@@ -352,7 +368,7 @@ static uint32_t hist_median(const pil_t *p, uint32_t count)
     uint32_t acc = 0u;
     for (uint32_t i = 0; i < BENCH_HIST; ++i) {
         acc += p->hist[i];
-        if (2u * acc >= count) {
+        if ((2u * acc) >= count) {
             return i;
         }
     }
@@ -369,6 +385,7 @@ static __attribute__((noreturn)) void fail(const char *msg)
 
 int main(void)
 {
+    static pil_t pil; /* large: static storage, not the main stack */
     pil_args_t a;
     if (!parse_args(&a)) {
         fail("bad arguments (delta=D vary=design|payload duration=S traj=move|sine "
@@ -389,16 +406,16 @@ int main(void)
         cfg.traj_kind = MC_TRAJ_SINE;
         cfg.traj_duration_s = 2.0f;
     }
-    if (mc_config_validate(&cfg) != MC_OK || hal_qemu_setup(&pp, cfg.enc_counts_per_rev) != 0 ||
-        hal_init() != HAL_OK || mc_app_init(&pil.app, &cfg) != MC_OK) {
+    if ((mc_config_validate(&cfg) != MC_OK) || (hal_qemu_setup(&pp, cfg.enc_counts_per_rev) != 0) ||
+        (hal_init() != HAL_OK) || (mc_app_init(&pil.app, &cfg) != MC_OK)) {
         fail("set-up rejected");
     }
 
     pil.bench = a.bench;
     pil.n = (uint32_t)lround(a.duration_s / 1.0e-3);
     const double amp = fabs((double)cfg.traj_amplitude_rad);
-    pil.theta_amp = amp > 0.0 ? amp : 1.0;
-    pil.bound_rad = 10.0 * pil.theta_amp + 1.0;
+    pil.theta_amp = (amp > 0.0) ? amp : 1.0;
+    pil.bound_rad = (10.0 * pil.theta_amp) + 1.0;
     pil.finite_bounded = true;
     pil.instr_min = UINT32_MAX;
 
@@ -415,11 +432,11 @@ int main(void)
     }
     hal_tick_stop();
 
-    const uint32_t nf = pil.n < PIL_FINAL_TICKS ? pil.n : PIL_FINAL_TICKS;
+    const uint32_t nf = (pil.n < PIL_FINAL_TICKS) ? pil.n : PIL_FINAL_TICKS;
     const double max_error_pct = 100.0 * pil.max_err / pil.theta_amp;
     const double final_error_counts =
         (pil.final_acc / (double)nf) / hal_qemu_encoder_rad_per_count();
-    const bool stable = pil.finite_bounded && fabs(pil.last_err) < 0.05 * pil.theta_amp;
+    const bool stable = pil.finite_bounded && (fabs(pil.last_err) < (0.05 * pil.theta_amp));
 
     out_str("{\"controller\": \"paper\", \"arith\": \"" MC_PIL_ARITH "\", \"cpu\": \"" PIL_CPU
             "\", \"delta\": ");

@@ -78,7 +78,7 @@ bool bxcan_init(void)
 
 hal_status_t hal_can_send(const hal_can_frame_t *frame)
 {
-    if (frame == NULL || frame->id > 0x7FFu || frame->dlc > 8u) {
+    if ((frame == NULL) || (frame->id > 0x7FFu) || (frame->dlc > 8u)) {
         return HAL_ERR_PARAM;
     }
     const uint32_t tsr = CAN_TSR;
@@ -88,10 +88,10 @@ hal_status_t hal_can_send(const hal_can_frame_t *frame)
     const uint32_t mb = (tsr >> CAN_TSR_CODE_POS) & 3u; /* next empty mailbox */
     const uint8_t *d = frame->data;
     CAN_TDTR(mb) = frame->dlc;
-    CAN_TDLR(mb) = (uint32_t)d[0] | ((uint32_t)d[1] << 8) | ((uint32_t)d[2] << 16) |
-                   ((uint32_t)d[3] << 24);
-    CAN_TDHR(mb) = (uint32_t)d[4] | ((uint32_t)d[5] << 8) | ((uint32_t)d[6] << 16) |
-                   ((uint32_t)d[7] << 24);
+    CAN_TDLR(mb) = ((uint32_t)d[0] | ((uint32_t)d[1] << 8)) | (((uint32_t)d[2] << 16) |
+                   ((uint32_t)d[3] << 24));
+    CAN_TDHR(mb) = ((uint32_t)d[4] | ((uint32_t)d[5] << 8)) | (((uint32_t)d[6] << 16) |
+                   ((uint32_t)d[7] << 24));
     CAN_TIR(mb) = (frame->id << CAN_RIR_STID_POS) | CAN_TIR_TXRQ;
     return HAL_OK;
 }
@@ -114,7 +114,7 @@ bool hal_can_recv(hal_can_frame_t *frame)
 void CAN1_RX0_IRQHandler(void)
 {
     /* FIFO 0 holds at most 3 frames (RM0390 bxCAN reception: three-stage FIFOs): bounded loop. */
-    for (uint32_t n = 0; n < 3u && (CAN_RF0R & CAN_RF0R_FMP0_MASK) != 0u; ++n) {
+    for (uint32_t n = 0; (n < 3u) && ((CAN_RF0R & CAN_RF0R_FMP0_MASK) != 0u); ++n) {
         const uint32_t rir = CAN_RI0R;
         const uint32_t rdtr = CAN_RDT0R;
         const uint32_t lo = CAN_RDL0R;
@@ -122,14 +122,14 @@ void CAN1_RX0_IRQHandler(void)
         CAN_RF0R = CAN_RF0R_RFOM0; /* release the FIFO slot */
         const uint8_t h = bxcan.head;
         const uint8_t next = (uint8_t)((h + 1u) & (CAN_RX_RING - 1u));
-        if ((rir & (CAN_RIR_IDE | CAN_RIR_RTR)) != 0u || next == bxcan.tail) {
+        if (((rir & (CAN_RIR_IDE | CAN_RIR_RTR)) != 0u) || (next == bxcan.tail)) {
             bxcan.dropped++;
             continue;
         }
         hal_can_frame_t *f = &bxcan.ring[h];
         f->id = rir >> CAN_RIR_STID_POS;
         const uint32_t dlc = rdtr & 0xFu;
-        f->dlc = (uint8_t)(dlc > 8u ? 8u : dlc);
+        f->dlc = (uint8_t)((dlc > 8u) ? 8u : dlc);
         for (uint32_t i = 0; i < 4u; ++i) {
             f->data[i] = (uint8_t)(lo >> (8u * i));
             f->data[4u + i] = (uint8_t)(hi >> (8u * i));

@@ -133,7 +133,7 @@ static void time_base_init(void)
     RCC_APB1ENR |= RCC_APB1ENR_TIM5EN;
     (void)RCC_APB1ENR;
     TIM_CR1(TIM5_BASE) = 0u;
-    TIM_PSC(TIM5_BASE) = BOARD_TIMCLK1_HZ / 1000000u - 1u;
+    TIM_PSC(TIM5_BASE) = (BOARD_TIMCLK1_HZ / 1000000u) - 1u;
     TIM_ARR(TIM5_BASE) = 0xFFFFFFFFu;
     TIM_EGR(TIM5_BASE) = TIM_EGR_UG; /* load PSC now */
     TIM_CR1(TIM5_BASE) = TIM_CR1_CEN;
@@ -199,7 +199,10 @@ hal_status_t hal_init(void)
 
 int32_t hal_enc_read_counts(void)
 {
-    return (int32_t)(TIM_CNT(TIM2_BASE) - hal_f4.enc_zero);
+    /* Modular difference: the 32-bit counter wraps, the signed view of
+     * the difference is the position. */
+    const uint32_t d_u = TIM_CNT(TIM2_BASE) - hal_f4.enc_zero;
+    return (int32_t)d_u;
 }
 
 void hal_dac_write_code(uint16_t code)
@@ -238,7 +241,7 @@ static void iwdg_start(void)
 
 hal_status_t hal_tick_start(uint32_t period_us, hal_tick_fn_t fn, void *ctx)
 {
-    if (fn == NULL || period_us < 10u || period_us > 65536u) {
+    if ((fn == NULL) || (period_us < 10u) || (period_us > 65536u)) {
         return HAL_ERR_PARAM;
     }
     if (hal_f4.tick_fn != NULL) {
@@ -251,7 +254,7 @@ hal_status_t hal_tick_start(uint32_t period_us, hal_tick_fn_t fn, void *ctx)
     RCC_APB1ENR |= RCC_APB1ENR_TIM6EN;
     (void)RCC_APB1ENR;
     TIM_CR1(TIM6_BASE) = TIM_CR1_URS; /* only overflow raises UIF */
-    TIM_PSC(TIM6_BASE) = BOARD_TIMCLK1_HZ / 1000000u - 1u;
+    TIM_PSC(TIM6_BASE) = (BOARD_TIMCLK1_HZ / 1000000u) - 1u;
     TIM_ARR(TIM6_BASE) = period_us - 1u;
     TIM_EGR(TIM6_BASE) = TIM_EGR_UG;
     TIM_SR(TIM6_BASE) = ~TIM_SR_UIF;

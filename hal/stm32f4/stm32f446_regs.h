@@ -175,11 +175,11 @@
 #define CAN_BTR_TS1_POS 16u          /* BS1 = TS1+1 tq */
 #define CAN_BTR_TS2_POS 20u          /* BS2 = TS2+1 tq */
 #define CAN_BTR_SJW_POS 24u          /* SJW = SJW+1 tq */
-#define CAN_TIR(n) REG32(CAN1_BASE + 0x180u + 0x10u * (n))
+#define CAN_TIR(n) REG32((CAN1_BASE + 0x180u) + (0x10u * (n)))
 #define CAN_TIR_TXRQ ((uint32_t)1u << 0)
-#define CAN_TDTR(n) REG32(CAN1_BASE + 0x184u + 0x10u * (n))
-#define CAN_TDLR(n) REG32(CAN1_BASE + 0x188u + 0x10u * (n))
-#define CAN_TDHR(n) REG32(CAN1_BASE + 0x18Cu + 0x10u * (n))
+#define CAN_TDTR(n) REG32((CAN1_BASE + 0x184u) + (0x10u * (n)))
+#define CAN_TDLR(n) REG32((CAN1_BASE + 0x188u) + (0x10u * (n)))
+#define CAN_TDHR(n) REG32((CAN1_BASE + 0x18Cu) + (0x10u * (n)))
 #define CAN_RI0R REG32(CAN1_BASE + 0x1B0u)
 #define CAN_RIR_IDE ((uint32_t)1u << 2)
 #define CAN_RIR_RTR ((uint32_t)1u << 1)
@@ -208,9 +208,9 @@
 #define SCB_AIRCR_SYSRESETREQ ((uint32_t)1u << 2)
 #define SCB_CPACR REG32(0xE000ED88u)
 #define SCB_CPACR_CP10_CP11_FULL ((uint32_t)0xFu << 20)
-#define NVIC_ISER(n) REG32(0xE000E100u + 4u * (n))
-#define NVIC_ICER(n) REG32(0xE000E180u + 4u * (n))
-#define NVIC_ICPR(n) REG32(0xE000E280u + 4u * (n))
+#define NVIC_ISER(n) REG32(0xE000E100u + (4u * (n)))
+#define NVIC_ICER(n) REG32(0xE000E180u + (4u * (n)))
+#define NVIC_ICPR(n) REG32(0xE000E280u + (4u * (n)))
 #define NVIC_IPR8(irq) REG8(0xE000E400u + (irq))
 /* STM32F4 implements 4 priority bits: the upper nibble of each byte. */
 #define NVIC_PRIO(p) ((uint8_t)((p) << 4))

@@ -10,6 +10,8 @@
 
 #define D cm_default_handler
 
+/* Referenced only by the linker script (KEEP in .isr_vector.irq). */
+extern const cm_vector_t stm32f446_irq_vectors[IRQN_COUNT];
 CM_IRQ_VECTORS const cm_vector_t stm32f446_irq_vectors[IRQN_COUNT] = {
     D, D, D, D, D, D, /* 0-5 */
     D, D, D, D, D, D, /* 6-11 */
@@ -30,5 +32,5 @@ CM_IRQ_VECTORS const cm_vector_t stm32f446_irq_vectors[IRQN_COUNT] = {
     D, /* 96-96 */
 };
 
-_Static_assert(sizeof stm32f446_irq_vectors / sizeof stm32f446_irq_vectors[0] == 97u,
+_Static_assert((sizeof(stm32f446_irq_vectors) / sizeof(stm32f446_irq_vectors[0])) == 97u,
                "RM0390 vector table: 97 device interrupts");

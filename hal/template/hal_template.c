@@ -79,7 +79,7 @@ hal_status_t hal_tick_start(uint32_t period_us, hal_tick_fn_t fn, void *ctx)
     /* Reject a second registration and a period the timer cannot make;
      * program the timer, give its interrupt the highest application
      * priority, start the watchdog, enable the interrupt last. */
-    if (fn == NULL || period_us == 0u) {
+    if ((fn == NULL) || (period_us == 0u)) {
         return HAL_ERR_PARAM;
     }
     if (hal_tpl.tick_fn != NULL) {
@@ -112,7 +112,7 @@ hal_status_t hal_can_send(const hal_can_frame_t *frame)
 {
     /* Validate, then copy into a free transmit mailbox; HAL_ERR_BUSY when
      * none is free (never wait in the tick). */
-    if (frame == NULL || frame->id > 0x7FFu || frame->dlc > 8u) {
+    if ((frame == NULL) || (frame->id > 0x7FFu) || (frame->dlc > 8u)) {
         return HAL_ERR_PARAM;
     }
     return HAL_ERR_BUSY;
@@ -146,6 +146,7 @@ void hal_template_tick_irq_handler(void)
 }
 
 /* Device interrupts start at exception 16; here IRQ 0 is the tick timer. */
+extern const cm_vector_t hal_template_irq_vectors[1]; /* used by the linker script only */
 CM_IRQ_VECTORS const cm_vector_t hal_template_irq_vectors[1] = {
     hal_template_tick_irq_handler,
 };
