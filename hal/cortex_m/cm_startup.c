@@ -13,16 +13,21 @@
 
 #include "cm_startup.h"
 
-extern uint32_t _sidata; /* .data load address in flash */
-extern uint32_t _sdata;
-extern uint32_t _edata;
-extern uint32_t _sbss;
-extern uint32_t _ebss;
-extern uint32_t _estack;
+/* Section bounds defined by cm_sections.ld; the leading underscore is the
+ * GNU ld convention for linker-script symbols (reserved for the
+ * implementation, which the toolchain here is). */
+extern uint32_t _sidata; /* NOLINT(bugprone-reserved-identifier,cert-dcl37-c,cert-dcl51-cpp) .data load address in flash */
+extern uint32_t _sdata;  /* NOLINT(bugprone-reserved-identifier,cert-dcl37-c,cert-dcl51-cpp) linker symbol */
+extern uint32_t _edata;  /* NOLINT(bugprone-reserved-identifier,cert-dcl37-c,cert-dcl51-cpp) linker symbol */
+extern uint32_t _sbss;   /* NOLINT(bugprone-reserved-identifier,cert-dcl37-c,cert-dcl51-cpp) linker symbol */
+extern uint32_t _ebss;   /* NOLINT(bugprone-reserved-identifier,cert-dcl37-c,cert-dcl51-cpp) linker symbol */
+extern uint32_t _estack; /* NOLINT(bugprone-reserved-identifier,cert-dcl37-c,cert-dcl51-cpp) linker symbol */
 
 int main(void);
 
 /* Weak: a port without a safe state to enforce needs no hook. */
+/* MISRA-DEV-07: a weak default that a port may replace (rule 8.6). */
+// cppcheck-suppress misra-c2012-8.6
 __attribute__((weak)) void cm_safe_state(void)
 {
 }

@@ -44,7 +44,7 @@ typedef struct {
 
 static hal_f4_state_t hal_f4;
 
-static bool wait_set(volatile uint32_t *reg, uint32_t mask, uint32_t value)
+static bool wait_set(const volatile uint32_t *reg, uint32_t mask, uint32_t value)
 {
     for (uint32_t i = 0; i < HSE_SPIN_LIMIT; ++i) {
         if ((*reg & mask) == value) {
@@ -152,6 +152,8 @@ static void nvic_disable(uint32_t irq)
     __asm volatile("dsb\n\tisb" ::: "memory");
 }
 
+/* MISRA-DEV-07: replaces the weak default of cm_startup.c (rule 8.6). */
+// cppcheck-suppress misra-c2012-8.6
 void cm_early_init(void)
 {
     /* FPU on (ARMv7-M ARM B3.2.20 CPACR) before any C code may use it. */
@@ -159,6 +161,8 @@ void cm_early_init(void)
     __asm volatile("dsb\n\tisb" ::: "memory");
 }
 
+/* MISRA-DEV-07: replaces the weak default of cm_startup.c (rule 8.6). */
+// cppcheck-suppress misra-c2012-8.6
 void cm_safe_state(void)
 {
     /* No SPI, no RAM state needed: /CLEAR to the 0 V clear code, enable

@@ -152,6 +152,8 @@ CM_IRQ_VECTORS const cm_vector_t hal_template_irq_vectors[1] = {
 };
 
 /* Unexpected exception: 0 V and amplifier off before halting. */
+/* MISRA-DEV-07: replaces the weak default of cm_startup.c (rule 8.6). */
+// cppcheck-suppress misra-c2012-8.6
 void cm_safe_state(void)
 {
     hal_tpl.dac_code = 0x8000u;

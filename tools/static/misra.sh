@@ -8,6 +8,7 @@
 # in docs/static_analysis.md.
 # usage: tools/static/misra.sh OUTDIR   -> OUTDIR/misra_findings.txt (deduplicated,
 #        file:line:rule), OUTDIR/misra_files.txt; exit 1 if any finding.
+#        MISRA_RAW=1 runs without the deviations.
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 out="${1:-build/static}"
@@ -25,23 +26,35 @@ declare -A groups=(
     [qemu_mps2]="$(ls hal/qemu_mps2/*.c) hal/cortex_m/cm_startup.c"
     [template]="firmware/app/mc_main.c hal/template/hal_template.c hal/cortex_m/cm_startup.c"
 )
-: >"$out/misra_raw.txt"
+# MISRA_RAW=1: no deviations applied (to count what they cover).
+if [ "${MISRA_RAW:-0}" = 1 ]; then
+    supp=()
+else
+    supp=(--inline-suppr --suppressions-list=tools/static/misra_suppressions.txt)
+fi
 pids=()
 for g in "${!groups[@]}"; do
     port_inc=()
     for f in ${groups[$g]}; do port_inc+=("-I$(dirname "$f")"); done
+    # Own build dir per group: the addon's dump and ctu-info files must not
+    # be shared between the parallel runs (they analyse the same sources).
+    rm -rf "$out/cppcheck_$g"
+    mkdir -p "$out/cppcheck_$g"
     # shellcheck disable=SC2086
-    cppcheck --addon=misra --std=c99 -q --inline-suppr ${plat[$g]:-} \
-        --suppressions-list=tools/static/misra_suppressions.txt \
+    cppcheck --addon=misra --std=c99 -q ${plat[$g]:-} "${supp[@]}" \
+        --cppcheck-build-dir="$out/cppcheck_$g" \
         --suppress=missingIncludeSystem \
         "${inc[@]}" "${port_inc[@]}" \
         --template='{file}:{line}:{id}:{message}' \
         $fw_common $fw_app ${groups[$g]} 2>"$out/misra_$g.txt" >/dev/null &
     pids+=($!)
     # two cores: at most two groups at a time
-    if [ ${#pids[@]} -ge 2 ]; then wait "${pids[0]}"; pids=("${pids[@]:1}"); fi
+    if [ ${#pids[@]} -ge 2 ]; then
+        wait "${pids[0]}" || { echo "misra: cppcheck failed ($g)" >&2; exit 2; }
+        pids=("${pids[@]:1}")
+    fi
 done
-for p in "${pids[@]}"; do wait "$p"; done
+for p in "${pids[@]}"; do wait "$p" || { echo "misra: cppcheck failed" >&2; exit 2; }; done
 cat "$out"/misra_{host,can_hil,stm32f4,qemu_mps2,template}.txt |
     sed 's/:misra violation.*//' | sort -u >"$out/misra_findings.txt"
 { echo $fw_common $fw_app; for g in "${!groups[@]}"; do echo ${groups[$g]}; done; } |
