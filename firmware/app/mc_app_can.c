@@ -39,18 +39,18 @@ static uint32_t tel_div_for(float rate_hz)
         return 0u;
     }
     const long d = lroundf(1000.0f / rate_hz);
-    return d < 1 ? 1u : (uint32_t)d;
+    return (d < 1) ? 1u : (uint32_t)d;
 }
 
 static bool is_running(const mc_app_can_t *ac)
 {
-    return ac->state == MC_CAN_STATE_ENABLED || ac->state == MC_CAN_STATE_RAMPING;
+    return (ac->state == MC_CAN_STATE_ENABLED) || (ac->state == MC_CAN_STATE_RAMPING);
 }
 
 mc_status_t mc_app_can_init(mc_app_can_t *ac, mc_app_t *app, const mc_config_t *cfg,
                             const mc_store_t *store)
 {
-    if (ac == NULL || app == NULL || cfg == NULL) {
+    if ((ac == NULL) || (app == NULL) || (cfg == NULL)) {
         return MC_ERR_NULL;
     }
     mc_app_can_t fresh = {0};
@@ -60,7 +60,7 @@ mc_status_t mc_app_can_init(mc_app_can_t *ac, mc_app_t *app, const mc_config_t *
     mc_config_t c = *cfg;
     mc_params_to_config(&fresh.params, &c);
     mc_status_t st = mc_app_init(app, &c);
-    if (st != MC_OK && fresh.param_src == MC_CAN_PSRC_STORED) {
+    if ((st != MC_OK) && (fresh.param_src == MC_CAN_PSRC_STORED)) {
         /* A stored set the core refuses (cannot happen with in-range values,
          * but the core's rules may tighten): fall back, and say so. */
         mc_params_default(&fresh.params);
@@ -93,7 +93,7 @@ static void do_enable(mc_app_can_t *ac, uint32_t msg)
         accept(ac, msg, true);
         return;
     }
-    if (ac->state != MC_CAN_STATE_DISABLED || hal_amp_fault()) {
+    if ((ac->state != MC_CAN_STATE_DISABLED) || hal_amp_fault()) {
         reject(ac, MC_CAN_ERR_STATE, msg, 0u);
         return;
     }
@@ -123,13 +123,15 @@ static void do_disable(mc_app_can_t *ac, uint32_t msg)
         ac->state = MC_CAN_STATE_FAULT;
     } else if (ac->state == MC_CAN_STATE_ENABLED) {
         ac->state = MC_CAN_STATE_DISABLED;
+    } else {
+        /* disabled or fault already */
     }
     accept(ac, msg, true);
 }
 
 static void do_clear(mc_app_can_t *ac, uint32_t msg)
 {
-    if (ac->state == MC_CAN_STATE_RAMPING || hal_amp_fault()) {
+    if ((ac->state == MC_CAN_STATE_RAMPING) || hal_amp_fault()) {
         reject(ac, MC_CAN_ERR_STATE, msg, 0u);
         return;
     }
@@ -150,7 +152,7 @@ static void do_move(mc_app_can_t *ac, const hal_can_frame_t *f, uint32_t msg)
     /* Division, not a multiply by 1e-6f: 1000000 urad gives exactly 1 rad. */
     const float target_rad = (float)m.target_urad / 1.0e6f;
     const float dur_s = (float)m.duration_ms / 1000.0f;
-    if (fabsf(target_rad) > ac->params.v[MC_CAN_P_POS_LIMIT] || m.duration_ms == 0u) {
+    if ((fabsf(target_rad) > ac->params.v[MC_CAN_P_POS_LIMIT]) || (m.duration_ms == 0u)) {
         reject(ac, MC_CAN_ERR_RANGE, msg, 0u);
         return;
     }
@@ -226,12 +228,13 @@ static void do_param_set(mc_app_can_t *ac, const hal_can_frame_t *f, uint32_t ms
         reject(ac, MC_CAN_ERR_NOT_LIVE, msg, p.id);
         return;
     }
-    mc_params_t np = ac->params;
+    mc_params_t np;
+    np = ac->params;
     np.v[p.id] = p.value;
     mc_config_t cfg = ac->app->cfg;
     mc_params_to_config(&np, &cfg);
     mc_smc_t smc;
-    if (mc_config_validate(&cfg) != MC_OK || mc_smc_init(&smc, &cfg) != MC_OK) {
+    if ((mc_config_validate(&cfg) != MC_OK) || (mc_smc_init(&smc, &cfg) != MC_OK)) {
         reject(ac, MC_CAN_ERR_RANGE, msg, p.id);
         return;
     }
@@ -245,6 +248,8 @@ static void do_param_set(mc_app_can_t *ac, const hal_can_frame_t *f, uint32_t ms
     } else if (mc_app_init(ac->app, &cfg) != MC_OK) {
         reject(ac, MC_CAN_ERR_RANGE, msg, p.id);
         return;
+    } else {
+        /* stopped: the new configuration is in place */
     }
     ac->params = np;
     ac->node = (uint32_t)np.v[MC_CAN_P_NODE_ID];
@@ -265,7 +270,7 @@ static void do_save(mc_app_can_t *ac, uint32_t msg)
 
 void mc_app_can_handle_frame(mc_app_can_t *ac, const hal_can_frame_t *f)
 {
-    if (mc_can_id_node(f->id) != ac->node || f->id > 0x7FFu) {
+    if ((mc_can_id_node(f->id) != ac->node) || (f->id > 0x7FFu)) {
         return;
     }
     const uint32_t msg = mc_can_id_msg(f->id);
@@ -344,8 +349,8 @@ static void supervise(mc_app_can_t *ac)
         return;
     }
     const uint32_t timeout = (uint32_t)ac->params.v[MC_CAN_P_CMD_TIMEOUT];
-    if (ac->state == MC_CAN_STATE_ENABLED && timeout > 0u &&
-        ac->ticks_since_host >= timeout * (1000u / MC_TICK_US)) {
+    if ((ac->state == MC_CAN_STATE_ENABLED) && (timeout > 0u) &&
+        (ac->ticks_since_host >= (timeout * (1000u / MC_TICK_US)))) {
         ac->faults |= MC_CAN_FAULT_TIMEOUT;
         ac->state = MC_CAN_STATE_RAMPING;
         ac->ramp_u_v = ac->app->tel.u_v;
@@ -365,7 +370,8 @@ static void ramp_tick(mc_app_can_t *ac)
     if (fabsf(u) <= MC_APP_CAN_RAMP_V_PER_TICK) {
         ac->ramp_u_v = 0.0f;
     } else {
-        ac->ramp_u_v = (u > 0.0f) ? u - MC_APP_CAN_RAMP_V_PER_TICK : u + MC_APP_CAN_RAMP_V_PER_TICK;
+        ac->ramp_u_v =
+            u - ((u > 0.0f) ? MC_APP_CAN_RAMP_V_PER_TICK : -MC_APP_CAN_RAMP_V_PER_TICK);
     }
     tel->u_cmd_v = ac->ramp_u_v;
     tel->u_v = ac->ramp_u_v;
@@ -381,7 +387,10 @@ static void ramp_tick(mc_app_can_t *ac)
 static void publish(mc_app_can_t *ac)
 {
     const mc_app_telemetry_t *t = &ac->app->tel;
-    if (ac->tel_div > 0u && ++ac->tel_count >= ac->tel_div) {
+    if (ac->tel_div > 0u) {
+        ac->tel_count++;
+    }
+    if ((ac->tel_div > 0u) && (ac->tel_count >= ac->tel_div)) {
         ac->tel_count = 0u;
         const mc_can_tel_t m = {
             .seq = (uint16_t)(ac->tick & 0xFFFFu),
@@ -399,8 +408,8 @@ static void publish(mc_app_can_t *ac)
         }
     }
     ac->hb_count++;
-    if (ac->hb_count >= MC_APP_CAN_HB_PERIOD_TICKS || ac->hb_state != (uint8_t)ac->state ||
-        ac->hb_faults != ac->faults) {
+    if ((ac->hb_count >= MC_APP_CAN_HB_PERIOD_TICKS) || (ac->hb_state != (uint8_t)ac->state) ||
+        (ac->hb_faults != ac->faults)) {
         ac->hb_count = 0u;
         ac->hb_state = (uint8_t)ac->state;
         ac->hb_faults = ac->faults;
@@ -416,7 +425,7 @@ void mc_app_can_tick(void *ctx)
 {
     mc_app_can_t *ac = (mc_app_can_t *)ctx;
     hal_can_frame_t f;
-    for (uint32_t i = 0; i < MC_APP_CAN_RX_PER_TICK && hal_can_recv(&f); ++i) {
+    for (uint32_t i = 0; (i < MC_APP_CAN_RX_PER_TICK) && hal_can_recv(&f); ++i) {
         mc_app_can_handle_frame(ac, &f);
     }
     supervise(ac);

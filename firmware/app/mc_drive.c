@@ -38,7 +38,7 @@ const char *mc_drive_arith(void)
 
 mc_status_t mc_drive_config_to_float(const mcq_config_t *q, mc_config_t *f)
 {
-    if (q == NULL || f == NULL) {
+    if ((q == NULL) || (f == NULL)) {
         return MC_ERR_NULL;
     }
     const mc_status_t st = mcq_config_validate(q);

@@ -12,10 +12,9 @@
 #include "mc_app.h"
 #include "mc_config.h"
 
-static mc_app_t mc_main_app;
-
 int main(void)
 {
+    static mc_app_t mc_main_app; /* static storage: the tick uses it for ever */
     if (hal_init() != HAL_OK) {
         hal_amp_enable(false);
         for (;;) {
@@ -28,7 +27,7 @@ int main(void)
     if (st == MC_OK) {
         st = mc_app_start(&mc_main_app);
     }
-    if (st != MC_OK || hal_tick_start(MC_TICK_US, mc_app_tick, &mc_main_app) != HAL_OK) {
+    if ((st != MC_OK) || (hal_tick_start(MC_TICK_US, mc_app_tick, &mc_main_app) != HAL_OK)) {
         mc_app_stop(&mc_main_app);
         for (;;) {
             hal_idle();

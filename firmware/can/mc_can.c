@@ -4,23 +4,22 @@
 #include <stddef.h>
 #include <string.h>
 
-/* Ranges checked by the application on PARAM_SET; chosen so that every
- * value in range gives a configuration mc_config_validate accepts. */
-static const mc_can_param_info_t param_info[MC_CAN_P_COUNT] = {
-    [MC_CAN_P_J_A] = {"j_a", 1.0e-7f, 1.0e-2f, false, false},
-    [MC_CAN_P_LAMBDA] = {"lambda", 0.1f, 2000.0f, true, false},
-    [MC_CAN_P_RHO] = {"rho", 0.01f, 10.0f, true, false},
-    [MC_CAN_P_GAMMA] = {"gamma", 1.0e-4f, 1000.0f, true, false},
-    [MC_CAN_P_U_LIMIT] = {"u_limit", 0.1f, 10.0f, true, false},
-    [MC_CAN_P_VEL_TAU] = {"vel_tau", 0.0f, 0.1f, false, false},
-    [MC_CAN_P_TEL_RATE] = {"tel_rate", 0.0f, 1000.0f, true, true},
-    [MC_CAN_P_NODE_ID] = {"node_id", 1.0f, 15.0f, false, true},
-    [MC_CAN_P_CMD_TIMEOUT] = {"cmd_timeout", 0.0f, 60000.0f, true, true},
-    [MC_CAN_P_POS_LIMIT] = {"pos_limit", 0.001f, 2000.0f, true, false},
-};
-
 const mc_can_param_info_t *mc_can_param_info(uint32_t id)
 {
+    /* Ranges checked by the application on PARAM_SET; chosen so that every
+     * value in range gives a configuration mc_config_validate accepts. */
+    static const mc_can_param_info_t param_info[MC_CAN_P_COUNT] = {
+        [MC_CAN_P_J_A] = {"j_a", 1.0e-7f, 1.0e-2f, false, false},
+        [MC_CAN_P_LAMBDA] = {"lambda", 0.1f, 2000.0f, true, false},
+        [MC_CAN_P_RHO] = {"rho", 0.01f, 10.0f, true, false},
+        [MC_CAN_P_GAMMA] = {"gamma", 1.0e-4f, 1000.0f, true, false},
+        [MC_CAN_P_U_LIMIT] = {"u_limit", 0.1f, 10.0f, true, false},
+        [MC_CAN_P_VEL_TAU] = {"vel_tau", 0.0f, 0.1f, false, false},
+        [MC_CAN_P_TEL_RATE] = {"tel_rate", 0.0f, 1000.0f, true, true},
+        [MC_CAN_P_NODE_ID] = {"node_id", 1.0f, 15.0f, false, true},
+        [MC_CAN_P_CMD_TIMEOUT] = {"cmd_timeout", 0.0f, 60000.0f, true, true},
+        [MC_CAN_P_POS_LIMIT] = {"pos_limit", 0.001f, 2000.0f, true, false},
+    };
     return (id < (uint32_t)MC_CAN_P_COUNT) ? &param_info[id] : NULL;
 }
 
@@ -118,13 +117,13 @@ static const mc_can_msg_desc_t *find_msg(uint32_t msg)
 int mc_can_msg_dlc(uint32_t msg)
 {
     const mc_can_msg_desc_t *d = find_msg(msg);
-    return d != NULL ? (int)d->dlc : -1;
+    return (d != NULL) ? (int)d->dlc : -1;
 }
 
 const char *mc_can_msg_name(uint32_t msg)
 {
     const mc_can_msg_desc_t *d = find_msg(msg);
-    return d != NULL ? d->name : "unknown";
+    return (d != NULL) ? d->name : "unknown";
 }
 
 const char *mc_can_err_name(uint32_t err)
@@ -167,30 +166,35 @@ static uint32_t get_u32(const uint8_t *p)
 /* Two's-complement reinterpretation without implementation-defined casts. */
 static int32_t u32_to_i32(uint32_t u)
 {
-    return (u <= 0x7FFFFFFFu) ? (int32_t)u : -(int32_t)(~u) - 1;
+    const uint32_t inv = ~u;
+    return (u <= 0x7FFFFFFFu) ? (int32_t)u : (-(int32_t)inv - 1);
 }
 static int32_t get_i24(const uint8_t *p)
 {
     const uint32_t u = (uint32_t)p[0] | ((uint32_t)p[1] << 8) | ((uint32_t)p[2] << 16);
-    return (u & 0x800000u) ? (int32_t)u - 0x1000000 : (int32_t)u;
+    return ((u & 0x800000u) == 0u) ? (int32_t)u : ((int32_t)u - 0x1000000);
 }
 static void put_f32(uint8_t *p, float v)
 {
     uint32_t u;
-    memcpy(&u, &v, sizeof u);
+    /* MISRA-DEV-12: IEEE-754 bit pattern of a float (rule 21.15). */
+    // cppcheck-suppress misra-c2012-21.15
+    (void)memcpy(&u, &v, sizeof u);
     put_u32(p, u);
 }
 static float get_f32(const uint8_t *p)
 {
     const uint32_t u = get_u32(p);
     float v;
-    memcpy(&v, &u, sizeof v);
+    /* MISRA-DEV-12: IEEE-754 bit pattern of a float (rule 21.15). */
+    // cppcheck-suppress misra-c2012-21.15
+    (void)memcpy(&v, &u, sizeof v);
     return v;
 }
 
 static void frame_init(hal_can_frame_t *f, mc_can_msg_t msg, uint32_t node, uint8_t dlc)
 {
-    memset(f, 0, sizeof *f);
+    (void)memset(f, 0, sizeof *f);
     f->id = mc_can_id(msg, node);
     f->dlc = dlc;
 }
@@ -198,7 +202,7 @@ static void frame_init(hal_can_frame_t *f, mc_can_msg_t msg, uint32_t node, uint
 /* --- conversions ----------------------------------------------------------- */
 static int32_t sat_round_i32(float x, float lo, float hi)
 {
-    if (isnan(x)) { /* the safe zero */
+    if (isnan(x) != 0) { /* the safe zero */
         return 0;
     }
     if (x <= lo) {
@@ -412,7 +416,7 @@ mc_can_err_t mc_can_dec_tel(const hal_can_frame_t *f, mc_can_tel_t *t)
     if (msg == (uint32_t)MC_CAN_MSG_TEL_REF) {
         t->theta_ref_urad = u32_to_i32(get_u32(&f->data[2]));
         const uint16_t u = get_u16(&f->data[6]);
-        t->u_mv = (u <= 0x7FFFu) ? (int16_t)u : (int16_t)((int32_t)u - 0x10000);
+        t->u_mv = (int16_t)((u <= 0x7FFFu) ? (int32_t)u : ((int32_t)u - 0x10000));
     } else if (msg == (uint32_t)MC_CAN_MSG_TEL_MEAS) {
         t->theta_urad = u32_to_i32(get_u32(&f->data[2]));
         t->overruns = get_u16(&f->data[6]);

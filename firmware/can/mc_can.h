@@ -87,7 +87,10 @@ typedef enum {
     MC_CAN_PSRC_OLD = 3         /* other record version: defaults */
 } mc_can_psrc_t;
 
-/* Parameter ids. Every value travels as float32. */
+/* Parameter ids. Every value travels as float32.
+ * MISRA-DEV-10: the constants are used (as uint32_t ids on the wire), the
+ * type name documents them (rule 2.4 as cppcheck reports an unused type). */
+// cppcheck-suppress misra-c2012-2.4
 typedef enum {
     MC_CAN_P_J_A = 0,           /* design inertia J_a, kg m^2 */
     MC_CAN_P_LAMBDA = 1,        /* sliding pole, rad/s (live) */
@@ -203,7 +206,9 @@ typedef struct {
     const char *unit;
 } mc_can_signal_t;
 
-typedef struct {
+/* Field order follows the DBC message line (id, name, dlc, signals); the
+ * padding costs a few bytes of flash per message. */
+typedef struct { /* NOLINT(clang-analyzer-optin.performance.Padding) */
     uint8_t msg;
     const char *name;
     uint8_t dlc;
@@ -211,6 +216,10 @@ typedef struct {
     const mc_can_signal_t *signals;
 } mc_can_msg_desc_t;
 
+/* MISRA-DEV-11: the size follows the initializer and is exported as
+ * mc_can_msg_table_len, so an added message cannot disagree with a
+ * hand-written bound (rule 8.11). */
+// cppcheck-suppress misra-c2012-8.11
 extern const mc_can_msg_desc_t mc_can_msg_table[];
 extern const uint32_t mc_can_msg_table_len;
 

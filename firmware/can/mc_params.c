@@ -43,7 +43,7 @@ mc_can_err_t mc_params_check(uint32_t id, float value)
     if (!isfinite(value)) {
         return MC_CAN_ERR_NONFINITE;
     }
-    if (value < info->min || value > info->max) {
+    if ((value < info->min) || (value > info->max)) {
         return MC_CAN_ERR_RANGE;
     }
     if (info->integer && fabsf(value - floorf(value)) > 0.0f) {
@@ -82,8 +82,10 @@ void mc_params_pack(const mc_params_t *p, uint8_t buf[MC_PARAMS_RECORD_BYTES])
     put_u32(&buf[4], MC_PARAMS_VERSION | ((uint32_t)MC_CAN_P_COUNT << 16));
     for (uint32_t i = 0; i < (uint32_t)MC_CAN_P_COUNT; ++i) {
         uint32_t u;
-        memcpy(&u, &p->v[i], sizeof u);
-        put_u32(&buf[8u + 4u * i], u);
+        /* MISRA-DEV-12: IEEE-754 bit pattern of a float (rule 21.15). */
+        // cppcheck-suppress misra-c2012-21.15
+        (void)memcpy(&u, &p->v[i], sizeof u);
+        put_u32(&buf[8u + (4u * i)], u);
     }
     const uint32_t n = MC_PARAMS_RECORD_BYTES - 4u;
     put_u32(&buf[n], mc_crc32(buf, n));
@@ -94,14 +96,14 @@ mc_can_psrc_t mc_params_unpack(const uint8_t *buf, uint32_t len, mc_params_t *p)
     if (len == 0u) {
         return MC_CAN_PSRC_EMPTY;
     }
-    if (len < 8u || get_u32(&buf[0]) != MC_PARAMS_MAGIC) {
+    if ((len < 8u) || (get_u32(&buf[0]) != MC_PARAMS_MAGIC)) {
         return MC_CAN_PSRC_CORRUPT;
     }
     const uint32_t w = get_u32(&buf[4]);
     if ((w & 0xFFFFu) != MC_PARAMS_VERSION) {
         return MC_CAN_PSRC_OLD;
     }
-    if ((w >> 16) != (uint32_t)MC_CAN_P_COUNT || len != MC_PARAMS_RECORD_BYTES) {
+    if (((w >> 16) != (uint32_t)MC_CAN_P_COUNT) || (len != MC_PARAMS_RECORD_BYTES)) {
         return MC_CAN_PSRC_CORRUPT;
     }
     const uint32_t n = MC_PARAMS_RECORD_BYTES - 4u;
@@ -110,8 +112,10 @@ mc_can_psrc_t mc_params_unpack(const uint8_t *buf, uint32_t len, mc_params_t *p)
     }
     mc_params_t tmp;
     for (uint32_t i = 0; i < (uint32_t)MC_CAN_P_COUNT; ++i) {
-        const uint32_t u = get_u32(&buf[8u + 4u * i]);
-        memcpy(&tmp.v[i], &u, sizeof u);
+        const uint32_t u = get_u32(&buf[8u + (4u * i)]);
+        /* MISRA-DEV-12: IEEE-754 bit pattern of a float (rule 21.15). */
+        // cppcheck-suppress misra-c2012-21.15
+        (void)memcpy(&tmp.v[i], &u, sizeof u);
         if (mc_params_check(i, tmp.v[i]) != MC_CAN_ERR_NONE) {
             return MC_CAN_PSRC_CORRUPT;
         }
@@ -123,7 +127,7 @@ mc_can_psrc_t mc_params_unpack(const uint8_t *buf, uint32_t len, mc_params_t *p)
 mc_can_psrc_t mc_params_load(const mc_store_t *st, mc_params_t *p)
 {
     mc_params_default(p);
-    if (st == NULL || st->read == NULL) {
+    if ((st == NULL) || (st->read == NULL)) {
         return MC_CAN_PSRC_EMPTY;
     }
     /* One spare byte so an over-long record is seen as corrupt. */
@@ -137,10 +141,10 @@ mc_can_psrc_t mc_params_load(const mc_store_t *st, mc_params_t *p)
 
 int32_t mc_params_save(const mc_store_t *st, const mc_params_t *p)
 {
-    if (st == NULL || st->write == NULL) {
+    if ((st == NULL) || (st->write == NULL)) {
         return -1;
     }
     uint8_t buf[MC_PARAMS_RECORD_BYTES];
     mc_params_pack(p, buf);
-    return st->write(st->ctx, buf, MC_PARAMS_RECORD_BYTES) == 0 ? 0 : -1;
+    return (st->write(st->ctx, buf, MC_PARAMS_RECORD_BYTES) == 0) ? 0 : -1;
 }

@@ -20,7 +20,7 @@
 
 #define MC_PARAMS_MAGIC 0x5250434Du
 #define MC_PARAMS_VERSION 1u
-#define MC_PARAMS_RECORD_BYTES (8u + 4u * (uint32_t)MC_CAN_P_COUNT + 4u)
+#define MC_PARAMS_RECORD_BYTES ((8u + (4u * (uint32_t)MC_CAN_P_COUNT)) + 4u)
 
 typedef struct {
     float v[MC_CAN_P_COUNT];    /* indexed by mc_can_param_t */
