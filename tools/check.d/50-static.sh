@@ -61,7 +61,8 @@ n_tags=$(grep -rhoE "MISRA-DEV-[0-9]+" firmware hal | wc -l)
 tmp="$(mktemp -d)"
 trap 'rm -rf "$tmp"' EXIT
 printf '#include <stdint.h>\nint32_t bad(int32_t a, int32_t b);\nint32_t bad(int32_t a, int32_t b) { return a + b * 2 > 3 ? 1 : 0; }\n' >"$tmp/bad.c"
-if ! cppcheck --addon=misra --std=c99 -q "$tmp/bad.c" 2>&1 | grep -q "misra-c2012-12.1"; then
+cppcheck --addon=misra --std=c99 -q --cppcheck-build-dir="$tmp" "$tmp/bad.c" >"$tmp/bad.txt" 2>&1 || true
+if ! grep -q "misra-c2012-12.1" "$tmp/bad.txt"; then
     echo "50-static: cppcheck MISRA self-test did not report rule 12.1" >&2
     status=1
 fi
