@@ -13,20 +13,27 @@
 
 #include "cm_startup.h"
 
-extern uint32_t _sidata; /* .data load address in flash */
-extern uint32_t _sdata;
-extern uint32_t _edata;
-extern uint32_t _sbss;
-extern uint32_t _ebss;
-extern uint32_t _estack;
+/* Section bounds defined by cm_sections.ld; the leading underscore is the
+ * GNU ld convention for linker-script symbols (reserved for the
+ * implementation, which the toolchain here is). */
+extern uint32_t _sidata; /* NOLINT(bugprone-reserved-identifier,cert-dcl37-c,cert-dcl51-cpp) .data load address in flash */
+extern uint32_t _sdata;  /* NOLINT(bugprone-reserved-identifier,cert-dcl37-c,cert-dcl51-cpp) linker symbol */
+extern uint32_t _edata;  /* NOLINT(bugprone-reserved-identifier,cert-dcl37-c,cert-dcl51-cpp) linker symbol */
+extern uint32_t _sbss;   /* NOLINT(bugprone-reserved-identifier,cert-dcl37-c,cert-dcl51-cpp) linker symbol */
+extern uint32_t _ebss;   /* NOLINT(bugprone-reserved-identifier,cert-dcl37-c,cert-dcl51-cpp) linker symbol */
+extern uint32_t _estack; /* NOLINT(bugprone-reserved-identifier,cert-dcl37-c,cert-dcl51-cpp) linker symbol */
 
 int main(void);
 
 /* Weak: a port without a safe state to enforce needs no hook. */
+/* MISRA-DEV-07: a weak default that a port may replace (rule 8.6). */
+// cppcheck-suppress misra-c2012-8.6
 __attribute__((weak)) void cm_safe_state(void)
 {
 }
 
+/* MISRA-DEV-07: a weak default that a port may replace (rule 8.6). */
+// cppcheck-suppress misra-c2012-8.6
 __attribute__((weak)) void cm_early_init(void)
 {
 }
@@ -72,12 +79,21 @@ const cm_vector_t cm_core_vectors[16] = {
 void Reset_Handler(void)
 {
     cm_early_init();
+    /* MISRA-DEV-08: the bounds are linker symbols of one RAM region, not
+     * distinct C objects (cppcheck comparePointers, rule 18.3). */
     const uint32_t *src = &_sidata;
-    for (uint32_t *dst = &_sdata; dst < &_edata; ++dst) {
-        *dst = *src++;
+    uint32_t *dst = &_sdata;
+    // cppcheck-suppress comparePointers
+    while (dst < &_edata) {
+        *dst = *src;
+        ++dst;
+        ++src;
     }
-    for (uint32_t *dst = &_sbss; dst < &_ebss; ++dst) {
+    dst = &_sbss;
+    // cppcheck-suppress comparePointers
+    while (dst < &_ebss) {
         *dst = 0u;
+        ++dst;
     }
     (void)main();
     cm_default_handler();

@@ -10,12 +10,12 @@
 #define SYST_CSR (*(volatile uint32_t *)0xE000E010u)
 #define SYST_RVR (*(volatile uint32_t *)0xE000E014u)
 #define SYST_CVR (*(volatile uint32_t *)0xE000E018u)
-#define SYST_CSR_ENABLE (1u << 0)
-#define SYST_CSR_TICKINT (1u << 1)
-#define SYST_CSR_CLKSOURCE_CPU (1u << 2)
+#define SYST_CSR_ENABLE ((uint32_t)1u << 0)
+#define SYST_CSR_TICKINT ((uint32_t)1u << 1)
+#define SYST_CSR_CLKSOURCE_CPU ((uint32_t)1u << 2)
 #define SCB_ICSR (*(volatile uint32_t *)0xE000ED04u)
-#define SCB_ICSR_PENDSTSET (1u << 26)
-#define SCB_ICSR_PENDSTCLR (1u << 25)
+#define SCB_ICSR_PENDSTSET ((uint32_t)1u << 26)
+#define SCB_ICSR_PENDSTCLR ((uint32_t)1u << 25)
 #define SCB_CPACR (*(volatile uint32_t *)0xE000ED88u)
 #define SCB_SHPR3 (*(volatile uint32_t *)0xE000ED20u)
 
@@ -40,10 +40,12 @@ typedef struct {
 
 static hal_qemu_state_t hal_q;
 
+/* MISRA-DEV-07: replaces the weak default of cm_startup.c (rule 8.6). */
+// cppcheck-suppress misra-c2012-8.6
 void cm_early_init(void)
 {
 #if defined(__ARM_FP)
-    SCB_CPACR |= 0xFu << 20; /* CP10/CP11 full access: FPU on (M4F) */
+    SCB_CPACR |= (uint32_t)0xFu << 20; /* CP10/CP11 full access: FPU on (M4F) */
     __asm volatile("dsb\n\tisb" ::: "memory");
 #endif
 }
@@ -89,7 +91,7 @@ bool hal_amp_fault(void)
 
 hal_status_t hal_tick_start(uint32_t period_us, hal_tick_fn_t fn, void *ctx)
 {
-    if (fn == NULL || period_us == 0u || period_us > 600000u) {
+    if ((fn == NULL) || (period_us == 0u) || (period_us > 600000u)) {
         return HAL_ERR_PARAM;
     }
     if (hal_q.tick_fn != NULL) {
@@ -126,7 +128,7 @@ uint32_t hal_time_us(void)
 /* The PIL board has no CAN: nothing to send to, nothing received. */
 hal_status_t hal_can_send(const hal_can_frame_t *frame)
 {
-    if (frame == NULL || frame->id > 0x7FFu || frame->dlc > 8u) {
+    if ((frame == NULL) || (frame->id > 0x7FFu) || (frame->dlc > 8u)) {
         return HAL_ERR_PARAM;
     }
     return HAL_ERR_BUSY;
@@ -161,7 +163,7 @@ uint32_t hal_qemu_ticks(void)
 
 int hal_qemu_done(void)
 {
-    return (hal_q.tick_limit != 0u && hal_q.ticks >= hal_q.tick_limit) ? 1 : 0;
+    return ((hal_q.tick_limit != 0u) && (hal_q.ticks >= hal_q.tick_limit)) ? 1 : 0;
 }
 
 double hal_qemu_plant_theta_rad(void)
@@ -182,7 +184,11 @@ uint32_t hal_qemu_systick_now(void)
 uint32_t hal_qemu_systick_elapsed(uint32_t earlier, uint32_t later)
 {
     /* Down-counter over [0, reload - 1]: at most one wrap in between. */
-    return earlier >= later ? earlier - later : earlier + hal_q.reload - later;
+    uint32_t d = earlier - later;
+    if (earlier < later) {
+        d += hal_q.reload; /* the counter reloaded in between */
+    }
+    return d;
 }
 
 void SysTick_Handler(void)
@@ -205,7 +211,7 @@ void SysTick_Handler(void)
     if ((SCB_ICSR & SCB_ICSR_PENDSTSET) != 0u) {
         hal_q.overruns++; /* the next tick came due while this one ran */
     }
-    if (hal_qemu_done()) {
+    if (hal_qemu_done() != 0) {
         SYST_CSR = 0u;
         SCB_ICSR = SCB_ICSR_PENDSTCLR;
     }
