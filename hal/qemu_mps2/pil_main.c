@@ -398,7 +398,8 @@ static uint32_t hist_median(const pil_t *p, uint32_t count)
 /* Build the drive from cfg. The fixed path takes the scaled integers host_sim
  * derives (sim_config_to_fixed), with the exact design inertia rather than
  * its float32 rounding; the float path takes cfg itself, as before. */
-static mc_status_t drive_init(const pil_args_t *a, const mc_config_t *cfg, double j_plant)
+static mc_status_t drive_init(pil_t *p, const pil_args_t *a, const mc_config_t *cfg,
+                              double j_plant)
 {
 #if MC_ARITH_FIXED
     mcq_config_t q;
@@ -409,11 +410,11 @@ static mc_status_t drive_init(const pil_args_t *a, const mc_config_t *cfg, doubl
     q.traj_kind = cfg->traj_kind;
     q.ctrl_mode = cfg->ctrl_mode;
     q.traj_duration_ms = (uint32_t)lround((double)cfg->traj_duration_s * 1e3);
-    return mc_drive_init(&pil.app, &q);
+    return mc_drive_init(&p->app, &q);
 #else
     (void)a;
     (void)j_plant;
-    return mc_app_init(&pil.app, cfg);
+    return mc_app_init(&p->app, cfg);
 #endif
 }
 
@@ -450,7 +451,7 @@ int main(void)
         cfg.traj_duration_s = 2.0f;
     }
     if (mc_config_validate(&cfg) != MC_OK || hal_qemu_setup(&pp, cfg.enc_counts_per_rev) != 0 ||
-        hal_init() != HAL_OK || drive_init(&a, &cfg, pp.j_kg_m2) != MC_OK) {
+        hal_init() != HAL_OK || drive_init(&pil, &a, &cfg, pp.j_kg_m2) != MC_OK) {
         fail("set-up rejected");
     }
 
