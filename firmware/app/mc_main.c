@@ -14,11 +14,9 @@
 #include "mc_drive.h"
 #include "mcq_config.h"
 
-static mc_drive_t mc_main_drive;
-
 int main(void)
 {
-    static mc_app_t mc_main_app; /* static storage: the tick uses it for ever */
+    static mc_drive_t mc_main_drive; /* static storage: the tick uses it for ever */
     if (hal_init() != HAL_OK) {
         hal_amp_enable(false);
         for (;;) {
@@ -31,7 +29,7 @@ int main(void)
     if (st == MC_OK) {
         st = mc_drive_start(&mc_main_drive);
     }
-    if (st != MC_OK || hal_tick_start(MC_TICK_US, mc_drive_tick, &mc_main_drive) != HAL_OK) {
+    if ((st != MC_OK) || (hal_tick_start(MC_TICK_US, mc_drive_tick, &mc_main_drive) != HAL_OK)) {
         mc_drive_stop(&mc_main_drive);
         for (;;) {
             hal_idle();
