@@ -36,7 +36,8 @@ mc_status_t mc_app_init(mc_app_t *app, const mc_config_t *cfg)
     mc_sup_limits_default(&lim);
     /* An encoder jump is a step of 1 % of a revolution in one tick
      * (62.8 rad/s, 1.7x the no-load speed at 10 V), whatever the encoder. */
-    lim.jump_counts = (cfg->enc_counts_per_rev >= 200u) ? (int32_t)(cfg->enc_counts_per_rev / 100u) : 2;
+    const uint32_t jump = cfg->enc_counts_per_rev / 100u;
+    lim.jump_counts = (cfg->enc_counts_per_rev >= 200u) ? (int32_t)jump : 2;
     st = mc_sup_init(&fresh.sup, &lim);
     if (st != MC_OK) {
         return st;
@@ -128,17 +129,19 @@ static void supervise(mc_app_t *app, bool was_running)
         .param_corrupt = false, /* raised once at boot by whoever loads the record */
     };
     app->host_alive = false;
+    const uint16_t rampable_mask = MC_FAULT_RAMPABLE;
+    const uint16_t hard_mask = (uint16_t)~rampable_mask; /* faults that cut the amplifier */
     app->faults_new = mc_sup_check(&app->sup, &in);
-    if (was_running && app->sup.sm.state == MC_SUP_FAULT) {
+    if (was_running && (app->sup.sm.state == MC_SUP_FAULT)) {
         app->fault_tick = app->ticks;
-        const bool rampable = (app->sup.sm.latched & (uint16_t)~MC_FAULT_RAMPABLE) == 0u;
-        if (rampable && app->ramp_v_per_tick > 0.0f) {
+        const bool rampable = (app->sup.sm.latched & hard_mask) == 0u;
+        if (rampable && (app->ramp_v_per_tick > 0.0f)) {
             app->ramping = true;
             app->ramp_u_v = tel->u_v; /* the last output: the ramp starts from there */
         } else {
             hal_amp_enable(false);
         }
-    } else if (app->ramping && (app->faults_new & (uint16_t)~MC_FAULT_RAMPABLE) != 0u) {
+    } else if (app->ramping && ((app->faults_new & hard_mask) != 0u)) {
         /* A hard fault during the ramp: the amplifier goes off now. */
         app->ramping = false;
         app->ramp_u_v = 0.0f;
@@ -155,8 +158,10 @@ static float ramp_step(mc_app_t *app)
     const float d = app->ramp_v_per_tick;
     if (fabsf(u) <= d) {
         app->ramp_u_v = 0.0f;
+    } else if (u > 0.0f) {
+        app->ramp_u_v = u - d;
     } else {
-        app->ramp_u_v = (u > 0.0f) ? u - d : u + d;
+        app->ramp_u_v = u + d;
     }
     if (!(fabsf(app->ramp_u_v) > 0.0f)) {
         app->ramp_u_v = 0.0f;

@@ -66,7 +66,7 @@ static void sync_state(mc_app_can_t *ac)
 
 static bool is_running(const mc_app_can_t *ac)
 {
-    return ac->app->sup.sm.state == MC_SUP_RUNNING || ac->app->ramping;
+    return (ac->app->sup.sm.state == MC_SUP_RUNNING) || ac->app->ramping;
 }
 
 /* The parameters the supervisor takes from the CAN set. */
@@ -174,7 +174,7 @@ static void do_clear(mc_app_can_t *ac, uint32_t msg)
 {
     /* Not in FAULT there is nothing to clear: accepted as a no-op. */
     if (hal_amp_fault() ||
-        (ac->app->sup.sm.state == MC_SUP_FAULT && mc_app_clear_fault(ac->app) != MC_OK)) {
+        ((ac->app->sup.sm.state == MC_SUP_FAULT) && (mc_app_clear_fault(ac->app) != MC_OK))) {
         reject(ac, MC_CAN_ERR_STATE, msg, 0u);
         return;
     }

@@ -122,17 +122,19 @@ static void supervise(mcq_app_t *app, bool was_running)
         .param_corrupt = false,
     };
     app->host_alive = false;
+    const uint16_t rampable_mask = MC_FAULT_RAMPABLE;
+    const uint16_t hard_mask = (uint16_t)~rampable_mask; /* faults that cut the amplifier */
     app->faults_new = mcq_sup_check(&app->sup, &in);
-    if (was_running && app->sup.sm.state == MC_SUP_FAULT) {
+    if (was_running && (app->sup.sm.state == MC_SUP_FAULT)) {
         app->fault_tick = app->ticks;
-        const bool rampable = (app->sup.sm.latched & (uint16_t)~MC_FAULT_RAMPABLE) == 0u;
-        if (rampable && app->ramp_q24_per_tick > 0) {
+        const bool rampable = (app->sup.sm.latched & hard_mask) == 0u;
+        if (rampable && (app->ramp_q24_per_tick > 0)) {
             app->ramping = true;
             app->ramp_u_q24 = tel->u_q24;
         } else {
             hal_amp_enable(false);
         }
-    } else if (app->ramping && (app->faults_new & (uint16_t)~MC_FAULT_RAMPABLE) != 0u) {
+    } else if (app->ramping && ((app->faults_new & hard_mask) != 0u)) {
         app->ramping = false;
         app->ramp_u_q24 = 0;
         hal_amp_enable(false);
@@ -146,10 +148,12 @@ static int32_t ramp_step(mcq_app_t *app)
 {
     const int32_t u = app->ramp_u_q24;
     const int32_t d = app->ramp_q24_per_tick;
-    if (u <= d && u >= -d) {
+    if ((u <= d) && (u >= -d)) {
         app->ramp_u_q24 = 0;
+    } else if (u > 0) {
+        app->ramp_u_q24 = u - d;
     } else {
-        app->ramp_u_q24 = (u > 0) ? u - d : u + d;
+        app->ramp_u_q24 = u + d;
     }
     if (app->ramp_u_q24 == 0) {
         app->ramping = false;

@@ -81,8 +81,11 @@ typedef enum {
 
 /* Fault bits (heartbeat bits 8..23): the supervisor's 16-bit mask
  * (MC_FAULT_* of mc_supsm.h) verbatim; named by mc_sup_fault_name and by
- * the VAL_ table of the DBC. */
+ * the VAL_ table of the DBC.
+ * MISRA-DEV-06: names for CAN clients; the firmware uses MC_FAULT_* (rule 2.5). */
+// cppcheck-suppress misra-c2012-2.5
 #define MC_CAN_FAULT_TIMEOUT MC_FAULT_CMD_TIMEOUT /* host silent longer than cmd_timeout_ms */
+// cppcheck-suppress misra-c2012-2.5
 #define MC_CAN_FAULT_AMP MC_FAULT_AMP             /* amplifier fault line */
 
 /* Where the parameters came from at boot (heartbeat byte 2). */

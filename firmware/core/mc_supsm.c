@@ -33,7 +33,7 @@ mc_status_t mc_supsm_stop(mc_supsm_t *sm)
 
 mc_status_t mc_supsm_disable(mc_supsm_t *sm)
 {
-    if (sm->state != MC_SUP_READY && sm->state != MC_SUP_RUNNING) {
+    if ((sm->state != MC_SUP_READY) && (sm->state != MC_SUP_RUNNING)) {
         return MC_ERR_STATE;
     }
     sm->state = MC_SUP_DISABLED;
@@ -42,7 +42,7 @@ mc_status_t mc_supsm_disable(mc_supsm_t *sm)
 
 mc_status_t mc_supsm_clear(mc_supsm_t *sm)
 {
-    if (sm->state != MC_SUP_FAULT || sm->present != 0u) {
+    if ((sm->state != MC_SUP_FAULT) || (sm->present != 0u)) {
         return MC_ERR_STATE;
     }
     sm->latched = 0u;

@@ -64,21 +64,21 @@ mc_status_t mcq_config_validate(const mcq_config_t *cfg)
                    in_range(cfg->pid_pos_kp_milli_1_s, 1u, 10000000u) &&
                    in_range(cfg->pid_vel_bw_mrad_s, 1u, 1000000u) &&
                    in_range(cfg->pid_vel_ti_us, 1000u, 100000000u) &&
-                   cfg->xi_unm <= 100000000u &&
+                   (cfg->xi_unm <= 100000000u) &&
                    in_range(cfg->rob_lambda_mrad_s, 1u, 2000000u) &&
                    in_range(cfg->rob_k_mrad_s, 1u, 2000000u) &&
                    in_range(cfg->rob_wo_mrad_s, 1u, 500000u) &&
-                   cfg->rob_adapt_milli <= 1000000u &&
-                   cfg->rob_adapt_max_milli_1_s <= 1000000u &&
+                   (cfg->rob_adapt_milli <= 1000000u) &&
+                   (cfg->rob_adapt_max_milli_1_s <= 1000000u) &&
                    in_range(cfg->rob_j0_ratio_ppm, 20000u, 50000000u) &&
                    in_range(cfg->rob_fric_eps_urad_s, 1u, 10000000u) &&
                    in_range(cfg->rob_j_ref_nkgm2, 1u, 100000000u) &&
-                   cfg->rob_tau_per_j_us <= 1000000u && cfg->rob_tau_max_us <= 1000000u;
+                   (cfg->rob_tau_per_j_us <= 1000000u) && (cfg->rob_tau_max_us <= 1000000u);
     if (!ok) {
         return MC_ERR_RANGE;
     }
-    if (cfg->ctrl_mode != MC_CTRL_PAPER && cfg->ctrl_mode != MC_CTRL_ROBUST &&
-        cfg->ctrl_mode != MC_CTRL_PID) {
+    if ((cfg->ctrl_mode != MC_CTRL_PAPER) && (cfg->ctrl_mode != MC_CTRL_ROBUST) &&
+        (cfg->ctrl_mode != MC_CTRL_PID)) {
         return MC_ERR_RANGE;
     }
     if ((cfg->traj_kind != MC_TRAJ_MOVE) && (cfg->traj_kind != MC_TRAJ_SINE) &&

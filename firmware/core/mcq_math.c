@@ -65,15 +65,22 @@ int64_t mcq_mul_s64_s32_rshift(int64_t a, int32_t b, unsigned sh)
 int64_t mcq_mul_s64_s64_rshift(int64_t a, int64_t b, unsigned sh)
 {
     const bool neg = (a < 0) != (b < 0);
-    const uint64_t ua = mag_s64(a), ub = mag_s64(b);
-    const uint64_t a0 = ua & 0xFFFFFFFFull, a1 = ua >> 32;
-    const uint64_t b0 = ub & 0xFFFFFFFFull, b1 = ub >> 32;
-    const uint64_t p00 = a0 * b0, p01 = a0 * b1, p10 = a1 * b0, p11 = a1 * b1;
+    const uint64_t ua = mag_s64(a);
+    const uint64_t ub = mag_s64(b);
+    const uint64_t a0 = ua & 0xFFFFFFFFULL;
+    const uint64_t a1 = ua >> 32;
+    const uint64_t b0 = ub & 0xFFFFFFFFULL;
+    const uint64_t b1 = ub >> 32;
+    const uint64_t p00 = a0 * b0;
+    const uint64_t p01 = a0 * b1;
+    const uint64_t p10 = a1 * b0;
+    const uint64_t p11 = a1 * b1;
     /* 128-bit hi:lo; a1, b1 <= 2^31, so hi < 2^62 and nothing wraps. */
-    const uint64_t mid = (p00 >> 32) + (p01 & 0xFFFFFFFFull) + (p10 & 0xFFFFFFFFull);
-    uint64_t lo = (p00 & 0xFFFFFFFFull) | (mid << 32);
+    const uint64_t mid = (p00 >> 32) + (p01 & 0xFFFFFFFFULL) + (p10 & 0xFFFFFFFFULL);
+    uint64_t lo = (p00 & 0xFFFFFFFFULL) | (mid << 32);
     uint64_t hi = p11 + (p01 >> 32) + (p10 >> 32) + (mid >> 32);
-    const uint64_t half = 1ull << (sh - 1u);
+    const unsigned sh_half = sh - 1u;
+    const uint64_t half = (uint64_t)1u << sh_half;
     lo += half;
     if (lo < half) {
         hi++;
@@ -81,7 +88,8 @@ int64_t mcq_mul_s64_s64_rshift(int64_t a, int64_t b, unsigned sh)
     if ((hi >> sh) != 0u) {
         return signed_sat(UINT64_MAX, neg);
     }
-    const uint64_t r = (hi << (64u - sh)) | (lo >> sh);
+    const unsigned up = 64u - sh;
+    const uint64_t r = (hi << up) | (lo >> sh);
     return signed_sat(r, neg);
 }
 

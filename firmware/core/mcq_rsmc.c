@@ -6,13 +6,17 @@
 /* The constants of mc_rsmc.c in the fixed path's units. */
 #define MCQ_RSMC_ADAPT_MIN_URAD_S 20000u  /* 0.02 rad/s */
 #define MCQ_RSMC_GUARD_LEAK_Q30 1052266988 /* round(0.98 2^30) */
-#define MCQ_RSMC_GUARD_TRIP_Q30 (3ll << 30)
+#define MCQ_RSMC_GUARD_TRIP_Q30 3221225472LL /* 3 2^30 */
 /* T and T^2/2 to 1e-16 relative: a coarser T biases the observer's
  * prediction by T omega^ x its error every tick, and d^ then drifts to
  * absorb it (2e-10 relative in Q40 made 3e-6 rad/s^2 within 30 ticks). */
-#define MCQ_RSMC_T_Q60 1152921504606847ll      /* round(1e-3 2^60) */
-#define MCQ_RSMC_HALF_T2_Q70 590295810358706ll /* round(0.5e-6 2^70) */
-#define MCQ_RSMC_TERM_MAX_Q32 (1ll << 58) /* 6.7e7 V: far beyond any limit */
+#define MCQ_RSMC_T_Q60 1152921504606847LL      /* round(1e-3 2^60) */
+#define MCQ_RSMC_HALF_T2_Q70 590295810358706LL /* round(0.5e-6 2^70) */
+/* Powers of two as signed constants (a shift of a signed value is 10.1). */
+#define MCQ_RSMC_ONE_Q40 1099511627776LL       /* 2^40 */
+#define MCQ_RSMC_ONE_Q62 4611686018427387904LL /* 2^62 */
+#define MCQ_RSMC_E_MAX_Q16 70368744177664LL    /* 2^46: 2^30 counts in Q16 */
+#define MCQ_RSMC_TERM_MAX_Q32 288230376151711744LL /* 2^58 = 6.7e7 V: far beyond any limit */
 
 /* X n / k per count, Q48, for X = J_a (1e-9 kg m^2) or v (1e-9 N m s):
  * X_n n_m 2 pi 2^48 / (k_u cpr 1e6), in two exactly rounded steps (the
@@ -22,13 +26,13 @@ static bool per_count_q48(uint64_t x_n, uint64_t n_m, uint64_t k_u, uint64_t cpr
 {
     uint64_t t;
     return mcq_muldiv_u64(x_n * n_m, MCQ_TWO_PI_Q40 << 8, k_u * cpr, UINT64_MAX, &t) &&
-           mcq_muldiv_u64(t, 1u, 1000000u, 1ull << 62, out);
+           mcq_muldiv_u64(t, 1u, 1000000u, 1ULL << 62, out);
 }
 
 /* An angular rate in 1e-6 rad/s as counts/s Q16 (as mcq_smc's gamma_c). */
 static bool urad_s_to_counts_q16(uint64_t urad_s, uint64_t cpr, uint64_t *out)
 {
-    return mcq_muldiv_u64(urad_s * cpr, 1ull << 56, MCQ_TWO_PI_Q40 * 1000000u, 1ull << 40,
+    return mcq_muldiv_u64(urad_s * cpr, 1ULL << 56, MCQ_TWO_PI_Q40 * 1000000u, 1ULL << 40,
                           out);
 }
 
@@ -51,33 +55,48 @@ mc_status_t mcq_rsmc_init(mcq_rsmc_t *c, const mcq_config_t *cfg)
     const uint64_t cpr = cfg->enc_counts_per_rev;
     const uint64_t wo = cfg->rob_wo_mrad_s;
     const uint64_t jn = (uint64_t)cfg->design_j_nkgm2 * cfg->gear_ratio_milli;
-    uint64_t kj, kv, kx, y, b, a, eps, amin, x1, gt, tgm, jr0, jref, l1, l2, l3;
+    uint64_t kj;
+    uint64_t kv;
+    uint64_t kx;
+    uint64_t y;
+    uint64_t b;
+    uint64_t a;
+    uint64_t eps;
+    uint64_t amin;
+    uint64_t x1;
+    uint64_t gt;
+    uint64_t tgm;
+    uint64_t jr0;
+    uint64_t jref;
+    uint64_t l1;
+    uint64_t l2;
+    uint64_t l3;
     bool ok =
         /* kj_a = J_a n/(k c), kv = v n/(k c). */
         per_count_q48(cfg->design_j_nkgm2, cfg->gear_ratio_milli, cfg->k_unm_per_v, cpr, &kj) &&
         per_count_q48(cfg->v_nnms, cfg->gear_ratio_milli, cfg->k_unm_per_v, cpr, &kv) &&
-        mcq_muldiv_u64(cfg->xi_unm, 1ull << 24, cfg->k_unm_per_v, 100ull << 24, &kx) &&
+        mcq_muldiv_u64(cfg->xi_unm, 1ULL << 24, cfg->k_unm_per_v, 100ULL << 24, &kx) &&
         /* b_a = k c/(J_a n) = k_u cpr 1e6 / (2 pi J_n n_m): first 2 pi b_a
          * in Q16, then / 2 pi into Q32. */
-        mcq_muldiv_u64((uint64_t)cfg->k_unm_per_v * cpr, 1000000ull << 16, jn, 1ull << 62,
+        mcq_muldiv_u64((uint64_t)cfg->k_unm_per_v * cpr, 1000000ULL << 16, jn, 1ULL << 62,
                        &y) &&
-        mcq_muldiv_u64(y, 1ull << 56, MCQ_TWO_PI_Q40, 1ull << 62, &b) &&
-        mcq_muldiv_u64(cfg->v_nnms, 1ull << 32, cfg->design_j_nkgm2, 1ull << 62, &a) &&
-        urad_s_to_counts_q16(cfg->rob_fric_eps_urad_s, cpr, &eps) && eps > 0u &&
+        mcq_muldiv_u64(y, 1ULL << 56, MCQ_TWO_PI_Q40, 1ULL << 62, &b) &&
+        mcq_muldiv_u64(cfg->v_nnms, 1ULL << 32, cfg->design_j_nkgm2, 1ULL << 62, &a) &&
+        urad_s_to_counts_q16(cfg->rob_fric_eps_urad_s, cpr, &eps) && (eps > 0u) &&
         urad_s_to_counts_q16(MCQ_RSMC_ADAPT_MIN_URAD_S, cpr, &amin) &&
         /* gT = G T (2 pi/cpr)^2 in Q64, G in 1e-3 (T = 1e-3 makes 1e-6):
          * x1 = G_m 2 pi 2^40 / cpr, then x1 2 pi 2^40 / (cpr 1e6 2^16). */
         mcq_muldiv_u64(cfg->rob_adapt_milli, MCQ_TWO_PI_Q40, cpr, UINT64_MAX, &x1) &&
-        mcq_muldiv_u64(x1, MCQ_TWO_PI_Q40, cpr * 1000000u * 65536u, 1ull << 62, &gt) &&
-        mcq_muldiv_u64(cfg->rob_adapt_max_milli_1_s, 1ull << 52, 1000000u, 1ull << 52,
+        mcq_muldiv_u64(x1, MCQ_TWO_PI_Q40, cpr * 1000000u * 65536u, 1ULL << 62, &gt) &&
+        mcq_muldiv_u64(cfg->rob_adapt_max_milli_1_s, 1ULL << 52, 1000000u, 1ULL << 52,
                        &tgm) &&
-        mcq_muldiv_u64(cfg->rob_j0_ratio_ppm, 1ull << 40, 1000000u, 50ull << 40, &jr0) &&
-        mcq_muldiv_u64(cfg->design_j_nkgm2, 1ull << 32, cfg->rob_j_ref_nkgm2, 1ull << 62,
+        mcq_muldiv_u64(cfg->rob_j0_ratio_ppm, 1ULL << 40, 1000000u, 50ULL << 40, &jr0) &&
+        mcq_muldiv_u64(cfg->design_j_nkgm2, 1ULL << 32, cfg->rob_j_ref_nkgm2, 1ULL << 62,
                        &jref) &&
         /* Observer gains times T: 3 wo T (Q30), 3 wo^2 T (Q20), wo^3 T (Q12). */
-        mcq_muldiv_u64(3u * wo, 1ull << 30, 1000000u, INT32_MAX, &l1) &&
-        mcq_muldiv_u64(3u * wo * wo, 1ull << 20, 1000000000u, INT32_MAX, &l2) &&
-        mcq_muldiv_u64(wo * wo * wo, 1ull << 12, 1000000000000ull, INT32_MAX, &l3);
+        mcq_muldiv_u64(3u * wo, 1ULL << 30, 1000000u, INT32_MAX, &l1) &&
+        mcq_muldiv_u64(3u * wo * wo, 1ULL << 20, 1000000000u, INT32_MAX, &l2) &&
+        mcq_muldiv_u64(wo * wo * wo, 1ULL << 12, 1000000000000ULL, INT32_MAX, &l3);
     if (!ok) {
         return MC_ERR_RANGE;
     }
@@ -95,14 +114,14 @@ mc_status_t mcq_rsmc_init(mcq_rsmc_t *c, const mcq_config_t *cfg)
     g.adapt_min_q16 = (int64_t)amin;
     g.gt_q64 = (int64_t)gt;
     g.tg_max_q52 = (int64_t)tgm;
-    g.jr_min_q40 = 21990232556ll; /* round(2^40 / 50) */
-    g.jr_max_q40 = 50ll << 40;
+    g.jr_min_q40 = 21990232556LL; /* round(2^40 / 50) */
+    g.jr_max_q40 = 50LL * MCQ_RSMC_ONE_Q40;
     g.jr0_q40 = (int64_t)jr0;
     g.ja_over_jref_q32 = (int64_t)jref;
     g.tau_per_j_us = (int32_t)cfg->rob_tau_per_j_us;
-    g.tau_max_q16 = (int64_t)cfg->rob_tau_max_us << 16;
+    g.tau_max_q16 = (int64_t)cfg->rob_tau_max_us * 65536;
     g.u_limit_q24 = mcq_mv_to_q24(cfg->u_limit_mv);
-    g.guard_q24 = (int32_t)(((int64_t)g.u_limit_q24 * 3 + 5) / 10); /* 0.3 limit */
+    g.guard_q24 = (int32_t)((((int64_t)g.u_limit_q24 * 3) + 5) / 10); /* 0.3 limit */
     *c = g;
     mcq_rsmc_reset(c);
     return MC_OK;
@@ -125,10 +144,10 @@ void mcq_rsmc_reset(mcq_rsmc_t *c)
 /* a + b saturated to +/-(2^63 - 1). */
 static int64_t add_sat(int64_t a, int64_t b)
 {
-    if (b > 0 && a > INT64_MAX - b) {
+    if ((b > 0) && (a > (INT64_MAX - b))) {
         return INT64_MAX;
     }
-    if (b < 0 && a < -INT64_MAX - b) {
+    if ((b < 0) && (a < (-INT64_MAX - b))) {
         return -INT64_MAX;
     }
     return a + b;
@@ -136,12 +155,12 @@ static int64_t add_sat(int64_t a, int64_t b)
 
 static int64_t clamp64(int64_t x, int64_t lo, int64_t hi)
 {
-    return x < lo ? lo : (x > hi ? hi : x);
+    return (x < lo) ? lo : ((x > hi) ? hi : x);
 }
 
 static uint64_t mag64(int64_t x)
 {
-    return (x < 0) ? (uint64_t)(-(x + 1)) + 1u : (uint64_t)x;
+    return (x < 0) ? ((uint64_t)(-(x + 1)) + 1u) : (uint64_t)x;
 }
 
 mcq_ctrl_out_t mcq_rsmc_step(mcq_rsmc_t *c, const mcq_ctrl_in_t *in)
@@ -158,18 +177,22 @@ mcq_ctrl_out_t mcq_rsmc_step(mcq_rsmc_t *c, const mcq_ctrl_in_t *in)
      * bits), then one Newton step x1 = x0 + x0 (1 - m x0) in Q62 (60 bits),
      * kept in Q56: 1/jr = x1 2^(41-bl), i.e. a product shift of bl + 15. */
     const unsigned bl = mcq_bit_length_u64((uint64_t)c->jr_q40); /* 35..46 */
-    const uint32_t x0 = mcq_div_q30(1ull << (bl - 1u), (uint64_t)c->jr_q40);
-    const int64_t m_q62 = c->jr_q40 * (1ll << (63u - bl)); /* [2^62, 2^63) */
-    const int64_t x0_q62 = (int64_t)x0 * (1ll << 32);
-    const int64_t err_q62 = (1ll << 62) - mcq_mul_s64_s32_rshift(m_q62, (int32_t)x0, 30);
+    const unsigned bl_m1 = bl - 1u;
+    const unsigned up = 63u - bl;
+    const uint64_t up_scale = 1ULL << up; /* <= 2^28 */
+    const uint32_t x0 = mcq_div_q30(1ULL << bl_m1, (uint64_t)c->jr_q40);
+    const int64_t m_q62 = c->jr_q40 * (int64_t)up_scale; /* [2^62, 2^63) */
+    const int64_t x0_q62 = (int64_t)x0 * 4294967296LL;
+    const int64_t err_q62 = MCQ_RSMC_ONE_Q62 - mcq_mul_s64_s32_rshift(m_q62, (int32_t)x0, 30);
     const int64_t inv_q56 =
         mcq_rshift_round_s64(x0_q62 + mcq_mul_s64_s64_rshift(x0_q62, err_q62, 62), 6);
     const unsigned inv_sh = bl + 15u;
 
     /* Observer correction (residual form: res = theta^ - theta_meas). */
-    int32_t dc = (int32_t)((uint32_t)in->theta_meas_counts - (uint32_t)c->theta_prev_counts);
+    const uint32_t dcu = (uint32_t)in->theta_meas_counts - (uint32_t)c->theta_prev_counts;
+    int32_t dc = (int32_t)dcu;
     dc = (dc == INT32_MIN) ? -INT32_MAX : dc; /* keeps -dc 2^32 inside int64 */
-    int64_t res = add_sat(c->res_q32, -((int64_t)dc * 4294967296ll));
+    int64_t res = add_sat(c->res_q32, -((int64_t)dc * 4294967296LL));
     const int64_t ez = -res;
     res = add_sat(res, mcq_mul_s64_s32_rshift(ez, c->l1t_q30, 30));
     c->omega_q16 = add_sat(c->omega_q16, mcq_mul_s64_s32_rshift(ez, c->l2t_q20, 36));
@@ -180,8 +203,8 @@ mcq_ctrl_out_t mcq_rsmc_step(mcq_rsmc_t *c, const mcq_ctrl_in_t *in)
      * w = 0 the friction term's slope kx/eps makes a Q16 e worth 1e-6 V.
      * |e| is clamped to 2^30 counts first, so e Q32 fits (the clamp only
      * acts on errors of thousands of turns). */
-    const int64_t e16 = clamp64((int64_t)in->theta_meas_counts * 65536 - in->theta_ref_q16,
-                                -(1ll << 46), 1ll << 46);
+    const int64_t e16 = clamp64(((int64_t)in->theta_meas_counts * 65536) - in->theta_ref_q16,
+                                -MCQ_RSMC_E_MAX_Q16, MCQ_RSMC_E_MAX_Q16);
     const int64_t e = add_sat(e16 * 65536, res); /* counts Q32 */
     const int64_t de = c->omega_q16 - (int64_t)in->omega_ref_q8 * 256;
     const int64_t le = mcq_mul_s64_s32_rshift(e, (int32_t)c->lambda_q20, 36);
@@ -206,12 +229,12 @@ mcq_ctrl_out_t mcq_rsmc_step(mcq_rsmc_t *c, const mcq_ctrl_in_t *in)
 
     /* Output low-pass scheduled on J^/J_ref, then clamp. */
     const int64_t excess = mcq_mul_s64_s64_rshift(c->jr_q40, c->ja_over_jref_q32, 32) -
-                           (1ll << 40);
+                           MCQ_RSMC_ONE_Q40;
     const int64_t tau_q16 =
         (excess > 0) ? clamp64(mcq_mul_s64_s32_rshift(excess, c->tau_per_j_us, 24), 0,
                                c->tau_max_q16)
                      : 0;
-    const uint64_t t_q16 = 1000ull << 16;
+    const uint64_t t_q16 = 1000ULL << 16;
     const uint32_t alpha_q30 = mcq_div_q30(t_q16, t_q16 + (uint64_t)tau_q16);
     const int64_t lim = (int64_t)c->u_limit_q24 * 256;
     c->u_filt_q32 = clamp64(
@@ -224,8 +247,9 @@ mcq_ctrl_out_t mcq_rsmc_step(mcq_rsmc_t *c, const mcq_ctrl_in_t *in)
     /* Gain guard (mc_rsmc.c): large-amplitude reversals score, the score
      * leaks, past the threshold J^ is halved. */
     const int32_t big = c->guard_q24;
-    if ((out.u_q24 > big && c->u_prev_q24 < -big) || (out.u_q24 < -big && c->u_prev_q24 > big)) {
-        c->guard_score_q30 += 1ll << 30;
+    if (((out.u_q24 > big) && (c->u_prev_q24 < -big)) ||
+        ((out.u_q24 < -big) && (c->u_prev_q24 > big))) {
+        c->guard_score_q30 += MCQ_ONE_Q30;
     }
     c->guard_score_q30 = mcq_mul_s64_s32_rshift(c->guard_score_q30, MCQ_RSMC_GUARD_LEAK_Q30, 30);
     if (c->guard_score_q30 > MCQ_RSMC_GUARD_TRIP_Q30) {
@@ -233,7 +257,7 @@ mcq_ctrl_out_t mcq_rsmc_step(mcq_rsmc_t *c, const mcq_ctrl_in_t *in)
         c->guard_score_q30 = 0;
         c->guard_trips++;
     }
-    if (out.u_q24 > big || out.u_q24 < -big) {
+    if ((out.u_q24 > big) || (out.u_q24 < -big)) {
         c->u_prev_q24 = out.u_q24;
     }
 
@@ -241,7 +265,7 @@ mcq_ctrl_out_t mcq_rsmc_step(mcq_rsmc_t *c, const mcq_ctrl_in_t *in)
      * reference. d^ gT in Q60, times alpha* (Q4) into Q52. */
     const int64_t om = c->omega_q16;
     const int64_t wr = in->omega_ref_q8;
-    const bool moving = ((om > 0 && wr > 0) || (om < 0 && wr < 0)) &&
+    const bool moving = (((om > 0) && (wr > 0)) || ((om < 0) && (wr < 0))) &&
                         (mag64(om) > (uint64_t)c->adapt_min_q16);
     if (moving) {
         const int64_t dg_q60 = mcq_mul_s64_s64_rshift(c->d_q16, c->gt_q64, 20);

@@ -133,7 +133,7 @@ hal_can_hil_rx_t hal_can_hil_on_frame(const hal_can_frame_t *f)
             return HAL_CAN_HIL_RESEND;
         }
         const uint32_t back = hw.st.last_tick - e.tick; /* modular: ticks wrap */
-        if (hw.have_enc && back >= 1u && back <= HAL_CAN_HIL_REORDER_WINDOW) {
+        if (hw.have_enc && (back >= 1u) && (back <= HAL_CAN_HIL_REORDER_WINDOW)) {
             hw.st.enc_old++;
             return HAL_CAN_HIL_DROPPED;
         }

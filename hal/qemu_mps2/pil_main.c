@@ -450,8 +450,9 @@ int main(void)
         cfg.traj_kind = MC_TRAJ_SINE;
         cfg.traj_duration_s = 2.0f;
     }
-    if (mc_config_validate(&cfg) != MC_OK || hal_qemu_setup(&pp, cfg.enc_counts_per_rev) != 0 ||
-        hal_init() != HAL_OK || drive_init(&pil, &a, &cfg, pp.j_kg_m2) != MC_OK) {
+    if ((mc_config_validate(&cfg) != MC_OK) ||
+        (hal_qemu_setup(&pp, cfg.enc_counts_per_rev) != 0) || (hal_init() != HAL_OK) ||
+        (drive_init(&pil, &a, &cfg, pp.j_kg_m2) != MC_OK)) {
         fail("set-up rejected");
     }
 
@@ -483,7 +484,7 @@ int main(void)
     const bool stable = pil.finite_bounded && (fabs(pil.last_err) < (0.05 * pil.theta_amp));
 
     out_str("{\"controller\": \"");
-    out_str(a.ctrl == MC_CTRL_ROBUST ? "robust" : (a.ctrl == MC_CTRL_PID ? "pid" : "paper"));
+    out_str((a.ctrl == MC_CTRL_ROBUST) ? "robust" : ((a.ctrl == MC_CTRL_PID) ? "pid" : "paper"));
     out_str("\", \"arith\": \"");
     out_str(mc_drive_arith());
     out_str("\", \"cpu\": \"" PIL_CPU "\", \"delta\": ");
