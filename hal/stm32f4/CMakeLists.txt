@@ -1,14 +1,15 @@
 # STM32F446RE (NUCLEO-F446RE) port, register level, and the firmware image.
 include(${PROJECT_SOURCE_DIR}/cmake/mc_image.cmake)
-add_library(hal_port STATIC hal_stm32f4.c ad5761r.c bxcan.c vectors_stm32f446.c)
+add_library(hal_port STATIC hal_stm32f4.c ad5761r.c bxcan.c vectors_stm32f446.c
+    flash_store.c flash_store_f446.c)
 target_include_directories(hal_port PUBLIC . PRIVATE ${PROJECT_SOURCE_DIR}/hal/cortex_m)
-target_link_libraries(hal_port PUBLIC hal_api)
+target_link_libraries(hal_port PUBLIC hal_api mc_can)
 target_compile_options(hal_port PRIVATE ${MC_FW_WARNINGS})
 
 mc_add_image(mc_stm32f4
     LINKER_SCRIPT ${CMAKE_CURRENT_SOURCE_DIR}/stm32f446re.ld
     SOURCES ${PROJECT_SOURCE_DIR}/firmware/app/mc_main.c
-    LIBS mc_drive hal_port)
+    LIBS mc_drive mc_app_can hal_port)
 # The vector table lives in hal_port; keep it even though nothing calls it.
 target_link_options(mc_stm32f4 PRIVATE -Wl,--undefined=stm32f446_irq_vectors)
 

@@ -84,6 +84,37 @@
 #define FLASH_ACR_ICEN (1u << 9)
 #define FLASH_ACR_DCEN (1u << 10)
 
+/* ---- Flash program/erase: RM0390 "Embedded flash memory interface",
+ * FLASH register map (offsets from FLASH_R_BASE), FLASH_SR and FLASH_CR,
+ * unlocking sequence; main memory sector organisation. Offsets and bits
+ * only, so flash_store.c also builds on the host. ----------------------- */
+#define FLASH_KEYR_OFF 0x04u
+#define FLASH_SR_OFF 0x0Cu
+#define FLASH_CR_OFF 0x10u
+#define FLASH_KEY1 0x45670123u
+#define FLASH_KEY2 0xCDEF89ABu
+#define FLASH_SR_EOP (1u << 0)
+#define FLASH_SR_OPERR (1u << 1)
+#define FLASH_SR_WRPERR (1u << 4)
+#define FLASH_SR_PGAERR (1u << 5)
+#define FLASH_SR_PGPERR (1u << 6)
+#define FLASH_SR_PGSERR (1u << 7)
+#define FLASH_SR_RDERR (1u << 8)
+#define FLASH_SR_ERRORS (FLASH_SR_OPERR | FLASH_SR_WRPERR | FLASH_SR_PGAERR | \
+                         FLASH_SR_PGPERR | FLASH_SR_PGSERR | FLASH_SR_RDERR)
+#define FLASH_SR_BSY (1u << 16)
+#define FLASH_CR_PG (1u << 0)
+#define FLASH_CR_SER (1u << 1)
+#define FLASH_CR_SNB_POS 3u          /* SNB[6:3]: sector number 0..7 */
+#define FLASH_CR_SNB_MASK (0xFu << 3)
+#define FLASH_CR_PSIZE_X32 (2u << 8) /* PSIZE[9:8]: x32 at 2.7-3.6 V */
+#define FLASH_CR_STRT (1u << 16)
+#define FLASH_CR_LOCK (1u << 31)
+/* Sector 3: 16 KiB at 0x0800C000 (sectors 0-3 are 16 KiB each). */
+#define FLASH_PARAM_SECTOR 3u
+#define FLASH_PARAM_BASE 0x0800C000u
+#define FLASH_PARAM_BYTES 0x4000u
+
 /* ---- GPIO: RM0390 "General-purpose I/Os (GPIO)", registers --------------------------------------------------- */
 #define GPIO_MODER(b) REG32((b) + 0x00u)
 #define GPIO_OTYPER(b) REG32((b) + 0x04u)
