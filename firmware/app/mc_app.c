@@ -2,32 +2,33 @@
 
 #include <math.h>
 #include <stddef.h>
+#include <string.h>
 #include "hal.h"
 #include "mc_out.h"
 
-mc_status_t mc_app_init(mc_app_t *app, const mc_config_t *cfg)
+mc_status_t mc_app_build(mc_app_t *fresh, const mc_config_t *cfg)
 {
-    if (app == NULL) {
+    if (fresh == NULL) {
         return MC_ERR_NULL;
     }
     mc_status_t st = mc_config_validate(cfg);
     if (st != MC_OK) {
         return st;
     }
-    mc_app_t fresh = {0};
-    fresh.cfg = *cfg;
-    st = mc_vel_init(&fresh.vel, cfg);
+    (void)memset(fresh, 0, sizeof(*fresh));
+    fresh->cfg = *cfg;
+    st = mc_vel_init(&fresh->vel, cfg);
     if (st == MC_OK) {
-        st = mc_traj_init(&fresh.traj, cfg, 0.0f);
+        st = mc_traj_init(&fresh->traj, cfg, 0.0f);
     }
     if (st == MC_OK) {
-        st = mc_smc_init(&fresh.smc, cfg);
+        st = mc_smc_init(&fresh->smc, cfg);
     }
     if (st == MC_OK) {
-        st = mc_rsmc_init(&fresh.rsmc, cfg);
+        st = mc_rsmc_init(&fresh->rsmc, cfg);
     }
     if (st == MC_OK) {
-        st = mc_pid_init(&fresh.pid, cfg);
+        st = mc_pid_init(&fresh->pid, cfg);
     }
     if (st != MC_OK) {
         return st;
@@ -37,15 +38,27 @@ mc_status_t mc_app_init(mc_app_t *app, const mc_config_t *cfg)
     /* An encoder jump is a step of 1 % of a revolution in one tick
      * (62.8 rad/s, 1.7x the no-load speed at 10 V), whatever the encoder. */
     lim.jump_counts = (cfg->enc_counts_per_rev >= 200u) ? (int32_t)(cfg->enc_counts_per_rev / 100u) : 2;
-    st = mc_sup_init(&fresh.sup, &lim);
+    st = mc_sup_init(&fresh->sup, &lim);
     if (st != MC_OK) {
         return st;
     }
-    fresh.ramp_v_per_tick = MC_APP_RAMP_V_PER_TICK_DEFAULT;
-    fresh.rad_per_count = MC_TWO_PI_F / (float)cfg->enc_counts_per_rev;
-    fresh.tel.dac_code = (uint16_t)MC_DAC_CODE_ZERO;
-    *app = fresh;
+    fresh->ramp_v_per_tick = MC_APP_RAMP_V_PER_TICK_DEFAULT;
+    fresh->rad_per_count = MC_TWO_PI_F / (float)cfg->enc_counts_per_rev;
+    fresh->tel.dac_code = (uint16_t)MC_DAC_CODE_ZERO;
     return MC_OK;
+}
+
+mc_status_t mc_app_init(mc_app_t *app, const mc_config_t *cfg)
+{
+    if (app == NULL) {
+        return MC_ERR_NULL;
+    }
+    mc_app_t fresh;
+    const mc_status_t st = mc_app_build(&fresh, cfg);
+    if (st == MC_OK) {
+        *app = fresh;
+    }
+    return st;
 }
 
 mc_status_t mc_app_set_sup_limits(mc_app_t *app, const mc_sup_limits_t *lim)

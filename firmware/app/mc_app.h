@@ -68,6 +68,12 @@ typedef struct {
 /* Validate cfg and build every stage; the drive starts DISABLED (0 V)
  * with the supervisor limits of mc_sup_limits_default. */
 mc_status_t mc_app_init(mc_app_t *app, const mc_config_t *cfg);
+/* mc_app_init's work done in place in *fresh (caller storage, e.g. a
+ * static scratch), for callers in the tick (the CAN service) where a
+ * 460-byte mc_app_t on the stack would exceed the tick stack budget
+ * (tools/fw_budget.py). *fresh holds a complete drive on MC_OK and an
+ * unusable one otherwise; cfg must not point into *fresh. */
+mc_status_t mc_app_build(mc_app_t *fresh, const mc_config_t *cfg);
 
 /* Replace the supervisor limits (validated as mc_sup_init does); the state
  * and the latched faults are kept. */

@@ -2,6 +2,7 @@
 
 #include <math.h>
 #include <stddef.h>
+#include <string.h>
 #include "mc_out.h"
 
 static void send(mc_app_can_t *ac, const hal_can_frame_t *f)
@@ -82,10 +83,10 @@ static void apply_sup_params(mc_app_can_t *ac, const mc_params_t *p)
  * faults, limits): a parameter write must not clear a fault. */
 static mc_status_t rebuild(mc_app_can_t *ac, const mc_config_t *cfg)
 {
-    const mc_sup_t keep = ac->app->sup;
-    const mc_status_t st = mc_app_init(ac->app, cfg);
+    const mc_status_t st = mc_app_build(&ac->scratch, cfg);
     if (st == MC_OK) {
-        ac->app->sup = keep;
+        ac->scratch.sup = ac->app->sup;
+        *ac->app = ac->scratch;
     }
     return st;
 }
@@ -96,29 +97,30 @@ mc_status_t mc_app_can_init(mc_app_can_t *ac, mc_app_t *app, const mc_config_t *
     if ((ac == NULL) || (app == NULL) || (cfg == NULL)) {
         return MC_ERR_NULL;
     }
-    mc_app_can_t fresh = {0};
-    fresh.app = app;
-    fresh.store = store;
-    fresh.param_src = mc_params_load(store, &fresh.params);
-    mc_config_t c = *cfg;
-    mc_params_to_config(&fresh.params, &c);
-    mc_status_t st = mc_app_init(app, &c);
-    if ((st != MC_OK) && (fresh.param_src == MC_CAN_PSRC_STORED)) {
+    /* Built in place: *ac is too large for a copy on the stack. */
+    (void)memset(ac, 0, sizeof(*ac));
+    ac->app = app;
+    ac->store = store;
+    ac->param_src = mc_params_load(store, &ac->params);
+    ac->cand_cfg = *cfg;
+    mc_params_to_config(&ac->params, &ac->cand_cfg);
+    mc_status_t st = mc_app_build(&ac->scratch, &ac->cand_cfg);
+    if ((st != MC_OK) && (ac->param_src == MC_CAN_PSRC_STORED)) {
         /* A stored set the core refuses (cannot happen with in-range values,
          * but the core's rules may tighten): fall back, and say so. */
-        mc_params_default(&fresh.params);
-        fresh.param_src = MC_CAN_PSRC_CORRUPT;
-        c = *cfg;
-        mc_params_to_config(&fresh.params, &c);
-        st = mc_app_init(app, &c);
+        mc_params_default(&ac->params);
+        ac->param_src = MC_CAN_PSRC_CORRUPT;
+        ac->cand_cfg = *cfg;
+        mc_params_to_config(&ac->params, &ac->cand_cfg);
+        st = mc_app_build(&ac->scratch, &ac->cand_cfg);
     }
     if (st != MC_OK) {
         return st;
     }
-    fresh.node = (uint32_t)fresh.params.v[MC_CAN_P_NODE_ID];
-    fresh.tel_div = tel_div_for(fresh.params.v[MC_CAN_P_TEL_RATE]);
-    fresh.hb_count = MC_APP_CAN_HB_PERIOD_TICKS; /* first heartbeat at once */
-    *ac = fresh;
+    *app = ac->scratch;
+    ac->node = (uint32_t)ac->params.v[MC_CAN_P_NODE_ID];
+    ac->tel_div = tel_div_for(ac->params.v[MC_CAN_P_TEL_RATE]);
+    ac->hb_count = MC_APP_CAN_HB_PERIOD_TICKS; /* first heartbeat at once */
     apply_sup_params(ac, &ac->params);
     if (ac->param_src == MC_CAN_PSRC_CORRUPT) {
         mc_sup_raise(&app->sup, MC_FAULT_PARAM);
@@ -145,8 +147,8 @@ static void do_enable(mc_app_can_t *ac, uint32_t msg)
         return;
     }
     if (ac->rebuild_pending) {
-        const mc_config_t cfg = ac->app->cfg;
-        if (rebuild(ac, &cfg) != MC_OK) {
+        /* rebuild builds in ac->scratch, so app's own cfg may be its input. */
+        if (rebuild(ac, &ac->app->cfg) != MC_OK) {
             reject(ac, MC_CAN_ERR_STATE, msg, 0u);
             return;
         }
@@ -268,13 +270,14 @@ static void do_param_set(mc_app_can_t *ac, const hal_can_frame_t *f, uint32_t ms
         reject(ac, MC_CAN_ERR_NOT_LIVE, msg, p.id);
         return;
     }
-    mc_params_t np;
-    np = ac->params;
-    np.v[p.id] = p.value;
-    mc_config_t cfg = ac->app->cfg;
-    mc_params_to_config(&np, &cfg);
-    mc_smc_t smc;
-    if ((mc_config_validate(&cfg) != MC_OK) || (mc_smc_init(&smc, &cfg) != MC_OK)) {
+    mc_params_t *np = &ac->cand_params;
+    *np = ac->params;
+    np->v[p.id] = p.value;
+    mc_config_t *cfg = &ac->cand_cfg;
+    *cfg = ac->app->cfg;
+    mc_params_to_config(np, cfg);
+    mc_smc_t *smc = &ac->scratch.smc;
+    if ((mc_config_validate(cfg) != MC_OK) || (mc_smc_init(smc, cfg) != MC_OK)) {
         reject(ac, MC_CAN_ERR_RANGE, msg, p.id);
         return;
     }
@@ -282,19 +285,19 @@ static void do_param_set(mc_app_can_t *ac, const hal_can_frame_t *f, uint32_t ms
         /* Live: the paper controller is memoryless, so its new gains act
          * from the next tick; the clamp reads cfg every tick. Stages with
          * state are rebuilt from cfg at the next enable. */
-        ac->app->cfg = cfg;
-        ac->app->smc = smc;
+        ac->app->cfg = *cfg;
+        ac->app->smc = *smc;
         ac->rebuild_pending = true;
-    } else if (rebuild(ac, &cfg) != MC_OK) {
+    } else if (rebuild(ac, cfg) != MC_OK) {
         reject(ac, MC_CAN_ERR_RANGE, msg, p.id);
         return;
     } else {
         /* stopped: the new configuration is in place */
     }
-    ac->params = np;
-    apply_sup_params(ac, &np);
-    ac->node = (uint32_t)np.v[MC_CAN_P_NODE_ID];
-    ac->tel_div = tel_div_for(np.v[MC_CAN_P_TEL_RATE]);
+    ac->params = *np;
+    apply_sup_params(ac, np);
+    ac->node = (uint32_t)np->v[MC_CAN_P_NODE_ID];
+    ac->tel_div = tel_div_for(np->v[MC_CAN_P_TEL_RATE]);
     accept(ac, msg, false);
     reply_param(ac, p.id);
 }
@@ -374,7 +377,7 @@ void mc_app_can_handle_frame(mc_app_can_t *ac, const hal_can_frame_t *f)
     }
 }
 
-static void publish(mc_app_can_t *ac)
+void mc_app_can_publish(mc_app_can_t *ac)
 {
     const mc_app_telemetry_t *t = &ac->app->tel;
     if (ac->tel_div > 0u) {
@@ -420,7 +423,7 @@ void mc_app_can_tick(void *ctx)
     }
     mc_app_tick(ac->app);
     sync_state(ac);
-    publish(ac);
+    mc_app_can_publish(ac);
     ac->tick++;
 }
 

@@ -58,6 +58,11 @@ typedef struct {
     bool save_pending;
     bool rebuild_pending;       /* live change: rebuild all stages at next enable */
     uint32_t tx_dropped;        /* hal_can_send refused (queue full) */
+    /* Scratch for a rebuild from the tick (PARAM_SET, ENABLE): here, not on
+     * the stack, so the tick path stays within its stack budget. */
+    mc_app_t scratch;
+    mc_config_t cand_cfg;       /* candidate configuration of a PARAM_SET */
+    mc_params_t cand_params;    /* candidate parameter set of a PARAM_SET */
 } mc_app_can_t;
 
 /* Load parameters from store (NULL: defaults), apply them to *cfg and
@@ -70,6 +75,11 @@ mc_status_t mc_app_can_init(mc_app_can_t *ac, mc_app_t *app, const mc_config_t *
 
 /* Dispatch one received frame (normally called from mc_app_can_tick). */
 void mc_app_can_handle_frame(mc_app_can_t *ac, const hal_can_frame_t *f);
+
+/* Telemetry at the configured rate and the heartbeat when due (normally
+ * called from mc_app_can_tick; its own function so that its frames are not
+ * on the stack while a received frame is dispatched). */
+void mc_app_can_publish(mc_app_can_t *ac);
 
 /* The tick with CAN service; ctx is the mc_app_can_t (hal_tick_fn_t). */
 void mc_app_can_tick(void *ctx);

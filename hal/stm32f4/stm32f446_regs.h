@@ -93,23 +93,23 @@
 #define FLASH_CR_OFF 0x10u
 #define FLASH_KEY1 0x45670123u
 #define FLASH_KEY2 0xCDEF89ABu
-#define FLASH_SR_EOP (1u << 0)
-#define FLASH_SR_OPERR (1u << 1)
-#define FLASH_SR_WRPERR (1u << 4)
-#define FLASH_SR_PGAERR (1u << 5)
-#define FLASH_SR_PGPERR (1u << 6)
-#define FLASH_SR_PGSERR (1u << 7)
-#define FLASH_SR_RDERR (1u << 8)
+#define FLASH_SR_EOP ((uint32_t)1u << 0)
+#define FLASH_SR_OPERR ((uint32_t)1u << 1)
+#define FLASH_SR_WRPERR ((uint32_t)1u << 4)
+#define FLASH_SR_PGAERR ((uint32_t)1u << 5)
+#define FLASH_SR_PGPERR ((uint32_t)1u << 6)
+#define FLASH_SR_PGSERR ((uint32_t)1u << 7)
+#define FLASH_SR_RDERR ((uint32_t)1u << 8)
 #define FLASH_SR_ERRORS (FLASH_SR_OPERR | FLASH_SR_WRPERR | FLASH_SR_PGAERR | \
                          FLASH_SR_PGPERR | FLASH_SR_PGSERR | FLASH_SR_RDERR)
-#define FLASH_SR_BSY (1u << 16)
-#define FLASH_CR_PG (1u << 0)
-#define FLASH_CR_SER (1u << 1)
+#define FLASH_SR_BSY ((uint32_t)1u << 16)
+#define FLASH_CR_PG ((uint32_t)1u << 0)
+#define FLASH_CR_SER ((uint32_t)1u << 1)
 #define FLASH_CR_SNB_POS 3u          /* SNB[6:3]: sector number 0..7 */
-#define FLASH_CR_SNB_MASK (0xFu << 3)
-#define FLASH_CR_PSIZE_X32 (2u << 8) /* PSIZE[9:8]: x32 at 2.7-3.6 V */
-#define FLASH_CR_STRT (1u << 16)
-#define FLASH_CR_LOCK (1u << 31)
+#define FLASH_CR_SNB_MASK ((uint32_t)0xFu << 3)
+#define FLASH_CR_PSIZE_X32 ((uint32_t)2u << 8) /* PSIZE[9:8]: x32 at 2.7-3.6 V */
+#define FLASH_CR_STRT ((uint32_t)1u << 16)
+#define FLASH_CR_LOCK ((uint32_t)1u << 31)
 /* Sector 3: 16 KiB at 0x0800C000 (sectors 0-3 are 16 KiB each). */
 #define FLASH_PARAM_SECTOR 3u
 #define FLASH_PARAM_BASE 0x0800C000u

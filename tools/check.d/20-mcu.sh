@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # 20-mcu: cross-build every MCU image and check its budgets.
-#   stm32f4   NUCLEO-F446RE firmware, Cortex-M4F hard float (float path)
+#   stm32f4   NUCLEO-F446RE firmware, Cortex-M4F hard float (float path,
+#             CAN service: the tick is mc_app_can_tick)
 #   cortex-m0 template port on Cortex-M0, fixed-point path (MC_ARITH=fixed)
 #   pil-m4, pil-m3  QEMU images for tools/check.d/30-pil.sh (size reported,
 #             not budgeted: they carry the plant model)
@@ -38,7 +39,7 @@ grep -q "heap/stdio symbols linked" "$tmp/bad.txt"
 echo "--> budget checker rejects heap/stdio (self-test passed)"
 if /usr/bin/python3 tools/fw_budget.py --elf build/stm32f4/bin/mc_stm32f4.elf \
         --build-dir build/stm32f4 --root TIM6_DAC_IRQHandler \
-        --indirect TIM6_DAC_IRQHandler=mc_drive_tick --stack-max 64 >/dev/null; then
+        --indirect TIM6_DAC_IRQHandler=mc_app_can_tick --stack-max 64 >/dev/null; then
     echo "20-mcu: fw_budget.py accepted a 64 B tick stack limit" >&2
     exit 1
 fi
@@ -54,16 +55,16 @@ status=0
 # enabled reserves the FP context too: 26 words + 4 (ARMv7-M ARM B1.5.7).
 /usr/bin/python3 tools/fw_budget.py --elf build/stm32f4/bin/mc_stm32f4.elf \
     --build-dir build/stm32f4 --root TIM6_DAC_IRQHandler \
-    --indirect TIM6_DAC_IRQHandler=mc_drive_tick --frame 108 "${prune[@]}" || status=1
+    --indirect TIM6_DAC_IRQHandler=mc_app_can_tick --frame 108 "${prune[@]}" || status=1
 /usr/bin/python3 tools/fw_budget.py --elf build/cortex-m0/bin/mc_template.elf \
     --build-dir build/cortex-m0 --root hal_template_tick_irq_handler \
     --indirect hal_template_tick_irq_handler=mc_drive_tick --frame 36 "${prune[@]}" || status=1
 echo "--> without the pruned edge (conservative, not budgeted):"
-for spec in stm32f4:mc_stm32f4:TIM6_DAC_IRQHandler:108 \
-            cortex-m0:mc_template:hal_template_tick_irq_handler:36; do
-    IFS=: read -r p img root frame <<<"$spec"
+for spec in stm32f4:mc_stm32f4:TIM6_DAC_IRQHandler:108:mc_app_can_tick \
+            cortex-m0:mc_template:hal_template_tick_irq_handler:36:mc_drive_tick; do
+    IFS=: read -r p img root frame tick <<<"$spec"
     /usr/bin/python3 tools/fw_budget.py --elf "build/$p/bin/$img.elf" --build-dir "build/$p" \
-        --root "$root" --indirect "$root=mc_drive_tick" --frame "$frame" --stack-max 100000 |
+        --root "$root" --indirect "$root=$tick" --frame "$frame" --stack-max 100000 |
         grep "tick stack" || true
 done
 for p in pil-m4 pil-m3; do
