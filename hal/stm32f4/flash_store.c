@@ -103,10 +103,12 @@ static int32_t fs_write(void *ctx, const uint8_t *buf, uint32_t len)
     }
     bool ok = fs_unlock(hw);
     if (ok) {
-        ok = fs_ok(fs, hw->wait(hw->hw, FLASH_STORE_IDLE_TIMEOUT_US));
+        /* Idle first; error flags left by an earlier failure do not count
+         * and are cleared (rc_w1: writing 1 clears). */
+        const uint32_t sr = hw->wait(hw->hw, FLASH_STORE_IDLE_TIMEOUT_US);
+        ok = fs_ok(fs, sr & ~FLASH_SR_ERRORS);
     }
     if (ok) {
-        /* Flags left by an earlier failure (rc_w1: writing 1 clears). */
         hw->wr(hw->hw, hw->regs + FLASH_SR_OFF, FLASH_SR_ERRORS | FLASH_SR_EOP);
         ok = fs_erase(fs);
     }
