@@ -41,7 +41,6 @@ static mc_drive_t mc_main_drive;
 
 int main(void)
 {
-    static mc_app_t mc_main_app; /* static storage: the tick uses it for ever */
     if (hal_init() != HAL_OK) {
         mc_main_halt();
     }
