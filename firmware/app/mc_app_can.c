@@ -142,7 +142,7 @@ static void do_enable(mc_app_can_t *ac, uint32_t msg)
         accept(ac, msg, true);
         return;
     }
-    if ((ac->state != MC_CAN_STATE_DISABLED) || hal_amp_fault()) {
+    if ((ac->state != MC_CAN_STATE_DISABLED) || hal_amp_fault() || ac->save_pending) {
         reject(ac, MC_CAN_ERR_STATE, msg, 0u);
         return;
     }
@@ -261,6 +261,10 @@ static void do_param_set(mc_app_can_t *ac, const hal_can_frame_t *f, uint32_t ms
         reject(ac, MC_CAN_ERR_DLC, msg, 0u);
         return;
     }
+    if (ac->save_pending) {
+        reject(ac, MC_CAN_ERR_STATE, msg, p.id);
+        return;
+    }
     const mc_can_err_t chk = mc_params_check(p.id, p.value);
     if (chk != MC_CAN_ERR_NONE) {
         reject(ac, chk, msg, p.id);
@@ -304,12 +308,12 @@ static void do_param_set(mc_app_can_t *ac, const hal_can_frame_t *f, uint32_t ms
 
 static void do_save(mc_app_can_t *ac, uint32_t msg)
 {
-    if (is_running(ac)) {
+    if (is_running(ac) || ac->save_pending) {
         reject(ac, MC_CAN_ERR_STATE, msg, 0u);
         return;
     }
     ac->save_pending = true;
-    ac->app->host_alive = true; /* ACK or ERROR follows from the background */
+    ac->app->host_alive = true; /* ACK or ERROR follows once the background saved */
 }
 
 void mc_app_can_handle_frame(mc_app_can_t *ac, const hal_can_frame_t *f)
@@ -414,9 +418,26 @@ void mc_app_can_publish(mc_app_can_t *ac)
     }
 }
 
+/* The answer to a save the background has finished. */
+static void answer_save(mc_app_can_t *ac)
+{
+    const uint8_t r = ac->save_result;
+    if (r == MC_APP_CAN_SAVE_OK) {
+        accept(ac, MC_CAN_MSG_SAVE, true);
+    } else if (r == MC_APP_CAN_SAVE_FAILED) {
+        reject(ac, MC_CAN_ERR_STORAGE, MC_CAN_MSG_SAVE, 0u);
+    } else {
+        /* nothing finished */
+    }
+    ac->save_result = MC_APP_CAN_SAVE_NONE;
+}
+
 void mc_app_can_tick(void *ctx)
 {
     mc_app_can_t *ac = (mc_app_can_t *)ctx;
+    if (ac->save_result != MC_APP_CAN_SAVE_NONE) {
+        answer_save(ac);
+    }
     hal_can_frame_t f;
     for (uint32_t i = 0; (i < MC_APP_CAN_RX_PER_TICK) && hal_can_recv(&f); ++i) {
         mc_app_can_handle_frame(ac, &f);
@@ -429,13 +450,10 @@ void mc_app_can_tick(void *ctx)
 
 void mc_app_can_background(mc_app_can_t *ac)
 {
-    if (!ac->save_pending) {
-        return;
+    if (ac->save_pending && (ac->save_result == MC_APP_CAN_SAVE_NONE)) {
+        /* ac->params cannot change meanwhile: PARAM_SET is refused. */
+        const int32_t r = mc_params_save(ac->store, &ac->params);
+        ac->save_result = (r == 0) ? (uint8_t)MC_APP_CAN_SAVE_OK : (uint8_t)MC_APP_CAN_SAVE_FAILED;
+        ac->save_pending = false;
     }
-    ac->save_pending = false;
-    if (mc_params_save(ac->store, &ac->params) != 0) {
-        reject(ac, MC_CAN_ERR_STORAGE, MC_CAN_MSG_SAVE, 0u);
-        return;
-    }
-    accept(ac, MC_CAN_MSG_SAVE, true);
 }

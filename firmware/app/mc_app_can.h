@@ -21,7 +21,12 @@
  * telemetry, HIL) are ignored, so two drives never answer each other.
  *
  * Saving parameters writes flash, which is too slow for the tick: SAVE
- * only sets a flag, mc_app_can_background() (main loop) does the write.
+ * only sets a flag, mc_app_can_background() (main loop) does the write and
+ * leaves the result, which the next tick answers (ACK or ERROR storage), so
+ * frames are only ever sent from the tick (hal/stm32f4/bxcan.c: one
+ * context). While a save is pending, SAVE, PARAM_SET and ENABLE are
+ * refused (STATE): the record written is the acknowledged set, and flash
+ * is never written while the drive runs.
  */
 #ifndef MC_APP_CAN_H
 #define MC_APP_CAN_H
@@ -35,6 +40,9 @@
 
 #define MC_APP_CAN_RX_PER_TICK 8u
 #define MC_APP_CAN_HB_PERIOD_TICKS 100u
+#define MC_APP_CAN_SAVE_NONE 0u
+#define MC_APP_CAN_SAVE_OK 1u
+#define MC_APP_CAN_SAVE_FAILED 2u
 /* Fault ramp: 0.1 V per tick = 100 V/s, so full scale reaches 0 in 100 ms. */
 #define MC_APP_CAN_RAMP_V_PER_TICK MC_APP_RAMP_V_PER_TICK_DEFAULT
 
@@ -55,7 +63,10 @@ typedef struct {
     uint32_t hb_count;
     uint8_t hb_state;
     uint16_t hb_faults;
-    bool save_pending;
+    /* Shared with the main loop (mc_app_can_background): set by the tick,
+     * cleared by the background after it has left save_result. */
+    volatile bool save_pending;
+    volatile uint8_t save_result; /* MC_APP_CAN_SAVE_*: for the tick to answer */
     bool rebuild_pending;       /* live change: rebuild all stages at next enable */
     uint32_t tx_dropped;        /* hal_can_send refused (queue full) */
     /* Scratch for a rebuild from the tick (PARAM_SET, ENABLE): here, not on
@@ -84,7 +95,7 @@ void mc_app_can_publish(mc_app_can_t *ac);
 /* The tick with CAN service; ctx is the mc_app_can_t (hal_tick_fn_t). */
 void mc_app_can_tick(void *ctx);
 
-/* Main-loop work: a pending parameter save. */
+/* Main-loop work: a pending parameter save (may block: flash erase). */
 void mc_app_can_background(mc_app_can_t *ac);
 
 #endif /* MC_APP_CAN_H */

@@ -37,10 +37,9 @@ static void mc_main_halt(void)
 
 #if MC_ARITH_FIXED
 
-static mc_drive_t mc_main_drive;
-
 int main(void)
 {
+    static mc_drive_t mc_main_drive; /* static storage: the tick uses it for ever */
     if (hal_init() != HAL_OK) {
         mc_main_halt();
     }
@@ -61,11 +60,11 @@ int main(void)
 
 #else
 
-static mc_drive_t mc_main_drive;
-static mc_app_can_t mc_main_can;
-
 int main(void)
 {
+    /* Static storage: the tick uses them for ever. */
+    static mc_drive_t mc_main_drive;
+    static mc_app_can_t mc_main_can;
     if (hal_init() != HAL_OK) {
         mc_main_halt();
     }

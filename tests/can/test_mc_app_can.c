@@ -329,12 +329,20 @@ static void test_save_and_load(void **s)
     run_ticks(1, MC_CAN_MSG_ACK, NULL);
     inject_empty(MC_CAN_MSG_SAVE);
     run_ticks(1, MC_CAN_MSG_ACK, NULL);
+    /* While the save is pending: no second SAVE, no PARAM_SET, no ENABLE. */
+    inject_empty(MC_CAN_MSG_SAVE);
+    assert_int_equal(expect_error().code, MC_CAN_ERR_STATE);
+    set_param(MC_CAN_P_LAMBDA, 41.0f);
+    assert_int_equal(expect_error().code, MC_CAN_ERR_STATE);
+    inject_empty(MC_CAN_MSG_ENABLE);
+    assert_int_equal(expect_error().code, MC_CAN_ERR_STATE);
+    assert_int_equal(ram.len, 0u);
     mc_app_can_background(&ac);
     hal_can_frame_t f;
-    assert_true(hal_host_can_take(&f));
-    assert_int_equal(mc_can_id_msg(f.id), MC_CAN_MSG_ACK);
-    assert_int_equal(f.data[0], MC_CAN_MSG_SAVE);
+    assert_false(hal_host_can_take(&f)); /* the main loop never sends */
     assert_int_equal(ram.len, MC_PARAMS_RECORD_BYTES);
+    assert_int_equal(run_ticks(1, MC_CAN_MSG_ACK, &f), 1); /* the next tick answers */
+    assert_int_equal(f.data[0], MC_CAN_MSG_SAVE);
 
     boot(&st);
     assert_int_equal(ac.param_src, MC_CAN_PSRC_STORED);
@@ -362,8 +370,8 @@ static void test_save_and_load(void **s)
     inject_empty(MC_CAN_MSG_SAVE);
     run_ticks(1, MC_CAN_MSG_ACK, NULL);
     mc_app_can_background(&ac);
-    assert_true(hal_host_can_take(&f));
-    assert_int_equal(mc_can_id_msg(f.id), MC_CAN_MSG_ERROR);
+    assert_false(hal_host_can_take(&f));
+    assert_int_equal(run_ticks(1, MC_CAN_MSG_ERROR, &f), 1);
     assert_int_equal(f.data[0], MC_CAN_ERR_STORAGE);
 
     /* Saving while enabled is refused (flash writes stall the tick). */
