@@ -381,8 +381,25 @@ void mc_app_can_handle_frame(mc_app_can_t *ac, const hal_can_frame_t *f)
     }
 }
 
+/* The answer to a save the background has finished. */
+static void answer_save(mc_app_can_t *ac)
+{
+    const uint8_t r = ac->save_result;
+    if (r == MC_APP_CAN_SAVE_OK) {
+        accept(ac, MC_CAN_MSG_SAVE, true);
+    } else if (r == MC_APP_CAN_SAVE_FAILED) {
+        reject(ac, MC_CAN_ERR_STORAGE, MC_CAN_MSG_SAVE, 0u);
+    } else {
+        /* nothing finished */
+    }
+    ac->save_result = MC_APP_CAN_SAVE_NONE;
+}
+
 void mc_app_can_publish(mc_app_can_t *ac)
 {
+    if (ac->save_result != MC_APP_CAN_SAVE_NONE) {
+        answer_save(ac); /* here, off the frame-dispatch path of the tick stack */
+    }
     const mc_app_telemetry_t *t = &ac->app->tel;
     if (ac->tel_div > 0u) {
         ac->tel_count++;
@@ -418,26 +435,9 @@ void mc_app_can_publish(mc_app_can_t *ac)
     }
 }
 
-/* The answer to a save the background has finished. */
-static void answer_save(mc_app_can_t *ac)
-{
-    const uint8_t r = ac->save_result;
-    if (r == MC_APP_CAN_SAVE_OK) {
-        accept(ac, MC_CAN_MSG_SAVE, true);
-    } else if (r == MC_APP_CAN_SAVE_FAILED) {
-        reject(ac, MC_CAN_ERR_STORAGE, MC_CAN_MSG_SAVE, 0u);
-    } else {
-        /* nothing finished */
-    }
-    ac->save_result = MC_APP_CAN_SAVE_NONE;
-}
-
 void mc_app_can_tick(void *ctx)
 {
     mc_app_can_t *ac = (mc_app_can_t *)ctx;
-    if (ac->save_result != MC_APP_CAN_SAVE_NONE) {
-        answer_save(ac);
-    }
     hal_can_frame_t f;
     for (uint32_t i = 0; (i < MC_APP_CAN_RX_PER_TICK) && hal_can_recv(&f); ++i) {
         mc_app_can_handle_frame(ac, &f);

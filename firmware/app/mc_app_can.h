@@ -87,7 +87,8 @@ mc_status_t mc_app_can_init(mc_app_can_t *ac, mc_app_t *app, const mc_config_t *
 /* Dispatch one received frame (normally called from mc_app_can_tick). */
 void mc_app_can_handle_frame(mc_app_can_t *ac, const hal_can_frame_t *f);
 
-/* Telemetry at the configured rate and the heartbeat when due (normally
+/* The answer to a finished save, telemetry at the configured rate and the
+ * heartbeat when due (normally
  * called from mc_app_can_tick; its own function so that its frames are not
  * on the stack while a received frame is dispatched). */
 void mc_app_can_publish(mc_app_can_t *ac);
