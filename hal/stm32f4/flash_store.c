@@ -120,6 +120,7 @@ static int32_t fs_write(void *ctx, const uint8_t *buf, uint32_t len)
         ok = fs_program(fs, 1u + i, fs_word(buf, len, i));
     }
     fs_lock(hw);
+    hw->flush(hw->hw);
     if (ok) {
         ok = (fs_get_u32(&hw->map[0]) == len) && (memcmp(&hw->map[4], buf, (size_t)len) == 0);
     }

@@ -11,17 +11,18 @@
  * Write: unlock (FLASH_KEYR key sequence), wait until idle, clear stale
  * error flags, erase the sector (SER + SNB, STRT), program the length word
  * and then the record word by word (PG, x32), lock again (also on every
- * failure), then compare the sector with the record. The length goes first:
+ * failure), flush the data cache, then compare the sector with the record. The length goes first:
  * a save cut short by a reset leaves a length with a partial record, which
  * the CRC rejects, so the loss of the old record is reported (corrupt), not
  * mistaken for a board that never saved (empty).
  *
  * The sequencing talks to the hardware only through flash_store_hw_t, so it
  * is tested on the host against a fake flash (tests/flash). On the target
- * (flash_store_f446.c) rd/wr are volatile accesses and wait runs from RAM:
- * while the flash erases or programs, every fetch from flash stalls, the
- * vector table and the tick handler included (RM0390, "read while write"
- * is not possible within one bank).
+ * (flash_store_f446.c) rd/wr are volatile accesses and wait polls FLASH_SR
+ * with a TIM5 time-out; while the flash erases or programs every fetch from
+ * flash stalls, the vector table and the tick handler included (no read
+ * while write within the one bank), so the erase wait widens the IWDG
+ * window for its duration.
  *
  * Never call write from the tick: a sector erase takes up to 0.5 s.
  */
@@ -45,6 +46,9 @@ typedef struct {
     /* Poll FLASH_SR until BSY clears or timeout_us pass; returns the last
      * FLASH_SR value (BSY still set = timed out). */
     uint32_t (*wait)(void *hw, uint32_t timeout_us);
+    /* After a write, before the read-back: drop cached copies of the
+     * sector (the ART data cache may still hold the old record). */
+    void (*flush)(void *hw);
     void *hw;
     uint32_t regs;          /* FLASH interface base (FLASH_R_BASE) */
     uint32_t sector_addr;   /* bus address of the sector */

@@ -43,6 +43,17 @@ static void f446_wr(void *hw, uint32_t addr, uint32_t value)
     REG32(addr) = value;
 }
 
+/* RM0390 flash chapter, ART data cache: reset it (only possible while it
+ * is disabled) so no line of the sector's old contents is read back. */
+static void f446_flush(void *hw)
+{
+    (void)hw;
+    const uint32_t acr = FLASH_ACR;
+    FLASH_ACR = acr & ~FLASH_ACR_DCEN;
+    FLASH_ACR = (acr & ~FLASH_ACR_DCEN) | FLASH_ACR_DCRST;
+    FLASH_ACR = acr & ~FLASH_ACR_DCRST;
+}
+
 static void f446_iwdg_settle(void)
 {
     for (uint32_t i = 0u; ((IWDG_SR & F446_IWDG_SR_BUSY) != 0u) && (i < F446_IWDG_SPIN_LIMIT);
@@ -96,6 +107,7 @@ const mc_store_t *hal_param_store(void)
             .rd = f446_rd,
             .wr = f446_wr,
             .wait = f446_wait,
+            .flush = f446_flush,
             .hw = NULL,
             .regs = FLASH_R_BASE,
             .sector_addr = FLASH_PARAM_BASE,

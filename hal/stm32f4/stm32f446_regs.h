@@ -83,6 +83,7 @@
 #define FLASH_ACR_PRFTEN ((uint32_t)1u << 8)
 #define FLASH_ACR_ICEN ((uint32_t)1u << 9)
 #define FLASH_ACR_DCEN ((uint32_t)1u << 10)
+#define FLASH_ACR_DCRST ((uint32_t)1u << 12) /* data cache reset, only while DCEN = 0 */
 
 /* ---- Flash program/erase: RM0390 "Embedded flash memory interface",
  * FLASH register map (offsets from FLASH_R_BASE), FLASH_SR and FLASH_CR,

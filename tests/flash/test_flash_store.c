@@ -51,6 +51,8 @@ typedef struct {
     int32_t prog_fail_at;  /* word index whose PG raises PGPERR, -1 none */
     int32_t stuck_word;    /* word with bit 0 stuck at 0 after erase, -1 none */
     bool erase_pending;
+    uint32_t flushes;
+    uint32_t log_at_flush;  /* n_log when the cache was flushed */
 } fake_t;
 
 static fake_t fk;
@@ -174,6 +176,13 @@ static uint32_t fake_wait(void *hw, uint32_t timeout_us)
     return fk.sr;
 }
 
+static void fake_flush(void *hw)
+{
+    assert_ptr_equal(hw, &fk);
+    fk.flushes++;
+    fk.log_at_flush = fk.n_log;
+}
+
 static flash_store_t fs;
 static mc_store_t st;
 
@@ -191,6 +200,7 @@ static int setup(void **state)
         .rd = fake_rd,
         .wr = fake_wr,
         .wait = fake_wait,
+        .flush = fake_flush,
         .hw = &fk,
         .regs = F_REGS,
         .sector_addr = F_SECTOR,
@@ -248,6 +258,8 @@ static void test_save_sequence_and_round_trip(void **state)
     }
     assert_int_equal(fk.log[fk.n_log - 1u].kind, OP_LOCK);
     assert_true(fk.locked);
+    assert_int_equal(fk.flushes, 1u);           /* once, after the lock */
+    assert_int_equal(fk.log_at_flush, fk.n_log);
     assert_int_equal(fk.bad_writes, 0u);
     assert_int_equal(fk.over_programmed, 0u);
     assert_int_equal(fk.erase_cr & FLASH_CR_SNB_MASK, F_SNB << FLASH_CR_SNB_POS);
