@@ -598,29 +598,18 @@ int main(int argc, char **argv)
         usage(stdout);
         return 0;
     }
-    if (strcmp(cmd, "run") == 0) {
-        return cmd_run(argc - 2, argv + 2);
-    }
-    if (strcmp(cmd, "sweep") == 0) {
-        return cmd_sweep(argc - 2, argv + 2);
-    }
-    if (strcmp(cmd, "plant") == 0) {
-        return cmd_plant(argc - 2, argv + 2);
-    }
-    if (strcmp(cmd, "bench") == 0) {
-        return cmd_bench(argc - 2, argv + 2);
-    }
-    if (strcmp(cmd, "montecarlo") == 0) {
-        return montecarlo_main(argc - 2, argv + 2);
-    }
-    if (strcmp(cmd, "hil") == 0) {
-        return hil_main(argc - 2, argv + 2);
-    }
-    if (strcmp(cmd, "busload") == 0) {
-        return busload_main(argc - 2, argv + 2);
-    }
-    if (strcmp(cmd, "equiv") == 0) {
-        return equiv_main(argc - 2, argv + 2);
+    static const struct {
+        const char *name;
+        int (*fn)(int argc, char **argv);
+    } commands[] = {
+        {"run", cmd_run},          {"sweep", cmd_sweep},        {"plant", cmd_plant},
+        {"bench", cmd_bench},      {"montecarlo", montecarlo_main}, {"hil", hil_main},
+        {"busload", busload_main}, {"equiv", equiv_main},
+    };
+    for (size_t i = 0; i < sizeof commands / sizeof commands[0]; ++i) {
+        if (strcmp(cmd, commands[i].name) == 0) {
+            return commands[i].fn(argc - 2, argv + 2);
+        }
     }
     cli_error("unknown command '%s' (commands: run, sweep, plant, bench, montecarlo, hil, "
               "busload, equiv, help)",
