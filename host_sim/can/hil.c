@@ -21,7 +21,6 @@
 #define HIL_TICK_US 1000
 #define HIL_RESEND_US 20000     /* lockstep: re-send the encoder frame after 20 ms */
 #define HIL_STALL_US 2000000    /* lockstep: give up after 2 s without an answer */
-#define HIL_CHATTER_HALF 10
 #define HIL_FINAL_TICKS 100
 
 typedef enum { HIL_LOCKSTEP = 0, HIL_FREE = 1 } hil_sync_t;
@@ -76,29 +75,6 @@ static int cmp_u32(const void *a, const void *b)
 {
     const uint32_t x = *(const uint32_t *)a, y = *(const uint32_t *)b;
     return (x > y) - (x < y);
-}
-
-static double chatter_rms(const double *u, uint32_t n)
-{
-    const uint32_t w = 2u * HIL_CHATTER_HALF + 1u;
-    if (n < w) {
-        return 0.0;
-    }
-    double win = 0.0;
-    for (uint32_t i = 0; i < w; ++i) {
-        win += u[i];
-    }
-    double acc = 0.0;
-    uint32_t cnt = 0;
-    for (uint32_t c = HIL_CHATTER_HALF; c + HIL_CHATTER_HALF < n; ++c) {
-        if (c > HIL_CHATTER_HALF) {
-            win += u[c + HIL_CHATTER_HALF] - u[c - HIL_CHATTER_HALF - 1u];
-        }
-        const double d = u[c] - win / (double)w;
-        acc += d * d;
-        cnt++;
-    }
-    return sqrt(acc / (double)cnt);
 }
 
 typedef struct {
@@ -466,7 +442,7 @@ int hil_main(int argc, char **argv)
     r.final_error_counts = final_n > 0u ? (final_acc / (double)final_n) / enc.rad_per_count : 0.0;
     r.stable = finite_bounded && s.ref_samples > 0u && fabs(last_err) < 0.05 * theta_amp;
     r.u_max_abs_v = u_max;
-    r.chatter_rms_v = chatter_rms(u_hist, n);
+    r.chatter_rms_v = sim_chatter_rms_v(u_hist, n);
     r.final_theta_rad = plant.theta_rad;
     r.ticks = n;
 

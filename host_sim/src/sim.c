@@ -457,7 +457,7 @@ static void set_err(char *err, size_t errlen, const char *msg)
     }
 }
 
-static double chatter_rms(const double *u, uint32_t n)
+double sim_chatter_rms_v(const double *u, uint32_t n)
 {
     const uint32_t w = 2u * SIM_CHATTER_HALF + 1u;
     if (n < w) {
@@ -795,7 +795,7 @@ static int run_loop(const sim_opts_t *o, sim_result_t *r, sim_lockstep_t *ls, FI
         r->final_error_counts = (final_acc / (double)nf) / enc.rad_per_count;
         r->stable = finite_bounded && fabs(last_err) < 0.05 * theta_amp;
         r->u_max_abs_v = u_max;
-        r->chatter_rms_v = chatter_rms(u_hist, n);
+        r->chatter_rms_v = sim_chatter_rms_v(u_hist, n);
         r->final_theta_rad = plant.theta_rad;
         r->ticks = n;
         r->faults_latched = drive_latched(&drive);

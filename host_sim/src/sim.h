@@ -78,6 +78,10 @@ void sim_opts_default(sim_opts_t *o);
 #define SIM_CONTROLLERS 3
 extern const char *const sim_controller_names[SIM_CONTROLLERS];
 
+/* chatter_rms_v of a run: RMS of u minus its centred 21-sample moving
+ * average, over the samples that have a full window (0 if n < 21). */
+double sim_chatter_rms_v(const double *u, uint32_t n);
+
 /* Names for JSON and tables. */
 const char *sim_vary_name(sim_vary_t v);
 const char *sim_traj_name(sim_traj_t t);
