@@ -5,11 +5,17 @@ target_compile_options(rh8d_plant PRIVATE ${MC_WARNINGS})
 target_link_libraries(rh8d_plant PUBLIC m)
 
 # Closed-loop harness, shared by host_sim and the tests.
+# Double-precision reference of the robust controller (equiv, tests/fixed).
+add_library(rsmc_ref STATIC src/rsmc_ref.c)
+target_include_directories(rsmc_ref PUBLIC src)
+target_compile_options(rsmc_ref PRIVATE ${MC_WARNINGS})
+target_link_libraries(rsmc_ref PUBLIC mcq_core m)
+
 add_library(sim STATIC src/sim.c src/sweep.c src/cli.c src/plant_csv.c src/equiv.c src/fault.c)
 target_include_directories(sim PUBLIC src)
 target_compile_options(sim PRIVATE ${MC_WARNINGS})
 target_compile_definitions(sim PUBLIC _POSIX_C_SOURCE=200809L)
-target_link_libraries(sim PUBLIC mc_app mcq_app hal_port rh8d_plant)
+target_link_libraries(sim PUBLIC rsmc_ref mc_app mcq_app hal_port rh8d_plant)
 
 add_executable(host_sim src/main.c src/montecarlo.c)
 target_compile_options(host_sim PRIVATE ${MC_WARNINGS})

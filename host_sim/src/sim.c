@@ -11,6 +11,7 @@
 #include "mcq_app.h"
 #include "mcq_out.h"
 #include "rh8d_plant.h"
+#include "rsmc_ref.h"
 
 #define SIM_TICK_S 1.0e-3
 #define SIM_PI 3.14159265358979323846
@@ -274,10 +275,7 @@ typedef struct {
     double kp_pos, kffa, kffv, kpvel, kit, integ;
     /* Robust mode (mc_rsmc.c in double). */
     bool rob;
-    double r_lambda, r_k, r_l1, r_l2, r_l3, r_kk, r_v, r_xi, r_n, r_g, r_gmax;
-    double r_jmin, r_jmax, r_j0, r_eps, r_jref, r_tpj, r_tmax;
-    double r_res, r_prev, r_om, r_d, r_j, r_uf, r_up, r_score;
-    bool r_primed;
+    rsmc_ref_t robust;
     uint32_t n, tick;
     int32_t prev;
     bool primed;
@@ -300,28 +298,7 @@ static void dref_init(sim_dref_t *r, const mcq_config_t *q, int32_t counts0)
     r->u_lim = (double)q->u_limit_mv * 1e-3;
     r->pid = q->ctrl_mode == MC_CTRL_PID;
     r->rob = q->ctrl_mode == MC_CTRL_ROBUST;
-    {
-        const double wo = (double)q->rob_wo_mrad_s * 1e-3;
-        r->r_lambda = (double)q->rob_lambda_mrad_s * 1e-3;
-        r->r_k = (double)q->rob_k_mrad_s * 1e-3;
-        r->r_l1 = 3.0 * wo;
-        r->r_l2 = 3.0 * wo * wo;
-        r->r_l3 = wo * wo * wo;
-        r->r_kk = k;
-        r->r_v = v;
-        r->r_xi = (double)q->xi_unm * 1e-6;
-        r->r_n = n;
-        r->r_g = (double)q->rob_adapt_milli * 1e-3;
-        r->r_gmax = (double)q->rob_adapt_max_milli_1_s * 1e-3;
-        r->r_jmin = j / 50.0;
-        r->r_jmax = j * 50.0;
-        r->r_j0 = j * (double)q->rob_j0_ratio_ppm * 1e-6;
-        r->r_eps = (double)q->rob_fric_eps_urad_s * 1e-6;
-        r->r_jref = (double)q->rob_j_ref_nkgm2 * 1e-9;
-        r->r_tpj = (double)q->rob_tau_per_j_us * 1e-6;
-        r->r_tmax = (double)q->rob_tau_max_us * 1e-6;
-        r->r_j = r->r_j0;
-    }
+    rsmc_ref_init(&r->robust, q);
     r->kp_pos = (double)q->pid_pos_kp_milli_1_s * 1e-3;
     r->kffa = j * n / k;
     r->kffv = v * n / k;
@@ -332,61 +309,6 @@ static void dref_init(sim_dref_t *r, const mcq_config_t *q, int32_t counts0)
     r->amp = (double)q->traj_amplitude_urad * 1e-6;
     r->n = q->traj_duration_ms;
     r->dur_s = (double)r->n * 1e-3;
-}
-
-static double clampd(double x, double lo, double hi)
-{
-    return x < lo ? lo : (x > hi ? hi : x);
-}
-
-/* mc_rsmc_step in double, same order of operations. */
-static double dref_rsmc(sim_dref_t *r, double theta, double th_ref, double w_ref,
-                        double a_ref)
-{
-    const double t = SIM_TICK_S;
-    if (!r->r_primed) {
-        r->r_res = 0.0;
-        r->r_prev = theta;
-        r->r_primed = true;
-    }
-    const double jn = r->r_j * r->r_n;
-    const double b = r->r_kk / jn, a = r->r_v / r->r_j, mu = r->r_xi / jn;
-    double res = r->r_res - (theta - r->r_prev);
-    const double ez = -res;
-    res += t * r->r_l1 * ez;
-    r->r_om += t * r->r_l2 * ez;
-    r->r_d += t * r->r_l3 * ez;
-    const double e = (theta - th_ref) + res;
-    const double de = r->r_om - w_ref;
-    const double s = de + r->r_lambda * e;
-    const double a_cmd = a_ref - r->r_lambda * de - r->r_k * s;
-    const double w = w_ref - r->r_lambda * e;
-    const double fric = mu * w / (fabs(w) + r->r_eps);
-    const double u_raw = (a_cmd + a * r->r_om + fric - r->r_d) / b;
-    const double tau = clampd(r->r_tpj * (r->r_j / r->r_jref - 1.0), 0.0, r->r_tmax);
-    r->r_uf += (t / (t + tau)) * (u_raw - r->r_uf);
-    r->r_uf = clampd(r->r_uf, -r->u_lim, r->u_lim);
-    const double u = r->r_uf;
-    const double big = 0.3 * r->u_lim;
-    if ((u > big && r->r_up < -big) || (u < -big && r->r_up > big)) {
-        r->r_score += 1.0;
-    }
-    r->r_score *= 0.98;
-    if (r->r_score > 3.0) {
-        r->r_j = clampd(0.5 * r->r_j, r->r_jmin, r->r_jmax);
-        r->r_score = 0.0;
-    }
-    if (fabs(u) > big) {
-        r->r_up = u;
-    }
-    const bool moving = r->r_om * w_ref > 0.0 && fabs(r->r_om) > 0.02;
-    const double g = moving ? clampd(-r->r_g * r->r_d * a_ref, -r->r_gmax, r->r_gmax) : 0.0;
-    r->r_j = clampd(r->r_j * (1.0 + t * g), r->r_jmin, r->r_jmax);
-    const double accm = b * u - a * r->r_om - fric + r->r_d;
-    r->r_res = res + t * r->r_om + 0.5 * t * t * accm;
-    r->r_prev = theta;
-    r->r_om += t * accm;
-    return u;
 }
 
 static void dref_tick(sim_dref_t *r, int32_t counts, double *u_v)
@@ -431,7 +353,7 @@ static void dref_tick(sim_dref_t *r, int32_t counts, double *u_v)
         r->integ = integ;
         u = pre + integ;
     } else if (r->rob) {
-        u = dref_rsmc(r, theta, th, w, acc);
+        u = rsmc_ref_step(&r->robust, theta, th, w, acc);
     } else {
         const double s = r->lambda * (theta - th) + (r->omega - w);
         u = r->k_eq * r->omega - r->rho * s / (fabs(s) + r->gamma);

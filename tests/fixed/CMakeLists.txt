@@ -4,7 +4,7 @@ mc_add_cmocka_test(test_mcq_math SOURCES test_mcq_math.c LIBS mcq_core mc_core
                    LABELS fixed)
 mc_add_cmocka_test(test_mcq_stages SOURCES test_mcq_stages.c LIBS mcq_core mc_core
                    LABELS fixed)
-mc_add_cmocka_test(test_mcq_rsmc SOURCES test_mcq_rsmc.c LIBS mcq_core mc_core
+mc_add_cmocka_test(test_mcq_rsmc SOURCES test_mcq_rsmc.c LIBS mcq_core mc_core rsmc_ref
                    LABELS fixed)
 
 foreach(vary design payload)

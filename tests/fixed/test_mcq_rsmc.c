@@ -13,6 +13,7 @@
 #include "mcq_math.h"
 #include "mcq_rsmc.h"
 #include "mcq_traj.h"
+#include "rsmc_ref.h"
 
 #define TEST_PI 3.14159265358979323846
 #define TEST_LSB_V (20.0 / 65536.0)
@@ -132,93 +133,6 @@ static void test_rsmc_gains(void **state)
     }
 }
 
-/* mc_rsmc_step in double (radians), the same order of operations. */
-typedef struct {
-    double lambda, kk, l1, l2, l3, k, v, xi, n, g, gmax, jmin, jmax, eps, jref, tpj, tmax,
-        ulim;
-    double res, prev, om, d, j, uf, up, score;
-    int primed;
-    unsigned trips;
-} dmodel_t;
-
-static void dmodel_init(dmodel_t *m, const mcq_config_t *q)
-{
-    const double ja = q->design_j_nkgm2 * 1e-9;
-    const double wo = q->rob_wo_mrad_s * 1e-3;
-    *m = (dmodel_t){0};
-    m->lambda = q->rob_lambda_mrad_s * 1e-3;
-    m->kk = q->rob_k_mrad_s * 1e-3;
-    m->l1 = 3.0 * wo;
-    m->l2 = 3.0 * wo * wo;
-    m->l3 = wo * wo * wo;
-    m->k = q->k_unm_per_v * 1e-6;
-    m->v = q->v_nnms * 1e-9;
-    m->xi = q->xi_unm * 1e-6;
-    m->n = q->gear_ratio_milli * 1e-3;
-    m->g = q->rob_adapt_milli * 1e-3;
-    m->gmax = q->rob_adapt_max_milli_1_s * 1e-3;
-    m->jmin = ja / 50.0;
-    m->jmax = ja * 50.0;
-    m->j = ja * q->rob_j0_ratio_ppm * 1e-6;
-    m->eps = q->rob_fric_eps_urad_s * 1e-6;
-    m->jref = q->rob_j_ref_nkgm2 * 1e-9;
-    m->tpj = q->rob_tau_per_j_us * 1e-6;
-    m->tmax = q->rob_tau_max_us * 1e-6;
-    m->ulim = q->u_limit_mv * 1e-3;
-}
-
-static double clampd(double x, double lo, double hi)
-{
-    return x < lo ? lo : (x > hi ? hi : x);
-}
-
-static double dmodel_step(dmodel_t *m, double theta, double th_ref, double w_ref, double a_ref)
-{
-    const double t = 1e-3;
-    if (!m->primed) {
-        m->res = 0.0;
-        m->prev = theta;
-        m->primed = 1;
-    }
-    const double jn = m->j * m->n;
-    const double b = m->k / jn, a = m->v / m->j, mu = m->xi / jn;
-    double res = m->res - (theta - m->prev);
-    const double ez = -res;
-    res += t * m->l1 * ez;
-    m->om += t * m->l2 * ez;
-    m->d += t * m->l3 * ez;
-    const double e = (theta - th_ref) + res;
-    const double de = m->om - w_ref;
-    const double s = de + m->lambda * e;
-    const double a_cmd = a_ref - m->lambda * de - m->kk * s;
-    const double w = w_ref - m->lambda * e;
-    const double fric = mu * w / (fabs(w) + m->eps);
-    const double u_raw = (a_cmd + a * m->om + fric - m->d) / b;
-    const double tau = clampd(m->tpj * (m->j / m->jref - 1.0), 0.0, m->tmax);
-    m->uf = clampd(m->uf + (t / (t + tau)) * (u_raw - m->uf), -m->ulim, m->ulim);
-    const double u = m->uf, big = 0.3 * m->ulim;
-    if ((u > big && m->up < -big) || (u < -big && m->up > big)) {
-        m->score += 1.0;
-    }
-    m->score *= 0.98;
-    if (m->score > 3.0) {
-        m->j = clampd(0.5 * m->j, m->jmin, m->jmax);
-        m->score = 0.0;
-        m->trips++;
-    }
-    if (fabs(u) > big) {
-        m->up = u;
-    }
-    const int moving = m->om * w_ref > 0.0 && fabs(m->om) > 0.02;
-    const double g = moving ? clampd(-m->g * m->d * a_ref, -m->gmax, m->gmax) : 0.0;
-    m->j = clampd(m->j * (1.0 + t * g), m->jmin, m->jmax);
-    const double acc = b * u - a * m->om - fric + m->d;
-    m->res = res + t * m->om + 0.5 * t * t * acc;
-    m->prev = theta;
-    m->om += t * acc;
-    return u;
-}
-
 /* A move of 1 rad in 1 s and a hold, on a friction-free plant of inertia
  * j_scale J driven by the fixed output; the double model runs on the very
  * same counts and references (converted exactly). */
@@ -231,8 +145,8 @@ static void run_lockstep(double j_scale, uint32_t ticks, double *max_du_lsb, dou
     mcq_traj_t tr;
     assert_int_equal(mcq_rsmc_init(&r, &c), MC_OK);
     assert_int_equal(mcq_traj_init(&tr, &c, 0), MC_OK);
-    dmodel_t m;
-    dmodel_init(&m, &c);
+    rsmc_ref_t m;
+    rsmc_ref_init(&m, &c);
     const double rpc = 2.0 * TEST_PI / c.enc_counts_per_rev;
     const double jp = 6.87e-5 * j_scale, b = 0.21 / (jp * 50.0), a = 1.041e-3 / jp;
     double th = 0.0, om = 0.0;
@@ -243,7 +157,7 @@ static void run_lockstep(double j_scale, uint32_t ticks, double *max_du_lsb, dou
         const mcq_ref_t ref = mcq_traj_step(&tr);
         const mcq_ctrl_in_t in = {ref.theta_q16, ref.omega_q8, ref.alpha_q4, counts, 0};
         const mcq_ctrl_out_t out = mcq_rsmc_step(&r, &in);
-        const double ud = dmodel_step(&m, counts * rpc, (double)ref.theta_q16 / 65536.0 * rpc,
+        const double ud = rsmc_ref_step(&m, counts * rpc, (double)ref.theta_q16 / 65536.0 * rpc,
                                       ref.omega_q8 / 256.0 * rpc, ref.alpha_q4 / 16.0 * rpc);
         const double uq = out.u_q24 / 16777216.0;
         *max_du_lsb = fmax(*max_du_lsb, fabs(uq - ud) / TEST_LSB_V);

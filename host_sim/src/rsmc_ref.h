@@ -1,0 +1,27 @@
+/*
+ * rsmc_ref.h - the robust controller (firmware/core/mc_rsmc.c) evaluated in
+ * double precision with the same order of operations: the reference both
+ * arithmetic paths are measured against (host_sim equiv, tests/fixed).
+ * Keep it in step with mc_rsmc_step.
+ */
+#ifndef RSMC_REF_H
+#define RSMC_REF_H
+
+#include "mcq_config.h"
+
+typedef struct {
+    double lambda, kk, l1, l2, l3, k, v, xi, n, g, gmax, jmin, jmax, eps, jref, tpj, tmax, ulim;
+    double res, prev, om, d, j, uf, up, score;
+    int primed;
+    unsigned trips;     /* gain-guard trips */
+} rsmc_ref_t;
+
+/* Parameters from the scaled-integer configuration (the one both paths
+ * are built from); state at rest, J^ = rob_j0_ratio * J_a. */
+void rsmc_ref_init(rsmc_ref_t *m, const mcq_config_t *q);
+
+/* One step: measured angle, reference angle/velocity/acceleration (rad);
+ * returns the clamped output voltage. */
+double rsmc_ref_step(rsmc_ref_t *m, double theta, double th_ref, double w_ref, double a_ref);
+
+#endif /* RSMC_REF_H */
