@@ -20,10 +20,12 @@ status=0
 tidy_args=(--quiet --extra-arg=-Wno-unknown-warning-option)
 tidy_cross=(--extra-arg=-isystem/usr/lib/arm-none-eabi/include --extra-arg=-ffreestanding)
 
-# Compile databases (configure only; 20-mcu builds the images).
-[ -f build/host/compile_commands.json ] || cmake --preset host >/dev/null
+# Compile databases (configure only; 20-mcu builds the images). Always
+# re-configured: a database from an older tree names files and include
+# paths that no longer match.
+cmake --preset host >/dev/null
 for p in stm32f4 cortex-m0 pil-m4 pil-m3; do
-    [ -f "build/$p/compile_commands.json" ] || cmake --preset "$p" >/dev/null
+    cmake --preset "$p" >/dev/null
 done
 
 # firmware/ and hal/ sources of one compile database
