@@ -31,6 +31,13 @@ set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 
 add_subdirectory(firmware)
 add_subdirectory(hal)
+# The plant model: the simulator's and the PIL harness's, never the firmware's.
+if(MC_PORT STREQUAL "host" OR MC_PORT STREQUAL "qemu_mps2" OR MC_PORT STREQUAL "qemu_microbit")
+    add_subdirectory(host_sim/plant)
+endif()
+if(MC_PORT STREQUAL "qemu_mps2" OR MC_PORT STREQUAL "qemu_microbit")
+    add_subdirectory(tests/pil/target) # the PIL image
+endif()
 
 if(MC_PORT STREQUAL "host")
     add_subdirectory(host_sim)

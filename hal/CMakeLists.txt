@@ -2,10 +2,15 @@
 add_library(hal_api INTERFACE)
 target_include_directories(hal_api INTERFACE include)
 
+# MC_ASSERT's failure for every host build (a target's is in hal/cortex_m).
+add_library(hal_assert_host STATIC host/hal_assert_host.c)
+target_include_directories(hal_assert_host PRIVATE ${PROJECT_SOURCE_DIR}/firmware/core)
+target_compile_options(hal_assert_host PRIVATE ${MC_WARNINGS})
+
 if(MC_PORT STREQUAL "host")
     add_library(hal_port STATIC host/hal_host.c)
     target_include_directories(hal_port PUBLIC host)
-    target_link_libraries(hal_port PUBLIC hal_api)
+    target_link_libraries(hal_port PUBLIC hal_api hal_assert_host)
     target_compile_options(hal_port PRIVATE ${MC_FW_WARNINGS})
 elseif(MC_PORT STREQUAL "stm32f4")
     add_subdirectory(stm32f4)   # NUCLEO-F446RE, register level
@@ -23,5 +28,5 @@ endif()
 # selected port; the host virtual drive links it instead of hal_port.
 add_library(hal_port_can_hil STATIC can_hil/hal_can_hil.c)
 target_include_directories(hal_port_can_hil PUBLIC can_hil)
-target_link_libraries(hal_port_can_hil PUBLIC hal_api mc_can)
+target_link_libraries(hal_port_can_hil PUBLIC hal_api mc_can hal_assert_host)
 target_compile_options(hal_port_can_hil PRIVATE ${MC_FW_WARNINGS})

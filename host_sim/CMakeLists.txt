@@ -1,9 +1,4 @@
-# The RH-8D plant model (double precision) and the host_sim program.
-add_library(rh8d_plant STATIC plant/rh8d_plant.c plant/encoder.c)
-target_include_directories(rh8d_plant PUBLIC plant)
-target_compile_options(rh8d_plant PRIVATE ${MC_WARNINGS})
-target_link_libraries(rh8d_plant PUBLIC m)
-
+# The host_sim program (the plant library is host_sim/plant/CMakeLists.txt).
 # Closed-loop harness, shared by host_sim and the tests.
 # Double-precision reference of the robust controller (equiv, tests/fixed).
 add_library(rsmc_ref STATIC src/rsmc_ref.c)
@@ -15,7 +10,7 @@ add_library(sim STATIC src/sim.c src/sim_opts.c src/sim_config.c src/sim_drive.c
 target_include_directories(sim PUBLIC src)
 target_compile_options(sim PRIVATE ${MC_WARNINGS})
 target_compile_definitions(sim PUBLIC _POSIX_C_SOURCE=200809L)
-target_link_libraries(sim PUBLIC rsmc_ref mc_app mcq_app hal_port rh8d_plant)
+target_link_libraries(sim PUBLIC rsmc_ref mc_drive hal_port rh8d_plant)
 
 add_executable(host_sim src/main.c src/cmd_run.c src/cmd_sweep.c src/cmd_plant.c src/cmd_bench.c src/montecarlo.c)
 target_compile_options(host_sim PRIVATE ${MC_WARNINGS})

@@ -8,7 +8,7 @@
 # -icount shift=0 (1 instruction = 1 ns of virtual time), prints median /
 # min / max instructions of mc_drive_tick per tick (whole tick: encoder,
 # estimator, reference, control, supervisor, DAC, incl. HAL calls;
-# resolution 1 instruction, see hal/qemu_mps2/pil_main.c), then the
+# resolution 1 instruction, see tests/pil/target/pil_main.c), then the
 # per-function breakdown from the QEMU execution log (tools/pil_profile.py)
 # and, on the Cortex-M0, the cycle estimate from the executed instruction
 # mix (Cortex-M0 TRM timings, pil_profile.py --m0-cycles).

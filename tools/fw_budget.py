@@ -20,6 +20,7 @@ unless --indirect names its targets; recursion and dynamic stack fail too.
 Exit status: 0 within budget, 1 over budget or unanalysable, 2 usage.
 """
 import argparse
+import bisect
 import glob
 import os
 import re
@@ -57,19 +58,21 @@ def count_regs(reglist, dbl):
 
 
 BRANCH_RE = re.compile(r"^(b|bl|blx|bx|cbz|cbnz|b(?:eq|ne|cs|hs|cc|lo|mi|pl|vs|vc|hi|ls|ge|lt|gt|le|al))$")
-TARGET_ANY_RE = re.compile(r"\b[0-9a-f]+ <([^>+]+)(\+0x[0-9a-f]+)?>")
+TARGET_ANY_RE = re.compile(r"\b([0-9a-f]+) <([^>+]+)(\+0x[0-9a-f]+)?>")
 
 
 def parse_disasm(elf, objdump):
     """Per function: callees, indirect calls, summed stack decrements."""
     funcs = {}
+    starts = []
     cur = None
     for line in run([objdump, "-d", "--no-show-raw-insn", elf]).splitlines():
         m = FUNC_RE.match(line)
         if m:
             cur = {"name": m.group(2), "calls": set(), "indirect": False,
-                   "prologue": 0, "dyn": False}
+                   "prologue": 0, "dyn": False, "targets": set()}
             funcs[cur["name"]] = cur
+            starts.append((int(m.group(1), 16), cur["name"]))
             continue
         if cur is None:
             continue
@@ -103,9 +106,18 @@ def parse_disasm(elf, objdump):
                 cur["indirect"] = True
             continue
         # A branch into another function (also at an offset: libgcc has
-        # several entry points per body) is a call or a tail call.
-        if t.group(1) != cur["name"]:
-            cur["calls"].add(t.group(1))
+        # several entry points per body) is a call or a tail call. The
+        # target is resolved by address below: objdump may name it after an
+        # absolute symbol (the linker script's _stack_size = 0x800) that
+        # happens to precede it.
+        cur["targets"].add(int(t.group(1), 16))
+    starts.sort()
+    addrs = [a for a, _ in starts]
+    for f in funcs.values():
+        for t in f.pop("targets"):
+            i = bisect.bisect_right(addrs, t) - 1
+            if i >= 0 and starts[i][1] != f["name"]:
+                f["calls"].add(starts[i][1])
     return funcs
 
 

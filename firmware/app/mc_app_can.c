@@ -1,9 +1,8 @@
 #include "mc_app_can.h"
 
-#include <math.h>
 #include <stddef.h>
 #include <string.h>
-#include "mc_out.h"
+#include "mc_assert.h"
 
 static void send(mc_app_can_t *ac, const hal_can_frame_t *f)
 {
@@ -26,7 +25,7 @@ static void reject(mc_app_can_t *ac, mc_can_err_t code, uint32_t msg, uint32_t p
 static void accept(mc_app_can_t *ac, uint32_t msg, bool ack)
 {
     ac->rx_ok++;
-    ac->app->host_alive = true;
+    ac->drive->host_alive = true;
     if ((msg == (uint32_t)MC_CAN_MSG_HOST_HB) || (msg == (uint32_t)MC_CAN_MSG_SETPOINT)) {
         ac->host_streaming = true; /* arms the command timeout: host_watch() */
         ac->stream_quiet_ticks = 0u;
@@ -38,106 +37,137 @@ static void accept(mc_app_can_t *ac, uint32_t msg, bool ack)
     }
 }
 
-static uint32_t tel_div_for(float rate_hz)
+static uint32_t tel_div_for(uint32_t rate_hz)
 {
-    if (!(rate_hz >= 1.0f)) {
+    if (rate_hz == 0u) {
         return 0u;
     }
-    const long d = lroundf(1000.0f / rate_hz);
-    return (d < 1) ? 1u : (uint32_t)d;
+    /* round(1000 / R), R a whole number in [1, 1000] */
+    const uint32_t d = (1000u + (rate_hz / 2u)) / rate_hz;
+    return (d < 1u) ? 1u : d;
 }
 
-/* The heartbeat view of the supervisor. */
+/* The heartbeat view of the drive state. */
 static void sync_state(mc_app_can_t *ac)
 {
-    const mc_app_t *app = ac->app;
-    switch (app->sup.sm.state) {
+    switch (mc_drive_state(ac->drive)) {
     case MC_SUP_RUNNING:
         ac->state = MC_CAN_STATE_ENABLED;
         break;
     case MC_SUP_READY:
         ac->state = MC_CAN_STATE_READY;
         break;
+    case MC_SUP_RAMPING:
+        ac->state = MC_CAN_STATE_RAMPING;
+        break;
     case MC_SUP_FAULT:
-        ac->state = app->ramping ? MC_CAN_STATE_RAMPING : MC_CAN_STATE_FAULT;
+        ac->state = MC_CAN_STATE_FAULT;
         break;
     case MC_SUP_DISABLED:
     default:
         ac->state = MC_CAN_STATE_DISABLED;
         break;
     }
-    ac->faults = app->sup.sm.latched;
+    ac->faults = mc_drive_latched(ac->drive);
 }
 
 static bool is_running(const mc_app_can_t *ac)
 {
-    return (ac->app->sup.sm.state == MC_SUP_RUNNING) || ac->app->ramping;
+    const mc_sup_state_t st = mc_drive_state(ac->drive);
+    return (st == MC_SUP_RUNNING) || (st == MC_SUP_RAMPING);
 }
 
-/* The parameters the supervisor takes from the CAN set. */
-static void apply_sup_params(mc_app_can_t *ac, const mc_params_t *p)
+/* The CAN parameters into the drive configuration (integer: the fixed
+ * unit of each, which the float record gets as fixed / scale). */
+static void apply_params(mc_app_can_t *ac)
 {
-    mc_sup_limits_t lim = ac->app->sup.lim;
-    lim.cmd_timeout_ticks = (uint32_t)p->v[MC_CAN_P_CMD_TIMEOUT] * (1000u / MC_TICK_US);
-    (void)mc_app_set_sup_limits(ac->app, &lim);
-    ac->app->ramp_v_per_tick = MC_APP_CAN_RAMP_V_PER_TICK;
-}
-
-/* mc_app_init for new parameters, keeping the supervisor (state, latched
- * faults, limits): a parameter write must not clear a fault. */
-static mc_status_t rebuild(mc_app_can_t *ac, const mc_config_t *cfg)
-{
-    const mc_status_t st = mc_app_build(&ac->scratch, cfg);
-    if (st == MC_OK) {
-        ac->scratch.sup = ac->app->sup;
-        *ac->app = ac->scratch;
+#if MC_HAVE_FLOAT
+    if (ac->cfg.arith == MC_ARITH_FLOAT) {
+        mc_params_to_config(&ac->params, &ac->cfg.f);
     }
-    return st;
+#endif
+#if MC_HAVE_FIXED
+    if (ac->cfg.arith == MC_ARITH_FIXED) {
+        mc_params_to_fixed(&ac->params, &ac->cfg.q);
+    }
+#endif
 }
 
-mc_status_t mc_app_can_init(mc_app_can_t *ac, mc_app_t *app, const mc_config_t *cfg,
+/* A parameter of the set in its fixed unit (checked when it was taken). */
+static uint32_t fixed_param(const mc_app_can_t *ac, uint32_t id)
+{
+    int64_t q = 0;
+    const mc_can_err_t e = mc_params_check_fixed(id, ac->params.v[id], &q);
+    MC_ASSERT(e == MC_CAN_ERR_NONE);
+    return (uint32_t)q;
+}
+
+/* What the service itself takes from the set. */
+static void apply_service(mc_app_can_t *ac)
+{
+    ac->node = fixed_param(ac, MC_CAN_P_NODE_ID);
+    ac->tel_div = tel_div_for(fixed_param(ac, MC_CAN_P_TEL_RATE));
+    ac->pos_limit_urad = (int32_t)fixed_param(ac, MC_CAN_P_POS_LIMIT);
+    mc_drive_set_cmd_timeout(ac->drive,
+                             fixed_param(ac, MC_CAN_P_CMD_TIMEOUT) * (1000u / MC_TICK_US));
+}
+
+mc_status_t mc_app_can_init(mc_app_can_t *ac, mc_drive_t *drive, const mc_drive_cfg_t *cfg,
                             const mc_store_t *store)
 {
-    if ((ac == NULL) || (app == NULL) || (cfg == NULL)) {
+    if ((ac == NULL) || (drive == NULL) || (cfg == NULL)) {
         return MC_ERR_NULL;
     }
     /* Built in place: *ac is too large for a copy on the stack. */
     (void)memset(ac, 0, sizeof(*ac));
-    ac->app = app;
+    ac->drive = drive;
     ac->store = store;
     ac->param_src = mc_params_load(store, &ac->params);
-    ac->cand_cfg = *cfg;
-    mc_params_to_config(&ac->params, &ac->cand_cfg);
-    mc_status_t st = mc_app_build(&ac->scratch, &ac->cand_cfg);
+    ac->cfg = *cfg;
+    apply_params(ac);
+    mc_status_t st = mc_drive_init(drive, &ac->cfg);
     if ((st != MC_OK) && (ac->param_src == MC_CAN_PSRC_STORED)) {
         /* A stored set the core refuses (cannot happen with in-range values,
          * but the core's rules may tighten): fall back, and say so. */
         mc_params_default(&ac->params);
         ac->param_src = MC_CAN_PSRC_CORRUPT;
-        ac->cand_cfg = *cfg;
-        mc_params_to_config(&ac->params, &ac->cand_cfg);
-        st = mc_app_build(&ac->scratch, &ac->cand_cfg);
+        ac->cfg = *cfg;
+        apply_params(ac);
+        st = mc_drive_init(drive, &ac->cfg);
     }
     if (st != MC_OK) {
         return st;
     }
-    *app = ac->scratch;
-    ac->node = (uint32_t)ac->params.v[MC_CAN_P_NODE_ID];
-    ac->tel_div = tel_div_for(ac->params.v[MC_CAN_P_TEL_RATE]);
     ac->hb_count = MC_APP_CAN_HB_PERIOD_TICKS; /* first heartbeat at once */
-    apply_sup_params(ac, &ac->params);
+    apply_service(ac);
     if (ac->param_src == MC_CAN_PSRC_CORRUPT) {
-        mc_sup_raise(&app->sup, MC_FAULT_PARAM);
+        mc_drive_raise(drive, MC_FAULT_PARAM);
     }
     sync_state(ac);
     return MC_OK;
 }
 
-/* The reference the trajectory would give this tick, without advancing it. */
-static float current_ref_rad(const mc_app_t *app)
+/* A parameter change the running kernel does not have yet. */
+static bool rebuild_pending(const mc_app_can_t *ac)
 {
-    mc_traj_t copy = app->traj;
-    return mc_traj_step(&copy).theta_rad;
+    return (ac->cfg_seq != ac->built_seq) || mc_drive_busy(ac->drive) ||
+           (ac->drive->spare == MC_DRIVE_SPARE_READY);
+}
+
+/* ENABLE once no rebuild is pending: start and hold where it is. */
+static void finish_enable(mc_app_can_t *ac)
+{
+    ac->enable_pending = false;
+    if ((ac->state != MC_CAN_STATE_DISABLED) || hal_amp_fault() || ac->save_pending ||
+        (mc_drive_start(ac->drive) != MC_OK)) {
+        reject(ac, MC_CAN_ERR_STATE, MC_CAN_MSG_ENABLE, 0u);
+        return;
+    }
+    /* mc_drive_start runs the configured trajectory; over CAN the drive
+     * holds where it is until a MOVE or SETPOINT arrives. */
+    mc_drive_hold_start(ac->drive);
+    sync_state(ac);
+    accept(ac, MC_CAN_MSG_ENABLE, true);
 }
 
 static void do_enable(mc_app_can_t *ac, uint32_t msg)
@@ -150,28 +180,17 @@ static void do_enable(mc_app_can_t *ac, uint32_t msg)
         reject(ac, MC_CAN_ERR_STATE, msg, 0u);
         return;
     }
-    if (ac->rebuild_pending) {
-        /* rebuild builds in ac->scratch, so app's own cfg may be its input. */
-        if (rebuild(ac, &ac->app->cfg) != MC_OK) {
-            reject(ac, MC_CAN_ERR_STATE, msg, 0u);
-            return;
-        }
-        ac->rebuild_pending = false;
-    }
-    if (mc_app_start(ac->app) != MC_OK) {
-        reject(ac, MC_CAN_ERR_STATE, msg, 0u);
+    if (rebuild_pending(ac)) {
+        ac->enable_pending = true; /* the tick that takes the rebuild starts it */
         return;
     }
-    /* mc_app_start runs the configured trajectory; over CAN the drive holds
-     * where it is until a MOVE or SETPOINT arrives. */
-    (void)mc_traj_start(&ac->app->traj, MC_TRAJ_HOLD, ac->app->traj.theta0_rad, 0.0f, MC_TICK_S);
-    sync_state(ac);
-    accept(ac, msg, true);
+    finish_enable(ac);
 }
 
 static void do_disable(mc_app_can_t *ac, uint32_t msg)
 {
-    mc_app_stop(ac->app); /* ends a fault ramp too; a fault stays latched */
+    ac->enable_pending = false;
+    mc_drive_stop(ac->drive); /* ends a fault ramp too; a fault stays latched */
     sync_state(ac);
     accept(ac, msg, true);
 }
@@ -179,8 +198,9 @@ static void do_disable(mc_app_can_t *ac, uint32_t msg)
 static void do_clear(mc_app_can_t *ac, uint32_t msg)
 {
     /* Not in FAULT there is nothing to clear: accepted as a no-op. */
-    if (hal_amp_fault() ||
-        ((ac->app->sup.sm.state == MC_SUP_FAULT) && (mc_app_clear_fault(ac->app) != MC_OK))) {
+    if (hal_amp_fault() || (mc_drive_state(ac->drive) == MC_SUP_RAMPING) ||
+        ((mc_drive_state(ac->drive) == MC_SUP_FAULT) &&
+         (mc_drive_clear_fault(ac->drive) != MC_OK))) {
         reject(ac, MC_CAN_ERR_STATE, msg, 0u);
         return;
     }
@@ -195,10 +215,8 @@ static void do_move(mc_app_can_t *ac, const hal_can_frame_t *f, uint32_t msg)
         reject(ac, MC_CAN_ERR_DLC, msg, 0u);
         return;
     }
-    /* Division, not a multiply by 1e-6f: 1000000 urad gives exactly 1 rad. */
-    const float target_rad = (float)m.target_urad / 1.0e6f;
-    const float dur_s = (float)m.duration_ms / 1000.0f;
-    if ((fabsf(target_rad) > ac->params.v[MC_CAN_P_POS_LIMIT]) || (m.duration_ms == 0u)) {
+    const int64_t t = m.target_urad;
+    if ((t > ac->pos_limit_urad) || (t < -(int64_t)ac->pos_limit_urad) || (m.duration_ms == 0u)) {
         reject(ac, MC_CAN_ERR_RANGE, msg, 0u);
         return;
     }
@@ -206,9 +224,7 @@ static void do_move(mc_app_can_t *ac, const hal_can_frame_t *f, uint32_t msg)
         reject(ac, MC_CAN_ERR_STATE, msg, 0u);
         return;
     }
-    const float from_rad = current_ref_rad(ac->app);
-    if (mc_traj_start(&ac->app->traj, MC_TRAJ_MOVE, from_rad, target_rad - from_rad, dur_s) !=
-        MC_OK) {
+    if (mc_drive_move(ac->drive, m.target_urad, m.duration_ms) != MC_OK) {
         reject(ac, MC_CAN_ERR_RANGE, msg, 0u);
         return;
     }
@@ -222,8 +238,8 @@ static void do_setpoint(mc_app_can_t *ac, const hal_can_frame_t *f, uint32_t msg
         reject(ac, MC_CAN_ERR_DLC, msg, 0u);
         return;
     }
-    const float theta_rad = (float)m.theta_urad / 1.0e6f;
-    if (fabsf(theta_rad) > ac->params.v[MC_CAN_P_POS_LIMIT]) {
+    const int64_t t = m.theta_urad;
+    if ((t > ac->pos_limit_urad) || (t < -(int64_t)ac->pos_limit_urad)) {
         reject(ac, MC_CAN_ERR_RANGE, msg, 0u);
         return;
     }
@@ -231,7 +247,10 @@ static void do_setpoint(mc_app_can_t *ac, const hal_can_frame_t *f, uint32_t msg
         reject(ac, MC_CAN_ERR_STATE, msg, 0u);
         return;
     }
-    (void)mc_traj_start(&ac->app->traj, MC_TRAJ_HOLD, theta_rad, 0.0f, MC_TICK_S);
+    if (mc_drive_hold(ac->drive, m.theta_urad) != MC_OK) {
+        reject(ac, MC_CAN_ERR_RANGE, msg, 0u);
+        return;
+    }
     accept(ac, msg, false);
 }
 
@@ -278,36 +297,27 @@ static void do_param_set(mc_app_can_t *ac, const hal_can_frame_t *f, uint32_t ms
         reject(ac, MC_CAN_ERR_NOT_LIVE, msg, p.id);
         return;
     }
-    mc_params_t *np = &ac->cand_params;
-    *np = ac->params;
-    np->v[p.id] = p.value;
-    mc_config_t *cfg = &ac->cand_cfg;
-    *cfg = ac->app->cfg;
-    mc_params_to_config(np, cfg);
-    mc_smc_t *smc = &ac->scratch.smc;
-    if ((mc_config_validate(cfg) != MC_OK) || (mc_smc_init(smc, cfg) != MC_OK)) {
-        reject(ac, MC_CAN_ERR_RANGE, msg, p.id);
-        return;
-    }
-    if (is_running(ac)) {
-        /* Live: the paper controller is memoryless, so its new gains act
-         * from the next tick; the clamp reads cfg every tick. Stages with
-         * state are rebuilt from cfg at the next enable. */
-        ac->app->cfg = *cfg;
-        ac->app->smc = *smc;
-        ac->rebuild_pending = true;
-    } else if (rebuild(ac, cfg) != MC_OK) {
-        reject(ac, MC_CAN_ERR_RANGE, msg, p.id);
-        return;
-    } else {
-        /* stopped: the new configuration is in place */
-    }
-    ac->params = *np;
-    apply_sup_params(ac, np);
-    ac->node = (uint32_t)np->v[MC_CAN_P_NODE_ID];
-    ac->tel_div = tel_div_for(np->v[MC_CAN_P_TEL_RATE]);
+    /* In range is enough: every in-range set builds (mc_config_schema.h);
+     * the background rebuilds the drive, the next tick takes it. */
+    ac->params.v[p.id] = p.value;
+    apply_params(ac);
+    apply_service(ac);
+    ac->cfg_seq++;
     accept(ac, msg, false);
     reply_param(ac, p.id);
+}
+
+/* The DAC code of mv millivolts, |mv| <= 10000, integer (either image):
+ * 32768 + round(mv 65536 / 20000) = 32768 + round(mv 2048 / 625), the
+ * code mc_out_dac_code gives for mv / 1000 V (never a tie: 625 is odd),
+ * saturated to 65535 at +10 V. */
+static uint16_t dac_code_of_mv(int16_t mv)
+{
+    const int32_t n = (int32_t)mv * 2048;
+    const int32_t mag = (n < 0) ? -n : n;
+    const int32_t off = (mag + 312) / 625;
+    const int32_t c = 32768 + ((n < 0) ? -off : off);
+    return (c >= 65535) ? 65535u : (uint16_t)c;
 }
 
 /* Bring-up: a DAC voltage with the amplifier disabled (docs/bringup.md).
@@ -325,7 +335,7 @@ static void do_dac_test(mc_app_can_t *ac, const hal_can_frame_t *f, uint32_t msg
         return;
     }
     if ((ac->state != MC_CAN_STATE_DISABLED) || ac->save_pending ||
-        (hal_dac_test_hold(mc_out_dac_code((float)mv / 1000.0f)) != HAL_OK)) {
+        (hal_dac_test_hold(dac_code_of_mv(mv)) != HAL_OK)) {
         reject(ac, MC_CAN_ERR_STATE, msg, 0u);
         return;
     }
@@ -339,7 +349,7 @@ static void do_save(mc_app_can_t *ac, uint32_t msg)
         return;
     }
     ac->save_pending = true;
-    ac->app->host_alive = true; /* ACK or ERROR follows once the background saved */
+    ac->drive->host_alive = true; /* ACK or ERROR follows once the background saved */
 }
 
 void mc_app_can_handle_frame(mc_app_can_t *ac, const hal_can_frame_t *f)
@@ -411,6 +421,25 @@ void mc_app_can_handle_frame(mc_app_can_t *ac, const hal_can_frame_t *f)
     }
 }
 
+#if MC_HAVE_FLOAT
+static void wire_tel_f(const mc_pipe_t *p, mc_tel_wire_t *w)
+{
+    const mc_pipe_tel_t *t = &p->tel;
+    w->theta_ref_urad = mc_can_rad_to_urad(t->theta_ref_rad);
+    w->theta_urad = mc_can_rad_to_urad(t->theta_meas_rad);
+    w->u_mv = mc_can_v_to_mv(t->u_v);
+    w->omega_e4 = mc_can_to_i24_e4(t->omega_est_rad_s);
+    w->s_e4 = mc_can_to_i24_e4(t->s_rad_s);
+}
+#endif
+
+/* The last tick in the telemetry frames' units. */
+static void wire_tel(const mc_drive_t *d, mc_tel_wire_t *w)
+{
+    const mc_kernel_t *k = MC_DRIVE_KERNEL(d);
+    MC_ARITH_CALL(d, wire_tel_f(&k->f, w), mcq_pipe_wire_tel(&k->q, w));
+}
+
 /* The answer to a save the background has finished. */
 static void answer_save(mc_app_can_t *ac)
 {
@@ -430,20 +459,21 @@ void mc_app_can_publish(mc_app_can_t *ac)
     if (ac->save_result != MC_APP_CAN_SAVE_NONE) {
         answer_save(ac); /* here, off the frame-dispatch path of the tick stack */
     }
-    const mc_app_telemetry_t *t = &ac->app->tel;
     if (ac->tel_div > 0u) {
         ac->tel_count++;
     }
     if ((ac->tel_div > 0u) && (ac->tel_count >= ac->tel_div)) {
         ac->tel_count = 0u;
+        mc_tel_wire_t w;
+        wire_tel(ac->drive, &w);
         const mc_can_tel_t m = {
             .seq = (uint16_t)(ac->tick & 0xFFFFu),
-            .theta_ref_urad = mc_can_rad_to_urad(t->theta_ref_rad),
-            .u_mv = mc_can_v_to_mv(t->u_v),
-            .theta_urad = mc_can_rad_to_urad(t->theta_meas_rad),
+            .theta_ref_urad = w.theta_ref_urad,
+            .u_mv = w.u_mv,
+            .theta_urad = w.theta_urad,
             .overruns = (uint16_t)(hal_tick_overruns() & 0xFFFFu),
-            .omega_e4 = mc_can_to_i24_e4(t->omega_est_rad_s),
-            .s_e4 = mc_can_to_i24_e4(t->s_rad_s),
+            .omega_e4 = w.omega_e4,
+            .s_e4 = w.s_e4,
         };
         hal_can_frame_t fr[3];
         mc_can_enc_tel(fr, ac->node, &m);
@@ -469,34 +499,46 @@ void mc_app_can_publish(mc_app_can_t *ac)
  * HOST_HB or SETPOINT arms it, so a streaming host that dies still stops
  * the motor, also one that dies right after its ENABLE (its heartbeats
  * from before the enable count). It disarms once the drive is stopped
- * (disable, fault) and the stream has been quiet for cmd_timeout. Single
- * commands, as a person types them seconds apart, do not arm it: until
- * then every tick counts as the host heard. */
+ * (disable, fault; not while it ramps) and the stream has been quiet for
+ * cmd_timeout. Single commands, as a person types them seconds apart, do
+ * not arm it: until then every tick counts as the host heard. */
 static void host_watch(mc_app_can_t *ac)
 {
     if (ac->stream_quiet_ticks < UINT32_MAX) {
         ac->stream_quiet_ticks++;
     }
     if (!is_running(ac)) {
-        if (ac->stream_quiet_ticks > ac->app->sup.lim.cmd_timeout_ticks) {
+        if (ac->stream_quiet_ticks > ac->drive->lim.cmd_timeout_ticks) {
             ac->host_streaming = false;
         }
     } else if (!ac->host_streaming) {
-        ac->app->host_alive = true;
+        ac->drive->host_alive = true;
     } else {
         /* armed: the supervisor counts the silence */
+    }
+}
+
+/* Out of line, so that its frame buffer is not on the stack while the
+ * drive ticks (tools/fw_budget.py measures the deepest path). */
+__attribute__((noinline)) static void receive_frames(mc_app_can_t *ac)
+{
+    hal_can_frame_t f;
+    for (uint32_t i = 0; (i < MC_APP_CAN_RX_PER_TICK) && hal_can_recv(&f); ++i) {
+        mc_app_can_handle_frame(ac, &f);
     }
 }
 
 void mc_app_can_tick(void *ctx)
 {
     mc_app_can_t *ac = (mc_app_can_t *)ctx;
-    hal_can_frame_t f;
-    for (uint32_t i = 0; (i < MC_APP_CAN_RX_PER_TICK) && hal_can_recv(&f); ++i) {
-        mc_app_can_handle_frame(ac, &f);
-    }
+    MC_ASSERT(ac != NULL);
+    receive_frames(ac);
     host_watch(ac);
-    mc_app_tick(ac->app);
+    mc_drive_commit(ac->drive); /* a rebuilt drive goes in at the boundary */
+    if (ac->enable_pending && !rebuild_pending(ac)) {
+        finish_enable(ac);
+    }
+    mc_drive_tick(ac->drive);
     sync_state(ac);
     mc_app_can_publish(ac);
     ac->tick++;
@@ -504,6 +546,16 @@ void mc_app_can_tick(void *ctx)
 
 void mc_app_can_background(mc_app_can_t *ac)
 {
+    const uint32_t seq = ac->cfg_seq;
+    if (seq != ac->built_seq) {
+        /* A PARAM_SET during the copy or the build bumps cfg_seq again, and
+         * the next call rebuilds once more; each field is written whole, so
+         * even a mixed copy is a set of in-range values. */
+        const mc_drive_cfg_t cfg = ac->cfg;
+        const mc_status_t st = mc_drive_prepare(ac->drive, &cfg);
+        MC_ASSERT(st == MC_OK); /* every in-range set builds (mc_config_schema.h) */
+        ac->built_seq = seq;
+    }
     if (ac->save_pending && (ac->save_result == MC_APP_CAN_SAVE_NONE)) {
         /* ac->params cannot change meanwhile: PARAM_SET is refused. */
         const int32_t r = mc_params_save(ac->store, &ac->params);

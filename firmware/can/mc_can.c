@@ -4,25 +4,6 @@
 #include <stddef.h>
 #include <string.h>
 
-const mc_can_param_info_t *mc_can_param_info(uint32_t id)
-{
-    /* Ranges checked by the application on PARAM_SET; chosen so that every
-     * value in range gives a configuration mc_config_validate accepts. */
-    static const mc_can_param_info_t param_info[MC_CAN_P_COUNT] = {
-        [MC_CAN_P_J_A] = {"j_a", 1.0e-7f, 1.0e-2f, false, false},
-        [MC_CAN_P_LAMBDA] = {"lambda", 0.1f, 2000.0f, true, false},
-        [MC_CAN_P_RHO] = {"rho", 0.01f, 10.0f, true, false},
-        [MC_CAN_P_GAMMA] = {"gamma", 1.0e-4f, 1000.0f, true, false},
-        [MC_CAN_P_U_LIMIT] = {"u_limit", 0.1f, 10.0f, true, false},
-        [MC_CAN_P_VEL_TAU] = {"vel_tau", 0.0f, 0.1f, false, false},
-        [MC_CAN_P_TEL_RATE] = {"tel_rate", 0.0f, 1000.0f, true, true},
-        [MC_CAN_P_NODE_ID] = {"node_id", 1.0f, 15.0f, false, true},
-        [MC_CAN_P_CMD_TIMEOUT] = {"cmd_timeout", 0.0f, 60000.0f, true, true},
-        [MC_CAN_P_POS_LIMIT] = {"pos_limit", 0.001f, 2000.0f, true, false},
-    };
-    return (id < (uint32_t)MC_CAN_P_COUNT) ? &param_info[id] : NULL;
-}
-
 /* --- signal table -------------------------------------------------------- */
 static const mc_can_signal_t sig_hil_enc[] = {
     {"tick", 0, 32, false, false, 1.0f, ""},

@@ -25,6 +25,7 @@
 #include <stdbool.h>
 #include <stdint.h>
 #include "hal.h"
+#include "mc_config_schema.h"
 #include "mc_supsm.h"
 
 #define MC_CAN_NODE_BITS 4u
@@ -98,30 +99,36 @@ typedef enum {
     MC_CAN_PSRC_OLD = 3         /* other record version: defaults */
 } mc_can_psrc_t;
 
-/* Parameter ids. Every value travels as float32.
+/* Parameter ids: the XC rows of mc_config_schema.h (MC_CAN_P_J_A = 0,
+ * ...). Every value travels as float32.
  * MISRA-DEV-10: the constants are used (as uint32_t ids on the wire), the
  * type name documents them (rule 2.4 as cppcheck reports an unused type). */
+#define MC_CAN_P_ENUM(k, f, q, s, d, lo, hi, live, unit, doc, id, sym, name) MC_CAN_P_##sym = (id),
+#define MC_CAN_P_ONE(k, f, q, s, d, lo, hi, live, unit, doc, id, sym, name) +1
 // cppcheck-suppress misra-c2012-2.4
 typedef enum {
-    MC_CAN_P_J_A = 0,           /* design inertia J_a, kg m^2 */
-    MC_CAN_P_LAMBDA = 1,        /* sliding pole, rad/s (live) */
-    MC_CAN_P_RHO = 2,           /* switching gain, V (live) */
-    MC_CAN_P_GAMMA = 3,         /* boundary term, rad/s (live) */
-    MC_CAN_P_U_LIMIT = 4,       /* |u| clamp, V (live) */
-    MC_CAN_P_VEL_TAU = 5,       /* velocity low-pass, s */
-    MC_CAN_P_TEL_RATE = 6,      /* telemetry rate, Hz, 0 = off (live) */
-    MC_CAN_P_NODE_ID = 7,       /* 1..15 */
-    MC_CAN_P_CMD_TIMEOUT = 8,   /* ms, 0 = off (live) */
-    MC_CAN_P_POS_LIMIT = 9,     /* |move target| limit, rad (live) */
-    MC_CAN_P_COUNT = 10
+    MC_CONFIG_TABLE(MC_CFG_NO_ROW, MC_CAN_P_ENUM)
+    MC_CAN_P_COUNT = (0 MC_CONFIG_TABLE(MC_CFG_NO_ROW, MC_CAN_P_ONE))
 } mc_can_param_t;
+
+/* Kinds of a parameter's value (mc_config_schema.h). */
+#define MC_CAN_PK_REAL 0u  /* fixed = round(value * scale), unsigned */
+#define MC_CAN_PK_SREAL 1u /* signed */
+#define MC_CAN_PK_UINT 2u  /* a whole number */
 
 typedef struct {
     const char *name;
+    const char *unit;
+    const char *doc;
     float min;
     float max;
     bool live;          /* may change while enabled */
     bool integer;       /* value must be a whole number */
+    uint8_t kind;       /* MC_CAN_PK_* */
+    uint32_t scale;     /* fixed unit = 1 / scale of the SI unit */
+    int64_t qmin;       /* range and default in the fixed unit */
+    int64_t qmax;
+    int64_t qdef;
 } mc_can_param_info_t;
 
 /* Static description of a parameter, NULL for an unknown id. */

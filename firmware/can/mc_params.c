@@ -1,8 +1,9 @@
 #include "mc_params.h"
 
-#include <math.h>
+#include <stdbool.h>
 #include <stddef.h>
 #include <string.h>
+#include "mc_assert.h"
 
 uint32_t mc_crc32(const uint8_t *buf, uint32_t len)
 {
@@ -18,48 +19,131 @@ uint32_t mc_crc32(const uint8_t *buf, uint32_t len)
     return crc ^ 0xFFFFFFFFu;
 }
 
-void mc_params_default(mc_params_t *p)
+/* The schema's CAN rows (mc_config_schema.h), indexed by CAN id. */
+#define MC_PV(v, s) ((float)(v) / (float)(s))
+#define MC_PK_INT_REAL false
+#define MC_PK_INT_SREAL false
+#define MC_PK_INT_UINT true
+#define MC_PARAM_INFO(k, f, q, s, d, lo, hi, live, unit, doc, id, sym, name) \
+    [id] = {name, unit, doc, MC_PV(lo, s), MC_PV(hi, s), (live) != 0, MC_PK_INT_##k, \
+            MC_CAN_PK_##k, (s), (int64_t)(lo), (int64_t)(hi), (int64_t)(d)},
+
+const mc_can_param_info_t *mc_can_param_info(uint32_t id)
 {
-    mc_config_t cfg;
-    mc_config_default(&cfg);
-    p->v[MC_CAN_P_J_A] = cfg.design_j_kg_m2;
-    p->v[MC_CAN_P_LAMBDA] = cfg.lambda_rad_s;
-    p->v[MC_CAN_P_RHO] = cfg.rho_v;
-    p->v[MC_CAN_P_GAMMA] = cfg.gamma_rad_s;
-    p->v[MC_CAN_P_U_LIMIT] = cfg.u_limit_v;
-    p->v[MC_CAN_P_VEL_TAU] = cfg.vel_tau_s;
-    p->v[MC_CAN_P_TEL_RATE] = 0.0f;
-    p->v[MC_CAN_P_NODE_ID] = (float)MC_CAN_NODE_DEFAULT;
-    p->v[MC_CAN_P_CMD_TIMEOUT] = 500.0f;
-    p->v[MC_CAN_P_POS_LIMIT] = 100.0f;
+    static const mc_can_param_info_t param_info[MC_CAN_P_COUNT] = {
+        MC_CONFIG_TABLE(MC_CFG_NO_ROW, MC_PARAM_INFO)};
+    return (id < (uint32_t)MC_CAN_P_COUNT) ? &param_info[id] : NULL;
 }
 
-mc_can_err_t mc_params_check(uint32_t id, float value)
+#define MC_PARAM_DEF(k, f, q, s, d, lo, hi, live, unit, doc, id, sym, name) [id] = MC_PV(d, s),
+
+void mc_params_default(mc_params_t *p)
+{
+    /* Folded at compile time: no float arithmetic at run time (the
+     * Cortex-M0 image has none). */
+    static const mc_params_t defaults = {{MC_CONFIG_TABLE(MC_CFG_NO_ROW, MC_PARAM_DEF)}};
+    *p = defaults;
+}
+
+/* round(|value| * scale) from the IEEE-754 bits, and whether value * scale
+ * has a fraction; false if it is beyond 2^40 (out of every range here). */
+static bool scaled_magnitude(uint32_t bits, uint32_t scale, uint64_t *mag, bool *frac)
+{
+    const uint32_t exp = (bits >> 23) & 0xFFu;
+    const uint32_t man = bits & 0x7FFFFFu;
+    /* value = m 2^(e - 150), m < 2^24 */
+    const uint64_t m = (exp == 0u) ? (uint64_t)man : ((uint64_t)man | 0x800000u);
+    const int32_t e = (exp == 0u) ? -149 : ((int32_t)exp - 150);
+    const uint64_t ms = m * (uint64_t)scale; /* < 2^24 2^30 */
+    *frac = false;
+    if (ms == 0u) {
+        *mag = 0u;
+        return true;
+    }
+    if (e >= 0) {
+        if (e > 16) {
+            return false;
+        }
+        *mag = ms << (uint32_t)e;
+        return *mag < (1ULL << 40);
+    }
+    const uint32_t sh = (uint32_t)(-e);
+    if (sh >= 63u) {
+        *frac = true;
+        *mag = 0u;
+        return true;
+    }
+    const uint64_t rem = ms & ((1ULL << sh) - 1u);
+    *frac = rem != 0u;
+    const uint32_t sh1 = sh - 1u;
+    const uint64_t half = (rem >> sh1) & 1ULL; /* half away from zero */
+    *mag = (ms >> sh) + half;
+    return *mag < (1ULL << 40);
+}
+
+mc_can_err_t mc_params_check_fixed(uint32_t id, float value, int64_t *fixed)
 {
     const mc_can_param_info_t *info = mc_can_param_info(id);
     if (info == NULL) {
         return MC_CAN_ERR_UNKNOWN_PARAM;
     }
-    if (!isfinite(value)) {
+    uint32_t bits;
+    /* MISRA-DEV-12: IEEE-754 bit pattern of a float (rule 21.15). */
+    // cppcheck-suppress misra-c2012-21.15
+    (void)memcpy(&bits, &value, sizeof bits);
+    if (((bits >> 23) & 0xFFu) == 0xFFu) {
         return MC_CAN_ERR_NONFINITE;
     }
-    if ((value < info->min) || (value > info->max)) {
+    uint64_t mag;
+    bool frac;
+    if (!scaled_magnitude(bits, info->scale, &mag, &frac)) {
         return MC_CAN_ERR_RANGE;
     }
-    if (info->integer && fabsf(value - floorf(value)) > 0.0f) {
+    const int64_t q = ((bits >> 31) != 0u) ? -(int64_t)mag : (int64_t)mag;
+    if ((q < info->qmin) || (q > info->qmax) || (info->integer && frac)) {
         return MC_CAN_ERR_RANGE;
+    }
+    if (fixed != NULL) {
+        *fixed = q;
     }
     return MC_CAN_ERR_NONE;
 }
 
+mc_can_err_t mc_params_check(uint32_t id, float value)
+{
+    return mc_params_check_fixed(id, value, NULL);
+}
+
+/* The fixed value of a checked parameter (a failed check is a broken
+ * contract: the caller keeps only checked values). */
+static int64_t fixed_of(const mc_params_t *p, uint32_t id)
+{
+    int64_t q = 0;
+    const mc_can_err_t e = mc_params_check_fixed(id, p->v[id], &q);
+    MC_ASSERT(e == MC_CAN_ERR_NONE);
+    return q;
+}
+
+#define MC_PQ_REAL(x) (uint32_t)(x)
+#define MC_PQ_SREAL(x) (int32_t)(x)
+#define MC_PQ_UINT(x) (uint32_t)(x)
+#define MC_PARAM_TOQ(k, f, q, s, d, lo, hi, live, unit, doc, id, sym, name) \
+    cfg->q = MC_PQ_##k(fixed_of(p, (id)));
+
+void mc_params_to_fixed(const mc_params_t *p, mcq_config_t *cfg)
+{
+    MC_CONFIG_TABLE(MC_CFG_NO_ROW, MC_PARAM_TOQ)
+}
+
+#define MC_PF_REAL(x, s) ((float)(x) / (float)(s))
+#define MC_PF_SREAL(x, s) ((float)(x) / (float)(s))
+#define MC_PF_UINT(x, s) (uint32_t)(x)
+#define MC_PARAM_TOF(k, f, q, s, d, lo, hi, live, unit, doc, id, sym, name) \
+    cfg->f = MC_PF_##k(fixed_of(p, (id)), s);
+
 void mc_params_to_config(const mc_params_t *p, mc_config_t *cfg)
 {
-    cfg->design_j_kg_m2 = p->v[MC_CAN_P_J_A];
-    cfg->lambda_rad_s = p->v[MC_CAN_P_LAMBDA];
-    cfg->rho_v = p->v[MC_CAN_P_RHO];
-    cfg->gamma_rad_s = p->v[MC_CAN_P_GAMMA];
-    cfg->u_limit_v = p->v[MC_CAN_P_U_LIMIT];
-    cfg->vel_tau_s = p->v[MC_CAN_P_VEL_TAU];
+    MC_CONFIG_TABLE(MC_CFG_NO_ROW, MC_PARAM_TOF)
 }
 
 static void put_u32(uint8_t *b, uint32_t v)

@@ -16,7 +16,9 @@
 
 #include <stdint.h>
 #include "mc_can.h"
+#include "hal_store.h"
 #include "mc_config.h"
+#include "mcq_config.h"
 
 #define MC_PARAMS_MAGIC 0x5250434Du
 #define MC_PARAMS_VERSION 1u
@@ -26,26 +28,28 @@ typedef struct {
     float v[MC_CAN_P_COUNT];    /* indexed by mc_can_param_t */
 } mc_params_t;
 
-typedef struct {
-    /* Read up to len bytes of the stored record into buf; returns the
-     * number read (0 = nothing stored) or -1 on an I/O error. */
-    int32_t (*read)(void *ctx, uint8_t *buf, uint32_t len);
-    /* Replace the stored record; 0 on success, -1 on failure. */
-    int32_t (*write)(void *ctx, const uint8_t *buf, uint32_t len);
-    void *ctx;
-} mc_store_t;
+/* The store is the HAL's (hal_store.h): a port keeps the bytes. */
+typedef hal_store_t mc_store_t;
 
 uint32_t mc_crc32(const uint8_t *buf, uint32_t len);
 
-/* Defaults: the control values of mc_config_default, telemetry off, node
- * MC_CAN_NODE_DEFAULT, command timeout 500 ms, position limit 100 rad. */
+/* The schema defaults of the CAN parameters (mc_config_schema.h). */
 void mc_params_default(mc_params_t *p);
 
 /* MC_CAN_ERR_NONE if value may be given to parameter id: known id, finite,
- * within [min, max], whole where the parameter is an integer. */
+ * within [min, max] once rounded to the fixed unit, whole where the
+ * parameter is an integer. Integer only (the Cortex-M0 image runs it):
+ * value is taken apart as its IEEE-754 bits. On success *fixed (may be
+ * NULL) holds the value in the fixed unit. */
+mc_can_err_t mc_params_check_fixed(uint32_t id, float value, int64_t *fixed);
 mc_can_err_t mc_params_check(uint32_t id, float value);
 
-/* Copy the control parameters into cfg (other cfg fields unchanged). */
+/* Copy the CAN parameters, each rounded to its fixed unit (as checked),
+ * into q; other fields unchanged. Integer only. Values must pass
+ * mc_params_check. */
+void mc_params_to_fixed(const mc_params_t *p, mcq_config_t *q);
+/* The same into the float record: fixed value / scale, so both
+ * arithmetics run the same parameter value. */
 void mc_params_to_config(const mc_params_t *p, mc_config_t *cfg);
 
 /* Serialise p into buf (MC_PARAMS_RECORD_BYTES). */

@@ -1,7 +1,9 @@
 #include "mc_config.h"
 
 #include <math.h>
+#include <stdbool.h>
 #include <stddef.h>
+#include "mcq_config.h"
 
 const char *mc_status_name(mc_status_t st)
 {
@@ -21,125 +23,104 @@ const char *mc_status_name(mc_status_t st)
     }
 }
 
+/* The float value of a schema number: fixed value / scale, folded at
+ * compile time (both exact in float here, so correctly rounded). */
+#define MC_CFG_FV_REAL(v, s) ((float)(v) / (float)(s))
+#define MC_CFG_FV_SREAL(v, s) ((float)(v) / (float)(s))
+#define MC_CFG_FV_UINT(v, s) (v)
+#define MC_CFG_FV_CTRL(v, s) (v)
+#define MC_CFG_FV_TRAJ(v, s) (v)
+
+#define MC_CFG_DEF(k, f, q, s, d, lo, hi, live, unit, doc) .f = MC_CFG_FV_##k(d, s),
+#define MC_CFG_DEF_C(k, f, q, s, d, lo, hi, live, unit, doc, id, sym, name) \
+    MC_CFG_DEF(k, f, q, s, d, lo, hi, live, unit, doc)
+
 void mc_config_default(mc_config_t *cfg)
 {
-    if (cfg == NULL) {
-        return;
+    static const mc_config_t defaults = {MC_CONFIG_TABLE(MC_CFG_DEF, MC_CFG_DEF_C)};
+    if (cfg != NULL) {
+        *cfg = defaults;
     }
-    cfg->design_j_kg_m2 = MC_RH8D_J_KG_M2;
-    cfg->k_nm_per_v = MC_RH8D_K_NM_PER_V;
-    cfg->v_nm_s = MC_RH8D_V_NM_S;
-    cfg->gear_ratio = MC_RH8D_GEAR_RATIO;
-    cfg->xi_nm = MC_RH8D_XI_NM;
-
-    /* lambda: sliding-mode time constant 33 ms, well inside the 1 s move and
-     * far from the sampling limit (lambda*T = 0.03). */
-    cfg->lambda_rad_s = 30.0f;
-    /* rho: about 4x the Coulomb friction seen at the amplifier input
-     * (xi/k = 0.57 V) so the reaching condition holds with margin. */
-    cfg->rho_v = 2.5f;
-    /* gamma: at standstill u_n must beat stiction (0.57 V); this gamma does
-     * so for |e| > 2.8 counts, the resolution the paper's "null steady-state
-     * error" needs. */
-    cfg->gamma_rad_s = 0.02f;
-
-    /* 2 ms low-pass: cuts the 0.07 rad/s quantisation steps of the raw 1 ms
-     * difference by ~3x while adding ~2 ms of lag, far below 1/lambda. */
-    cfg->vel_tau_s = 0.002f;
-
-    cfg->traj_kind = MC_TRAJ_MOVE;
-    cfg->traj_amplitude_rad = 1.0f;
-    cfg->traj_duration_s = 1.0f;
-
-    cfg->enc_counts_per_rev = MC_ENC_COUNTS_PER_REV_DEFAULT;
-    cfg->u_limit_v = MC_U_MAX_V;
-    cfg->ctrl_mode = MC_CTRL_PAPER;
-
-    /* Robust mode, designed at J_a = J (README "Beyond the paper"). */
-    cfg->rob_lambda_rad_s = 40.0f;
-    cfg->rob_k_rad_s = 40.0f;
-    cfg->rob_wo_rad_s = 250.0f;
-    cfg->rob_adapt_rate_1_s = 40.0f;
-    cfg->rob_adapt_u0_v = 0.1f;
-    cfg->rob_adapt_max_1_s = 60.0f;
-    cfg->rob_j0_ratio = 1.0f;
-    cfg->rob_fric_eps_rad_s = 1.0e-6f; /* floor only: lambda x one count rules */
-    cfg->rob_j_ref_kg_m2 = MC_RH8D_J_KG_M2;
-    cfg->rob_tau_per_j_s = 0.002f;
-    cfg->rob_tau_max_s = 0.02f;
-
-    /* PID baseline: 150 rad/s velocity loop, position loop 5x slower. */
-    cfg->pid_pos_kp_1_s = 30.0f;
-    cfg->pid_vel_bw_rad_s = 150.0f;
-    cfg->pid_vel_ti_s = 0.027f;
 }
 
-static int is_pos_finite(float x)
+static bool in_f(float x, float lo, float hi)
 {
-    return isfinite(x) && (x > 0.0f);
+    return (x >= lo) && (x <= hi);
 }
+
+/* Finite check of a real field (0: fine), and its range check. */
+#define MC_CFG_NF_REAL(x) (isfinite(x) ? 0u : 1u)
+#define MC_CFG_NF_SREAL(x) (isfinite(x) ? 0u : 1u)
+#define MC_CFG_NF_UINT(x) 0u
+#define MC_CFG_NF_CTRL(x) 0u
+#define MC_CFG_NF_TRAJ(x) 0u
+#define MC_CFG_OK_REAL(x, s, lo, hi) in_f((x), MC_CFG_FV_REAL(lo, s), MC_CFG_FV_REAL(hi, s))
+#define MC_CFG_OK_SREAL(x, s, lo, hi) in_f((x), MC_CFG_FV_SREAL(lo, s), MC_CFG_FV_SREAL(hi, s))
+#define MC_CFG_OK_UINT(x, s, lo, hi) (mc_cfg_in_u32((x), (lo), (hi)) != 0)
+#define MC_CFG_OK_CTRL(x, s, lo, hi) \
+    (mc_cfg_in_u32((uint32_t)(x), (uint32_t)(lo), (uint32_t)(hi)) != 0)
+#define MC_CFG_OK_TRAJ(x, s, lo, hi) MC_CFG_OK_CTRL(x, s, lo, hi)
+
+#define MC_CFG_NF(k, f, q, s, d, lo, hi, live, unit, doc) nonfinite += MC_CFG_NF_##k(cfg->f);
+#define MC_CFG_NF_C(k, f, q, s, d, lo, hi, live, unit, doc, id, sym, name) \
+    MC_CFG_NF(k, f, q, s, d, lo, hi, live, unit, doc)
+#define MC_CFG_OK(k, f, q, s, d, lo, hi, live, unit, doc) \
+    ok = ok && MC_CFG_OK_##k(cfg->f, s, lo, hi);
+#define MC_CFG_OK_C(k, f, q, s, d, lo, hi, live, unit, doc, id, sym, name) \
+    MC_CFG_OK(k, f, q, s, d, lo, hi, live, unit, doc)
 
 mc_status_t mc_config_validate(const mc_config_t *cfg)
 {
     if (cfg == NULL) {
         return MC_ERR_NULL;
     }
-    const float all[] = {cfg->design_j_kg_m2, cfg->k_nm_per_v, cfg->v_nm_s,
-                         cfg->gear_ratio, cfg->lambda_rad_s, cfg->rho_v,
-                         cfg->gamma_rad_s, cfg->vel_tau_s,
-                         cfg->traj_amplitude_rad, cfg->traj_duration_s,
-                         cfg->u_limit_v, cfg->xi_nm, cfg->rob_lambda_rad_s,
-                         cfg->rob_k_rad_s, cfg->rob_wo_rad_s, cfg->rob_adapt_rate_1_s, cfg->rob_adapt_u0_v,
-                         cfg->rob_adapt_max_1_s, cfg->rob_j0_ratio, cfg->rob_fric_eps_rad_s,
-                         cfg->rob_j_ref_kg_m2, cfg->rob_tau_per_j_s, cfg->rob_tau_max_s,
-                         cfg->pid_pos_kp_1_s, cfg->pid_vel_bw_rad_s, cfg->pid_vel_ti_s};
-    for (size_t i = 0; i < (sizeof(all) / sizeof(all[0])); ++i) {
-        if (!isfinite(all[i])) {
-            return MC_ERR_NONFINITE;
-        }
+    uint32_t nonfinite = 0u;
+    MC_CONFIG_TABLE(MC_CFG_NF, MC_CFG_NF_C)
+    if (nonfinite != 0u) {
+        return MC_ERR_NONFINITE;
     }
-    if (!is_pos_finite(cfg->design_j_kg_m2) || !is_pos_finite(cfg->k_nm_per_v) ||
-        !is_pos_finite(cfg->v_nm_s) || !is_pos_finite(cfg->gear_ratio) ||
-        !is_pos_finite(cfg->lambda_rad_s) || !is_pos_finite(cfg->rho_v) ||
-        !is_pos_finite(cfg->gamma_rad_s)) {
-        return MC_ERR_RANGE;
+    bool ok = true;
+    MC_CONFIG_TABLE(MC_CFG_OK, MC_CFG_OK_C)
+    return ok ? MC_OK : MC_ERR_RANGE;
+}
+
+/* round(x * scale) within [lo, hi]; x is in range (validated), so only
+ * a float limit (the float nearest the decimal one, e.g. 0.1f) can round
+ * one unit past it: that is the limit. */
+static int64_t fx_round(float x, uint32_t scale, int64_t lo, int64_t hi)
+{
+    int64_t v = llround((double)x * (double)scale);
+    if (v < lo) {
+        v = lo;
+    } else if (v > hi) {
+        v = hi;
+    } else {
+        /* inside */
     }
-    if ((cfg->vel_tau_s < 0.0f) || (cfg->vel_tau_s > 1.0f)) {
-        return MC_ERR_RANGE;
+    return v;
+}
+
+#define MC_CFG_FX_REAL(x, s, lo, hi) (uint32_t)fx_round((x), (s), (int64_t)(lo), (int64_t)(hi))
+#define MC_CFG_FX_SREAL(x, s, lo, hi) (int32_t)fx_round((x), (s), (int64_t)(lo), (int64_t)(hi))
+#define MC_CFG_FX_UINT(x, s, lo, hi) (x)
+#define MC_CFG_FX_CTRL(x, s, lo, hi) (x)
+#define MC_CFG_FX_TRAJ(x, s, lo, hi) (x)
+#define MC_CFG_TOQ(k, f, q, s, d, lo, hi, live, unit, doc) \
+    out->q = MC_CFG_FX_##k(in->f, s, lo, hi);
+#define MC_CFG_TOQ_C(k, f, q, s, d, lo, hi, live, unit, doc, id, sym, name) \
+    MC_CFG_TOQ(k, f, q, s, d, lo, hi, live, unit, doc)
+
+mc_status_t mc_config_to_fixed(const mc_config_t *f, struct mcq_config_s *q)
+{
+    if ((f == NULL) || (q == NULL)) {
+        return MC_ERR_NULL;
     }
-    if ((cfg->traj_duration_s < MC_TICK_S) || (cfg->traj_duration_s > 3600.0f) ||
-        (fabsf(cfg->traj_amplitude_rad) > 1000.0f)) {
-        return MC_ERR_RANGE;
+    const mc_status_t st = mc_config_validate(f);
+    if (st != MC_OK) {
+        return st;
     }
-    if ((cfg->enc_counts_per_rev < 4u) || (cfg->enc_counts_per_rev > 100000000u)) {
-        return MC_ERR_RANGE;
-    }
-    if (!(cfg->u_limit_v > 0.0f) || (cfg->u_limit_v > MC_U_MAX_V)) {
-        return MC_ERR_RANGE;
-    }
-    if ((cfg->ctrl_mode != MC_CTRL_PAPER) && (cfg->ctrl_mode != MC_CTRL_ROBUST) &&
-        (cfg->ctrl_mode != MC_CTRL_PID)) {
-        return MC_ERR_RANGE;
-    }
-    if ((cfg->xi_nm < 0.0f) || !is_pos_finite(cfg->rob_lambda_rad_s) ||
-        !is_pos_finite(cfg->rob_k_rad_s) || !is_pos_finite(cfg->rob_j_ref_kg_m2) ||
-        !is_pos_finite(cfg->rob_fric_eps_rad_s) || (cfg->rob_adapt_rate_1_s < 0.0f) || !is_pos_finite(cfg->rob_adapt_u0_v) ||
-        (cfg->rob_adapt_max_1_s < 0.0f) || (cfg->rob_tau_per_j_s < 0.0f) ||
-        (cfg->rob_tau_max_s < 0.0f) || (cfg->rob_tau_max_s > 1.0f) ||
-        !((cfg->rob_j0_ratio >= 0.02f) && (cfg->rob_j0_ratio <= 50.0f))) {
-        return MC_ERR_RANGE;
-    }
-    /* The discrete observer needs wo T < 0.5 (its gains 3 wo T must stay < 1.5). */
-    if (!((cfg->rob_wo_rad_s > 0.0f) && ((cfg->rob_wo_rad_s * MC_TICK_S) <= 0.5f))) {
-        return MC_ERR_RANGE;
-    }
-    if (!is_pos_finite(cfg->pid_pos_kp_1_s) || !is_pos_finite(cfg->pid_vel_bw_rad_s) ||
-        !is_pos_finite(cfg->pid_vel_ti_s) || ((cfg->pid_vel_bw_rad_s * MC_TICK_S) > 1.0f)) {
-        return MC_ERR_RANGE;
-    }
-    if ((cfg->traj_kind != MC_TRAJ_MOVE) && (cfg->traj_kind != MC_TRAJ_SINE) &&
-        (cfg->traj_kind != MC_TRAJ_HOLD)) {
-        return MC_ERR_RANGE;
-    }
-    return MC_OK;
+    const mc_config_t *in = f;
+    mcq_config_t *out = q;
+    MC_CONFIG_TABLE(MC_CFG_TOQ, MC_CFG_TOQ_C)
+    return mcq_config_validate(out);
 }

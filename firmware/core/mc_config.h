@@ -1,18 +1,19 @@
 /*
  * mc_config.h - the one configuration record of the drive.
  *
- * Everything the control pipeline is derived from lives here: the design
- * model of the motor (paper Sec. 5), the sliding-mode tuning (eqs. 6-11),
- * the velocity estimator, the reference trajectory and the output stage.
- * mc_config_default() returns the values documented in README.md
- * ("Parameters and why"); mc_config_validate() rejects anything the
- * pipeline could not run safely with.
+ * Everything the drive is derived from: the design model of the motor
+ * (paper Sec. 5), the sliding-mode tuning (eqs. 6-11), the velocity
+ * estimator, the reference trajectory, the output stage, the robust and
+ * PID modes and the CAN service. The fields, defaults and ranges are the
+ * rows of mc_config_schema.h; this is the float32 view, mcq_config.h the
+ * scaled-integer one.
  */
 #ifndef MC_CONFIG_H
 #define MC_CONFIG_H
 
 #include <stdint.h>
 #include "mc_status.h"
+#include "mc_config_schema.h"
 
 /* Control period: the 1 ms timer tick (paper Sec. 5: T = 1e-3 s). */
 #define MC_TICK_US 1000u
@@ -47,59 +48,36 @@ typedef enum {
     MC_TRAJ_HOLD = 2  /* constant reference */
 } mc_traj_kind_t;
 
+/* Record field types by schema kind (mc_config_schema.h). */
+#define MC_CFG_FT_REAL float
+#define MC_CFG_FT_SREAL float
+#define MC_CFG_FT_UINT uint32_t
+#define MC_CFG_FT_CTRL mc_ctrl_mode_t
+#define MC_CFG_FT_TRAJ mc_traj_kind_t
+#define MC_CFG_FFIELD(k, f, q, s, d, lo, hi, live, unit, doc) MC_CFG_FT_##k f;
+#define MC_CFG_FFIELD_C(k, f, q, s, d, lo, hi, live, unit, doc, id, sym, name) \
+    MC_CFG_FFIELD(k, f, q, s, d, lo, hi, live, unit, doc)
+
+/* The configuration in float32 SI units, one field per schema row, in
+ * table order (units in the names). */
 typedef struct {
-    /* Design model used to build A and B of eq. (2). */
-    float design_j_kg_m2;       /* J_a: the inertia the controller assumes */
-    float k_nm_per_v;           /* k */
-    float v_nm_s;               /* v */
-    float gear_ratio;           /* n */
-
-    float xi_nm;                /* xi: Coulomb friction of the design model */
-
-    /* Sliding-mode tuning (paper mode). */
-    float lambda_rad_s;         /* sliding pole: s = 0 gives e' = -lambda e */
-    float rho_v;                /* switching gain of eq. (11) */
-    float gamma_rad_s;          /* boundary term of eq. (11), units of s */
-
-    /* Velocity estimator: backward difference + first-order low-pass. */
-    float vel_tau_s;            /* low-pass time constant, 0 = raw difference */
-
-    /* Reference trajectory generated in the firmware at 1 ms. */
-    mc_traj_kind_t traj_kind;
-    float traj_amplitude_rad;   /* Theta */
-    float traj_duration_s;      /* move duration, or sine period */
-
-    /* Encoder and output stage. */
-    uint32_t enc_counts_per_rev;
-    float u_limit_v;            /* |u| clamp before the DAC, <= MC_U_MAX_V */
-
-    mc_ctrl_mode_t ctrl_mode;
-
-    /* Robust mode (mc_rsmc.h). */
-    float rob_lambda_rad_s;     /* sliding surface s = e' + lambda e */
-    float rob_k_rad_s;          /* reaching law s' = -K s */
-    float rob_wo_rad_s;         /* observer bandwidth (triple pole) */
-    float rob_adapt_rate_1_s;   /* estimator rate (normalised gradient) */
-    float rob_adapt_u0_v;       /* estimator normalisation floor */
-    float rob_adapt_max_1_s;    /* |d ln J^/dt| limit */
-    float rob_j0_ratio;         /* J^(0) = ratio * J_a */
-    float rob_fric_eps_rad_s;   /* friction feed-forward smoothing */
-    float rob_j_ref_kg_m2;      /* output filter engages above this J^ */
-    float rob_tau_per_j_s;      /* output filter tau per (J^/J_ref - 1) */
-    float rob_tau_max_s;        /* output filter tau limit */
-
-    /* PID baseline (mc_pid.h). */
-    float pid_pos_kp_1_s;       /* position loop: omega_cmd = omega* + kp e */
-    float pid_vel_bw_rad_s;     /* velocity loop bandwidth at J_a */
-    float pid_vel_ti_s;         /* velocity loop integral time */
+    MC_CONFIG_TABLE(MC_CFG_FFIELD, MC_CFG_FFIELD_C)
 } mc_config_t;
 
-/* Defaults: design at J_a = J, tuning of README "Parameters and why". */
+/* Defaults of the schema: design at J_a = J, tuning of README
+ * "Parameters and why". */
 void mc_config_default(mc_config_t *cfg);
 
-/* MC_OK, or the first violated rule: NULL, non-finite, or out of range
- * (J_a, k, v, n, lambda, rho, gamma > 0; tau >= 0; duration >= 1 tick;
- * counts per rev >= 4; 0 < u_limit <= 10 V; known enum values). */
+/* MC_OK, MC_ERR_NULL, MC_ERR_NONFINITE if any real field is NaN or
+ * infinite, else MC_ERR_RANGE for the first field outside its schema
+ * range. The boundary check: the control stages assume a valid record. */
 mc_status_t mc_config_validate(const mc_config_t *cfg);
+
+struct mcq_config_s;
+/* The record in the fixed-point units of mcq_config_t: every real field
+ * rounded to nearest (round(x * scale), in double), the others copied.
+ * MC_OK, MC_ERR_NULL, or the mc_config_validate error, with *q then
+ * unspecified. */
+mc_status_t mc_config_to_fixed(const mc_config_t *f, struct mcq_config_s *q);
 
 #endif /* MC_CONFIG_H */

@@ -33,6 +33,10 @@ mc_status_t mc_supsm_stop(mc_supsm_t *sm)
 
 mc_status_t mc_supsm_disable(mc_supsm_t *sm)
 {
+    if (sm->state == MC_SUP_RAMPING) {
+        sm->state = MC_SUP_FAULT; /* the ramp ends at once; the fault stays latched */
+        return MC_OK;
+    }
     if ((sm->state != MC_SUP_READY) && (sm->state != MC_SUP_RUNNING)) {
         return MC_ERR_STATE;
     }
@@ -58,15 +62,35 @@ void mc_supsm_raise(mc_supsm_t *sm, uint16_t faults)
     }
 }
 
-void mc_supsm_update(mc_supsm_t *sm, uint16_t found)
+void mc_supsm_update(mc_supsm_t *sm, uint16_t found, bool ramp_ok)
 {
+    const uint16_t rampable = MC_FAULT_RAMPABLE;
+    const uint16_t hard = (uint16_t)~rampable;
     sm->present = (uint16_t)(found & (uint16_t)~MC_FAULT_TRANSIENT);
+    if (found == 0u) {
+        return;
+    }
+    const mc_sup_state_t was = sm->state;
     mc_supsm_raise(sm, found);
+    if ((was == MC_SUP_RUNNING) && ramp_ok && ((sm->latched & hard) == 0u)) {
+        sm->state = MC_SUP_RAMPING;
+    } else if ((was == MC_SUP_RAMPING) && ((found & hard) == 0u)) {
+        sm->state = MC_SUP_RAMPING;
+    } else {
+        /* FAULT, as mc_supsm_raise left it */
+    }
+}
+
+void mc_supsm_ramp_done(mc_supsm_t *sm)
+{
+    if (sm->state == MC_SUP_RAMPING) {
+        sm->state = MC_SUP_FAULT;
+    }
 }
 
 bool mc_supsm_amp_allowed(const mc_supsm_t *sm)
 {
-    return sm->state == MC_SUP_RUNNING;
+    return (sm->state == MC_SUP_RUNNING) || (sm->state == MC_SUP_RAMPING);
 }
 
 const char *mc_sup_state_name(mc_sup_state_t st)
@@ -80,6 +104,8 @@ const char *mc_sup_state_name(mc_sup_state_t st)
         return "running";
     case MC_SUP_FAULT:
         return "fault";
+    case MC_SUP_RAMPING:
+        return "ramping";
     default:
         return "unknown";
     }

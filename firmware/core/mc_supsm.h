@@ -9,9 +9,13 @@
  *     DISABLED --enable--> READY --start--> RUNNING --stop--> READY
  *     READY/RUNNING --disable--> DISABLED
  *     any --fault found--> FAULT --clear (no condition present)--> DISABLED
- * The amplifier may be enabled only in RUNNING (mc_supsm_amp_allowed). A
- * fault latches: clearing succeeds only once no fault condition is
- * present in the latest check, otherwise it is refused (MC_ERR_STATE).
+ *     RUNNING --only rampable faults, ramp allowed--> RAMPING
+ *     RAMPING --ramp at 0 V, or a hard fault, or disable--> FAULT
+ * This is the drive's one state: the fault reaction (cut or ramp) is the
+ * transition taken. The amplifier may be on only in RUNNING and RAMPING
+ * (mc_supsm_amp_allowed). A fault latches: clearing succeeds only in
+ * FAULT once no fault condition is present in the latest check, otherwise
+ * it is refused (MC_ERR_STATE).
  */
 #ifndef MC_SUPSM_H
 #define MC_SUPSM_H
@@ -24,7 +28,8 @@ typedef enum {
     MC_SUP_DISABLED = 0,
     MC_SUP_READY = 1,
     MC_SUP_RUNNING = 2,
-    MC_SUP_FAULT = 3
+    MC_SUP_FAULT = 3,
+    MC_SUP_RAMPING = 4  /* fault latched, output ramping to 0 V, then FAULT */
 } mc_sup_state_t;
 
 /* Fault bits (uint16_t mask); mc_sup_fault_name() names each. The CAN
@@ -71,9 +76,13 @@ mc_status_t mc_supsm_disable(mc_supsm_t *sm);
 mc_status_t mc_supsm_clear(mc_supsm_t *sm);
 /* Latch faults (0: nothing happens); any fault moves to FAULT. */
 void mc_supsm_raise(mc_supsm_t *sm, uint16_t faults);
-/* The result of one tick's checks: found latches (FAULT), present is what
- * a clear must wait for (found minus the transient kinds). */
-void mc_supsm_update(mc_supsm_t *sm, uint16_t found);
+/* The result of one tick's checks: found latches, present is what a clear
+ * must wait for (found minus the transient kinds). A fault found while
+ * RUNNING goes to RAMPING if ramp_ok and every latched fault is rampable,
+ * else to FAULT; a hard fault during the ramp goes to FAULT. */
+void mc_supsm_update(mc_supsm_t *sm, uint16_t found, bool ramp_ok);
+/* The fault ramp has reached 0 V: RAMPING -> FAULT (else nothing). */
+void mc_supsm_ramp_done(mc_supsm_t *sm);
 
 bool mc_supsm_amp_allowed(const mc_supsm_t *sm);
 const char *mc_sup_state_name(mc_sup_state_t st);

@@ -22,9 +22,8 @@ mc_status_t mc_traj_start(mc_traj_t *tr, mc_traj_kind_t kind, float theta0_rad,
     tr->kind = kind;
     tr->theta0_rad = theta0_rad;
     tr->amplitude_rad = amplitude_rad;
-    tr->duration_ticks = (uint32_t)lroundf(duration_s / MC_TICK_S);
-    tr->inv_duration_s = 1.0f / ((float)tr->duration_ticks * MC_TICK_S);
-    tr->tick = 0u;
+    mc_traj_clock_start(&tr->clk, (uint32_t)lroundf(duration_s / MC_TICK_S));
+    tr->inv_duration_s = 1.0f / ((float)tr->clk.duration_ticks * MC_TICK_S);
     return MC_OK;
 }
 
@@ -40,19 +39,19 @@ mc_status_t mc_traj_init(mc_traj_t *tr, const mc_config_t *cfg, float theta0_rad
 
 void mc_traj_reset(mc_traj_t *tr)
 {
-    tr->tick = 0u;
+    mc_traj_clock_reset(&tr->clk);
 }
 
 static mc_ref_t quintic(const mc_traj_t *tr)
 {
     mc_ref_t r;
-    if (tr->tick >= tr->duration_ticks) {
+    if (tr->clk.tick >= tr->clk.duration_ticks) {
         r.theta_rad = tr->theta0_rad + tr->amplitude_rad;
         r.omega_rad_s = 0.0f;
         r.alpha_rad_s2 = 0.0f;
         return r;
     }
-    const float x_in = (float)tr->tick / (float)tr->duration_ticks;
+    const float x_in = (float)tr->clk.tick / (float)tr->clk.duration_ticks;
     /* p(x) = 1 - p(1 - x), p'(x) = p'(1 - x), p''(x) = -p''(1 - x): in the
      * second half evaluate at y = 1 - x (exact in float), where the Horner
      * sums do not cancel. Near x = 1 the direct form loses ~15 ulp in p
@@ -110,11 +109,11 @@ static void sincos_turn(uint32_t k, uint32_t n, float *s, float *c)
 static mc_ref_t raised_cosine(const mc_traj_t *tr)
 {
     mc_ref_t r;
-    const uint32_t k = tr->tick % tr->duration_ticks;
+    const uint32_t k = tr->clk.phase_tick; /* tick mod N */
     const float w_rad_s = MC_TWO_PI_F * tr->inv_duration_s;
     float sn;
     float cs;
-    sincos_turn(k, tr->duration_ticks, &sn, &cs);
+    sincos_turn(k, tr->clk.duration_ticks, &sn, &cs);
     const float half_a = 0.5f * tr->amplitude_rad;
     r.theta_rad = tr->theta0_rad + (half_a * (1.0f - cs));
     r.omega_rad_s = half_a * w_rad_s * sn;
@@ -122,7 +121,7 @@ static mc_ref_t raised_cosine(const mc_traj_t *tr)
     return r;
 }
 
-mc_ref_t mc_traj_step(mc_traj_t *tr)
+mc_ref_t mc_traj_ref(const mc_traj_t *tr)
 {
     mc_ref_t r;
     switch (tr->kind) {
@@ -139,19 +138,17 @@ mc_ref_t mc_traj_step(mc_traj_t *tr)
         r.alpha_rad_s2 = 0.0f;
         break;
     }
-    if (tr->tick < UINT32_MAX) {
-        tr->tick++;
-    }
+    return r;
+}
+
+mc_ref_t mc_traj_step(mc_traj_t *tr)
+{
+    const mc_ref_t r = mc_traj_ref(tr);
+    mc_traj_clock_advance(&tr->clk);
     return r;
 }
 
 int mc_traj_done(const mc_traj_t *tr)
 {
-    if (tr->kind == MC_TRAJ_HOLD) {
-        return 1;
-    }
-    if (tr->kind == MC_TRAJ_MOVE) {
-        return (tr->tick >= tr->duration_ticks) ? 1 : 0;
-    }
-    return 0;
+    return mc_traj_clock_done(&tr->clk, tr->kind);
 }

@@ -9,14 +9,16 @@
  * SINE: theta* = theta0 + A (1 - cos(2 pi t / D)) / 2: a sinusoid of
  *       period D between theta0 and theta0 + A that starts at rest.
  * HOLD: theta* = theta0.
- * Time is an integer tick count, so a long run does not accumulate
- * rounding; the sine phase is reduced modulo its period in ticks.
+ * Time is the integer tick count of mc_traj_clock.h (shared with the
+ * fixed-point twin), so a long run does not accumulate rounding; the sine
+ * phase is the clock's tick modulo the period.
  */
 #ifndef MC_TRAJ_H
 #define MC_TRAJ_H
 
 #include <stdint.h>
 #include "mc_config.h"
+#include "mc_traj_clock.h"
 
 typedef struct {
     float theta_rad;
@@ -28,9 +30,8 @@ typedef struct {
     mc_traj_kind_t kind;
     float theta0_rad;
     float amplitude_rad;
-    uint32_t duration_ticks;
     float inv_duration_s;   /* 1/D */
-    uint32_t tick;          /* ticks since start, saturates */
+    mc_traj_clock_t clk;    /* tick, shared with the fixed-point twin */
 } mc_traj_t;
 
 /* Configure from cfg (kind, amplitude, duration) starting at theta0_rad. */
@@ -42,6 +43,9 @@ mc_status_t mc_traj_start(mc_traj_t *tr, mc_traj_kind_t kind, float theta0_rad,
 void mc_traj_reset(mc_traj_t *tr);
 /* Reference at the current tick, then advance one tick. Cannot fail. */
 mc_ref_t mc_traj_step(mc_traj_t *tr);
+/* Reference at the current tick, without advancing (where a new command
+ * starts from). Cannot fail. */
+mc_ref_t mc_traj_ref(const mc_traj_t *tr);
 /* 1 once a MOVE has reached its end (always 0 for SINE, 1 for HOLD). */
 int mc_traj_done(const mc_traj_t *tr);
 

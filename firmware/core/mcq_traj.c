@@ -75,10 +75,8 @@ mc_status_t mcq_traj_start_q16(mcq_traj_t *tr, mc_traj_kind_t kind, int64_t thet
     tr->half_amp_q16 = apply_sign((amp_m + 1u) >> 1, neg);
     tr->vel_gain_q16 = apply_sign(vel_gain, neg);
     tr->acc_gain_q16 = apply_sign(acc_gain, neg);
-    tr->duration_ticks = (uint32_t)n;
+    mc_traj_clock_start(&tr->clk, (uint32_t)n);
     tr->inv_n_q60 = ((1ULL << 60) + (n / 2u)) / n;
-    tr->tick = 0u;
-    tr->phase_tick = 0u;
     tr->x_acc_q60 = 0u;
     tr->ph_acc_q60 = 0u;
     return MC_OK;
@@ -110,8 +108,7 @@ mc_status_t mcq_traj_init(mcq_traj_t *tr, const mcq_config_t *cfg, int32_t theta
 
 void mcq_traj_reset(mcq_traj_t *tr)
 {
-    tr->tick = 0u;
-    tr->phase_tick = 0u;
+    mc_traj_clock_reset(&tr->clk);
     tr->x_acc_q60 = 0u;
     tr->ph_acc_q60 = 0u;
 }
@@ -125,7 +122,7 @@ static int64_t mul_q30(int64_t a, int64_t b_q30)
 static mcq_ref_t quintic(const mcq_traj_t *tr)
 {
     mcq_ref_t r;
-    if (tr->tick >= tr->duration_ticks) {
+    if (tr->clk.tick >= tr->clk.duration_ticks) {
         r.theta_q16 = tr->theta0_q16 + tr->amp_q16;
         r.omega_q8 = 0;
         r.alpha_q4 = 0;
@@ -203,7 +200,7 @@ static mcq_ref_t raised_cosine(const mcq_traj_t *tr)
     return r;
 }
 
-mcq_ref_t mcq_traj_step(mcq_traj_t *tr)
+mcq_ref_t mcq_traj_ref(const mcq_traj_t *tr)
 {
     mcq_ref_t r;
     switch (tr->kind) {
@@ -220,31 +217,32 @@ mcq_ref_t mcq_traj_step(mcq_traj_t *tr)
         r.alpha_q4 = 0;
         break;
     }
-    if (tr->tick < UINT32_MAX) {
-        tr->tick++;
-    }
+    return r;
+}
+
+mcq_ref_t mcq_traj_step(mcq_traj_t *tr)
+{
+    const mcq_ref_t r = mcq_traj_ref(tr);
+    mcq_traj_advance(tr);
+    return r;
+}
+
+void mcq_traj_advance(mcq_traj_t *tr)
+{
+    mc_traj_clock_advance(&tr->clk);
     /* The running sums stay tick inv_n and phase_tick inv_n exactly
      * (x_acc is only read while tick < N). */
-    if (tr->tick < tr->duration_ticks) {
+    if (tr->clk.tick < tr->clk.duration_ticks) {
         tr->x_acc_q60 += tr->inv_n_q60;
     }
-    if ((tr->phase_tick + 1u) >= tr->duration_ticks) {
-        tr->phase_tick = 0u;
+    if (tr->clk.phase_tick == 0u) {
         tr->ph_acc_q60 = 0u;
     } else {
-        tr->phase_tick++;
         tr->ph_acc_q60 += tr->inv_n_q60;
     }
-    return r;
 }
 
 int mcq_traj_done(const mcq_traj_t *tr)
 {
-    if (tr->kind == MC_TRAJ_HOLD) {
-        return 1;
-    }
-    if (tr->kind == MC_TRAJ_MOVE) {
-        return (tr->tick >= tr->duration_ticks) ? 1 : 0;
-    }
-    return 0;
+    return mc_traj_clock_done(&tr->clk, tr->kind);
 }

@@ -36,6 +36,7 @@
 #define MCQ_TRAJ_H
 
 #include <stdint.h>
+#include "mc_traj_clock.h"
 #include "mcq_config.h"
 
 typedef struct {
@@ -51,12 +52,10 @@ typedef struct {
     int64_t half_amp_q16;   /* A/2 */
     int64_t vel_gain_q16;   /* MOVE: A/D; SINE: (A/2)(2 pi / D); counts/s Q16 */
     int64_t acc_gain_q16;   /* MOVE: A/D^2; SINE: (A/2)(2 pi / D)^2; counts/s^2 Q16 */
-    uint32_t duration_ticks;
     uint64_t inv_n_q60;     /* round(2^60 / N) */
-    uint32_t tick;          /* ticks since start, saturates */
-    uint32_t phase_tick;    /* tick mod N */
-    uint64_t x_acc_q60;     /* tick inv_n while tick < N (running sum) */
-    uint64_t ph_acc_q60;    /* phase_tick inv_n (running sum) */
+    mc_traj_clock_t clk;    /* tick and tick mod N, shared with mc_traj */
+    uint64_t x_acc_q60;     /* clk.tick inv_n while tick < N (running sum) */
+    uint64_t ph_acc_q60;    /* clk.phase_tick inv_n (running sum) */
 } mcq_traj_t;
 
 /* Counts Q16 of an angle in micro-radians at cpr counts/rev:
@@ -75,6 +74,11 @@ mc_status_t mcq_traj_start_q16(mcq_traj_t *tr, mc_traj_kind_t kind, int64_t thet
 void mcq_traj_reset(mcq_traj_t *tr);
 /* Reference at the current tick, then advance one tick. Cannot fail. */
 mcq_ref_t mcq_traj_step(mcq_traj_t *tr);
+/* Reference at the current tick, without advancing. Cannot fail. */
+mcq_ref_t mcq_traj_ref(const mcq_traj_t *tr);
+/* One tick on: the clock and the running sums of x and the phase (call
+ * this, never mc_traj_clock_advance on tr->clk alone). Cannot fail. */
+void mcq_traj_advance(mcq_traj_t *tr);
 int mcq_traj_done(const mcq_traj_t *tr);
 
 #endif /* MCQ_TRAJ_H */

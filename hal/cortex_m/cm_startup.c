@@ -12,6 +12,7 @@
 #include <stdint.h>
 
 #include "cm_startup.h"
+#include "mc_assert.h"
 
 /* Section bounds defined by cm_sections.ld; the leading underscore is the
  * GNU ld convention for linker-script symbols (reserved for the
@@ -44,6 +45,16 @@ void cm_default_handler(void)
     for (;;) {
         __asm volatile("" ::: "memory");
     }
+}
+
+/* A broken contract (MC_ASSERT, firmware/core/mc_assert.h) on a target:
+ * the port's safe state (0 V, amplifier off), then halt; the watchdog, if
+ * the port runs one, resets the MCU. */
+void mc_assert_failed(const char *file, int line)
+{
+    (void)file;
+    (void)line;
+    cm_default_handler();
 }
 
 

@@ -206,3 +206,4 @@ bool hal_host_can_take(hal_can_frame_t *frame)
 {
     return (frame != NULL) && queue_pop(&hw.can_tx, frame);
 }
+

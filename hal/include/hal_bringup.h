@@ -1,8 +1,9 @@
 /*
  * hal_bringup.h - what a board port shows without a debugger
  * (docs/bringup.md): a one-line boot report (serial console and a CAN boot
- * frame) and the drive state on a LED. Optional for a port; the stm32f4
- * port implements it, firmware/app/mc_main.c calls it on the float image.
+ * frame) and the drive state on a LED. Every port that links
+ * firmware/app/mc_main.c implements it (stm32f4 fully; the template port
+ * with empty bodies to fill in).
  */
 #ifndef HAL_BRINGUP_H
 #define HAL_BRINGUP_H

@@ -3,11 +3,10 @@
 #include <stddef.h>
 
 #include "cm_startup.h"
-#include "encoder.h"
 #include "hal_main.h"
 
-/* The PIL board on ARMv6-M: the same loop as hal_qemu_mps2.c (encoder
- * model -> tick -> observer -> plant step, all inside the SysTick handler),
+/* The PIL board on ARMv6-M: the same loop as hal_qemu_mps2.c (board
+ * encoder -> tick -> observer -> board apply, all inside the SysTick handler),
  * on the nRF51's 16 MHz clock. The nRF51 peripherals are not used: SysTick
  * is part of the ARMv6-M core (the Cortex-M0 of the nRF51 implements it).
  * ARMv6-M ARM B3.3 (SysTick) and B3.2.4 (ICSR, SHPR3: word access only). */
@@ -25,8 +24,7 @@
 #define DAC_CODE_ZERO 0x8000u
 
 typedef struct {
-    plant_t plant;
-    encoder_t enc;
+    const hal_qemu_board_t *board;
     hal_tick_fn_t tick_fn;
     void *tick_ctx;
     hal_tick_fn_t obs_fn;
@@ -50,19 +48,20 @@ void cm_early_init(void)
     /* nothing to enable: no FPU, and the reset clock (16 MHz) is the one */
 }
 
-int hal_qemu_setup(const plant_params_t *pp, uint32_t counts_per_rev)
+void hal_qemu_set_board(const hal_qemu_board_t *b)
 {
-    if (plant_init(&hal_q.plant, pp) != 0) {
-        return -1;
-    }
-    return encoder_init(&hal_q.enc, counts_per_rev, 0.0, 1u);
+    hal_q.board = b;
 }
 
 hal_status_t hal_init(void)
 {
     hal_q.dac_code = DAC_CODE_ZERO;
     hal_q.amp_on = false;
-    hal_q.counts = encoder_read(&hal_q.enc, hal_q.plant.theta_rad);
+    if ((hal_q.board == NULL) || (hal_q.board->encoder == NULL) ||
+        (hal_q.board->apply == NULL)) {
+        return HAL_ERR_PARAM;
+    }
+    hal_q.counts = hal_q.board->encoder(hal_q.board->ctx);
     return HAL_OK;
 }
 
@@ -74,6 +73,13 @@ int32_t hal_enc_read_counts(void)
 void hal_dac_write_code(uint16_t code)
 {
     hal_q.dac_code = hal_q.amp_on ? code : (uint16_t)DAC_CODE_ZERO;
+}
+
+hal_status_t hal_dac_test_hold(uint16_t code)
+{
+    /* The PIL plant only sees the drive's own output: no test output. */
+    (void)code;
+    return hal_q.amp_on ? HAL_ERR_BUSY : HAL_OK;
 }
 
 void hal_amp_enable(bool on)
@@ -166,16 +172,6 @@ int hal_qemu_done(void)
     return ((hal_q.tick_limit != 0u) && (hal_q.ticks >= hal_q.tick_limit)) ? 1 : 0;
 }
 
-double hal_qemu_plant_theta_rad(void)
-{
-    return hal_q.plant.theta_rad;
-}
-
-double hal_qemu_encoder_rad_per_count(void)
-{
-    return hal_q.enc.rad_per_count;
-}
-
 uint32_t hal_qemu_systick_now(void)
 {
     return SYST_CVR;
@@ -196,7 +192,8 @@ void SysTick_Handler(void)
     if (hal_q.tick_fn == NULL) {
         return;
     }
-    hal_q.counts = encoder_read(&hal_q.enc, hal_q.plant.theta_rad);
+    const hal_qemu_board_t *b = hal_q.board;
+    hal_q.counts = b->encoder(b->ctx);
     hal_q.tick_fn(hal_q.tick_ctx);
     if (hal_q.obs_fn != NULL) {
         hal_q.obs_fn(hal_q.obs_ctx);
@@ -205,7 +202,7 @@ void SysTick_Handler(void)
      * double alike, so identical to mc_out_dac_volts() on the host. */
     const double u_v =
         hal_q.amp_on ? ((double)hal_q.dac_code - 32768.0) * (20.0 / 65536.0) : 0.0;
-    plant_step(&hal_q.plant, u_v, 1.0e-3);
+    b->apply(b->ctx, u_v, 1.0e-3);
     hal_q.time_us += 1000u;
     hal_q.ticks++;
     if ((SCB_ICSR & SCB_ICSR_PENDSTSET) != 0u) {

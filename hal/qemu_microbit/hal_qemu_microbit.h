@@ -1,17 +1,17 @@
 /*
  * hal_qemu_microbit.h - the PIL port on QEMU's microbit machine (BBC
  * micro:bit, nRF51822: Cortex-M0, ARMv6-M, no FPU, no divide, 16 KiB RAM),
- * whose "hardware" is the RH-8D plant model of host_sim/plant compiled into
- * the image, exactly as on the mps2 boards (hal_qemu_mps2.h has the loop).
- * The test-bench functions are the same as hal_qemu_mps2.h's, so the one
- * harness (hal/qemu_mps2/pil_main.c) drives either board.
+ * whose "hardware" is the board the image plugs in (hal_qemu_board_t: the
+ * PIL harness's RH-8D plant library), exactly as on the mps2 boards
+ * (hal_qemu_mps2.h has the loop). The test-bench functions are the same as
+ * hal_qemu_mps2.h's, so the one harness (tests/pil/target/pil_main.c)
+ * drives either board.
  */
 #ifndef HAL_QEMU_MICROBIT_H
 #define HAL_QEMU_MICROBIT_H
 
 #include <stdint.h>
 #include "hal.h"
-#include "rh8d_plant.h"
 
 /* SysTick counts the processor clock, 16 MHz on the nRF51 (nRF51822
  * Product Specification v3.1, 16 MHz HFCLK; QEMU hw/arm/nrf51_soc.c
@@ -27,8 +27,17 @@
  * icount shift 0, so 64 repetitions resolve one instruction. */
 #define HAL_QEMU_BENCH_REPS 64u
 
-/* Before hal_init: plant parameters and encoder resolution. 0 or -1. */
-int hal_qemu_setup(const plant_params_t *pp, uint32_t counts_per_rev);
+/* The hardware behind the port's encoder and DAC (as hal_qemu_mps2.h). */
+typedef struct {
+    /* The encoder count now (read at hal_init and at each tick's start). */
+    int32_t (*encoder)(void *ctx);
+    /* The amplifier output u_v (0 when disabled) held for dt_s. */
+    void (*apply)(void *ctx, double u_v, double dt_s);
+    void *ctx;
+} hal_qemu_board_t;
+
+/* Before hal_init; b must stay valid. */
+void hal_qemu_set_board(const hal_qemu_board_t *b);
 
 /* Called after every tick, before the plant step; NULL for none. */
 void hal_qemu_set_observer(hal_tick_fn_t fn, void *ctx);
@@ -39,9 +48,6 @@ void hal_qemu_set_tick_limit(uint32_t ticks);
 /* Ticks run so far, and whether the tick limit has been reached. */
 uint32_t hal_qemu_ticks(void);
 int hal_qemu_done(void);
-
-double hal_qemu_plant_theta_rad(void);
-double hal_qemu_encoder_rad_per_count(void);
 
 /* SysTick current value (counts down at HAL_QEMU_SYSCLK_HZ from the
  * reload value) and the elapsed processor clocks between two readings

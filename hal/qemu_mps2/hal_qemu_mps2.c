@@ -3,7 +3,6 @@
 #include <stddef.h>
 
 #include "cm_startup.h"
-#include "encoder.h"
 #include "hal_main.h"
 
 /* ARMv7-M ARM B3.3 (SysTick) and B3.2.4 (ICSR). */
@@ -22,8 +21,7 @@
 #define DAC_CODE_ZERO 0x8000u
 
 typedef struct {
-    plant_t plant;
-    encoder_t enc;
+    const hal_qemu_board_t *board;
     hal_tick_fn_t tick_fn;
     void *tick_ctx;
     hal_tick_fn_t obs_fn;
@@ -50,19 +48,20 @@ void cm_early_init(void)
 #endif
 }
 
-int hal_qemu_setup(const plant_params_t *pp, uint32_t counts_per_rev)
+void hal_qemu_set_board(const hal_qemu_board_t *b)
 {
-    if (plant_init(&hal_q.plant, pp) != 0) {
-        return -1;
-    }
-    return encoder_init(&hal_q.enc, counts_per_rev, 0.0, 1u);
+    hal_q.board = b;
 }
 
 hal_status_t hal_init(void)
 {
     hal_q.dac_code = DAC_CODE_ZERO;
     hal_q.amp_on = false;
-    hal_q.counts = encoder_read(&hal_q.enc, hal_q.plant.theta_rad);
+    if ((hal_q.board == NULL) || (hal_q.board->encoder == NULL) ||
+        (hal_q.board->apply == NULL)) {
+        return HAL_ERR_PARAM;
+    }
+    hal_q.counts = hal_q.board->encoder(hal_q.board->ctx);
     return HAL_OK;
 }
 
@@ -173,16 +172,6 @@ int hal_qemu_done(void)
     return ((hal_q.tick_limit != 0u) && (hal_q.ticks >= hal_q.tick_limit)) ? 1 : 0;
 }
 
-double hal_qemu_plant_theta_rad(void)
-{
-    return hal_q.plant.theta_rad;
-}
-
-double hal_qemu_encoder_rad_per_count(void)
-{
-    return hal_q.enc.rad_per_count;
-}
-
 uint32_t hal_qemu_systick_now(void)
 {
     return SYST_CVR;
@@ -203,7 +192,8 @@ void SysTick_Handler(void)
     if (hal_q.tick_fn == NULL) {
         return;
     }
-    hal_q.counts = encoder_read(&hal_q.enc, hal_q.plant.theta_rad);
+    const hal_qemu_board_t *b = hal_q.board;
+    hal_q.counts = b->encoder(b->ctx);
     hal_q.tick_fn(hal_q.tick_ctx);
     if (hal_q.obs_fn != NULL) {
         hal_q.obs_fn(hal_q.obs_ctx);
@@ -212,7 +202,7 @@ void SysTick_Handler(void)
      * double alike, so identical to mc_out_dac_volts() on the host. */
     const double u_v =
         hal_q.amp_on ? ((double)hal_q.dac_code - 32768.0) * (20.0 / 65536.0) : 0.0;
-    plant_step(&hal_q.plant, u_v, 1.0e-3);
+    b->apply(b->ctx, u_v, 1.0e-3);
     hal_q.time_us += 1000u;
     hal_q.ticks++;
     if ((SCB_ICSR & SCB_ICSR_PENDSTSET) != 0u) {

@@ -1,28 +1,37 @@
 /*
- * hal_qemu_mps2.h - the PIL port: hal.h on QEMU's mps2-an385 (Cortex-M3)
- * and mps2-an386 (Cortex-M4F) boards, whose "hardware" is the RH-8D plant
- * model of host_sim/plant compiled into the image.
+ * hal_qemu_mps2.h - the QEMU port: hal.h on QEMU's mps2-an385 (Cortex-M3)
+ * and mps2-an386 (Cortex-M4F) boards. The boards have no motor, so the
+ * port's encoder and amplifier are a "board" the image supplies
+ * (hal_qemu_board_t): the PIL harness (tests/pil/target/pil_main.c) plugs
+ * in the RH-8D plant library; the port itself knows no plant.
  *
  * Each SysTick interrupt (1 ms of the 25 MHz processor clock) runs one step
- * of the same loop as host_sim/src/sim.c:
- *     encoder counts <- encoder model(plant angle)
- *     registered tick (the firmware's mc_app_tick, or a wrapper)
- *     observer (metrics; sees the plant angle before the step)
- *     plant step over 1 ms with the DAC voltage held (0 V if disabled)
- * Test-bench functions below configure the plant and read its state.
+ * of the same loop as host_sim:
+ *     encoder counts <- board encoder
+ *     registered tick (the firmware's mc_drive_tick, or a wrapper)
+ *     observer (metrics; sees the board before it moves)
+ *     board moves 1 ms with the DAC voltage held (0 V if disabled)
  */
 #ifndef HAL_QEMU_MPS2_H
 #define HAL_QEMU_MPS2_H
 
 #include <stdint.h>
 #include "hal.h"
-#include "rh8d_plant.h"
 
 /* Processor clock of both boards in QEMU (hw/arm/mps2.c: 25 MHz). */
 #define HAL_QEMU_SYSCLK_HZ 25000000u
 
-/* Before hal_init: plant parameters and encoder resolution. 0 or -1. */
-int hal_qemu_setup(const plant_params_t *pp, uint32_t counts_per_rev);
+/* The hardware behind the port's encoder and DAC. */
+typedef struct {
+    /* The encoder count now (read at hal_init and at each tick's start). */
+    int32_t (*encoder)(void *ctx);
+    /* The amplifier output u_v (0 when disabled) held for dt_s. */
+    void (*apply)(void *ctx, double u_v, double dt_s);
+    void *ctx;
+} hal_qemu_board_t;
+
+/* Before hal_init; b must stay valid. */
+void hal_qemu_set_board(const hal_qemu_board_t *b);
 
 /* Called after every tick, before the plant step; NULL for none. */
 void hal_qemu_set_observer(hal_tick_fn_t fn, void *ctx);
@@ -34,8 +43,6 @@ void hal_qemu_set_tick_limit(uint32_t ticks);
 uint32_t hal_qemu_ticks(void);
 int hal_qemu_done(void);
 
-double hal_qemu_plant_theta_rad(void);
-double hal_qemu_encoder_rad_per_count(void);
 
 /* SysTick current value (counts down at HAL_QEMU_SYSCLK_HZ from the
  * reload value) and the elapsed processor clocks between two readings

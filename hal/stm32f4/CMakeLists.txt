@@ -8,6 +8,7 @@ list(TRANSFORM STM32F4_PORT_SOURCES PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/)
 set(STM32F4_PORT_SOURCES ${STM32F4_PORT_SOURCES} PARENT_SCOPE)
 add_library(hal_port STATIC ${STM32F4_PORT_SOURCES} vectors_stm32f446.c)
 target_include_directories(hal_port PUBLIC . PRIVATE ${PROJECT_SOURCE_DIR}/hal/cortex_m)
+# mc_can: the boot frame (mc_can_enc_boot) of the boot report.
 target_link_libraries(hal_port PUBLIC hal_api mc_can)
 target_compile_options(hal_port PRIVATE ${MC_FW_WARNINGS})
 target_compile_definitions(hal_port PRIVATE ${MC_FW_VERSION_DEFS})

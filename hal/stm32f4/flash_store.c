@@ -191,7 +191,7 @@ static int32_t fs_write(void *ctx, const uint8_t *buf, uint32_t len)
     return ok ? 0 : -1;
 }
 
-void flash_store_init(flash_store_t *fs, mc_store_t *st, const flash_store_hw_t *hw)
+void flash_store_init(flash_store_t *fs, hal_store_t *st, const flash_store_hw_t *hw)
 {
     fs->hw = *hw;
     fs->last_sr = 0u;

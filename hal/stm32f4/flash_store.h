@@ -1,5 +1,5 @@
 /*
- * flash_store.h - the parameter record (mc_store_t, firmware/can/mc_params.h)
+ * flash_store.h - the parameter record store (hal_store_t, hal/include/hal_store.h)
  * in two sectors of the STM32F446's main flash, register level (RM0390
  * "Embedded flash memory interface"), so that a save cut short by a reset
  * never loses the record saved before it.
@@ -38,7 +38,7 @@
 
 #include <stdbool.h>
 #include <stdint.h>
-#include "mc_params.h"
+#include "hal_store.h"
 
 /* STM32F446 data sheet DS10693, flash programming characteristics, x32:
  * word program max 100 us, 16 KiB sector erase max 500 ms. Twice that. */
@@ -76,6 +76,6 @@ typedef struct {
 } flash_store_t;
 
 /* Bind fs to hw and fill st with read/write on it (st->ctx = fs). */
-void flash_store_init(flash_store_t *fs, mc_store_t *st, const flash_store_hw_t *hw);
+void flash_store_init(flash_store_t *fs, hal_store_t *st, const flash_store_hw_t *hw);
 
 #endif /* FLASH_STORE_H */

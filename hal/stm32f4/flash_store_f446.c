@@ -124,10 +124,10 @@ static uint32_t f446_wait(void *hw, uint32_t timeout_us)
     return sr;
 }
 
-const mc_store_t *hal_param_store(void)
+const hal_store_t *hal_param_store(void)
 {
     static flash_store_t f446_fs;
-    static mc_store_t f446_store;
+    static hal_store_t f446_store;
     if (f446_store.read == NULL) {
         const flash_store_hw_t hw = {
             .rd = f446_rd,

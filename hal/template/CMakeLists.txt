@@ -10,4 +10,4 @@ target_compile_options(hal_port PRIVATE ${MC_FW_WARNINGS})
 mc_add_image(mc_template
     LINKER_SCRIPT ${CMAKE_CURRENT_SOURCE_DIR}/template.ld
     SOURCES ${PROJECT_SOURCE_DIR}/firmware/app/mc_main.c
-    LIBS mc_drive hal_port)
+    LIBS mc_drive mc_app_can hal_port)

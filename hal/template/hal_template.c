@@ -16,7 +16,9 @@
 
 #include "cm_startup.h"
 #include "hal.h"
+#include "hal_bringup.h"
 #include "hal_main.h"
+#include "hal_store.h"
 
 typedef struct {
     hal_tick_fn_t tick_fn;
@@ -72,6 +74,20 @@ hal_status_t hal_dac_test_hold(uint16_t code)
     hal_tpl.dac_test = (code != 0x8000u);
     hal_tpl.dac_code = code;
     return HAL_OK;
+}
+
+void hal_boot_report(uint32_t node, uint32_t param_src)
+{
+    /* A real port prints the boot line and sends the CAN boot frame
+     * (hal/stm32f4/hal_stm32f4.c); this template board has neither. */
+    (void)node;
+    (void)param_src;
+}
+
+void hal_show_state(uint32_t state)
+{
+    /* A real port shows the drive state on a LED. */
+    (void)state;
 }
 
 void hal_amp_enable(bool on)
@@ -141,6 +157,32 @@ bool hal_can_recv(hal_can_frame_t *frame)
      * single consumer, so no lock is needed). */
     (void)frame;
     return false;
+}
+
+/* The parameter store (hal_store.h): a port with flash keeps one record
+ * in a sector (hal/stm32f4/flash_store.h shows how). The template stores
+ * nothing: reads find no record (the drive boots on the schema defaults),
+ * writes fail (SAVE is answered ERROR storage). */
+static int32_t tpl_store_read(void *ctx, uint8_t *buf, uint32_t len)
+{
+    (void)ctx;
+    (void)buf;
+    (void)len;
+    return 0;
+}
+
+static int32_t tpl_store_write(void *ctx, const uint8_t *buf, uint32_t len)
+{
+    (void)ctx;
+    (void)buf;
+    (void)len;
+    return -1;
+}
+
+const hal_store_t *hal_param_store(void)
+{
+    static const hal_store_t tpl_store = {tpl_store_read, tpl_store_write, NULL};
+    return &tpl_store;
 }
 
 /* The tick interrupt handler: clear the timer flag, run the tick, feed the

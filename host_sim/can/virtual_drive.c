@@ -1,11 +1,11 @@
 /*
- * virtual_drive - the drive firmware (mc_app + mc_app_can) built for the
+ * virtual_drive - the drive firmware (mc_drive + mc_app_can) built for the
  * host on the HIL-over-CAN port, as its own process. Each HIL_ENC frame
  * from the plant (host_sim hil) is the tick interrupt: the port sets the
  * encoder, runs the tick and answers with the HIL_DAC frame. Commands from
  * tools arrive on the same bus.
  *
- * usage: virtual_drive --can IFACE [--node N] [--store FILE]
+ * usage: virtual_drive --can IFACE [--node N] [--store FILE] [--arith float|fixed]
  *                      [--idle-exit S] [--max-s S]
  * Exits 0 after --idle-exit seconds (default 10) without any frame, or
  * after --max-s seconds (default 600) in any case; 1 on a transport error,
@@ -74,12 +74,21 @@ int main(int argc, char **argv)
     double node_d = 1.0;
     double idle_s = 10.0;
     double max_s = 600.0;
+    mc_arith_t arith = MC_ARITH_FLOAT;
     for (int i = 1; i < argc; ++i) {
         const char *a = argv[i];
         const char *v = (i + 1 < argc) ? argv[i + 1] : NULL;
         int rc = 0;
         if (strcmp(a, "--can") == 0 && v != NULL) {
             iface = v;
+        } else if (strcmp(a, "--arith") == 0) {
+            ++i; /* value checked below */
+            if (v == NULL || (strcmp(v, "float") != 0 && strcmp(v, "fixed") != 0)) {
+                fprintf(stderr, "virtual_drive: --arith must be float or fixed\n");
+                return 2;
+            }
+            arith = (strcmp(v, "fixed") == 0) ? MC_ARITH_FIXED : MC_ARITH_FLOAT;
+            continue;
         } else if (strcmp(a, "--store") == 0 && v != NULL) {
             store_path = v;
         } else if (strcmp(a, "--node") == 0) {
@@ -90,7 +99,7 @@ int main(int argc, char **argv)
             rc = parse_pos(a, v, 0.1, 86400.0, &max_s);
         } else {
             fprintf(stderr, "usage: virtual_drive --can IFACE [--node N] [--store FILE] "
-                            "[--idle-exit S] [--max-s S]\n");
+                            "[--arith float|fixed] [--idle-exit S] [--max-s S]\n");
             return 2;
         }
         if (rc != 0) {
@@ -118,14 +127,14 @@ int main(int argc, char **argv)
         store_file_init(&sf, &store, store_path);
         stp = &store;
     }
-    static mc_app_t app;
+    static mc_drive_t drive;
     static mc_app_can_t ac;
-    mc_config_t cfg;
-    mc_config_default(&cfg);
+    static mc_drive_cfg_t cfg;
+    mc_drive_cfg_default(&cfg, arith);
     /* The HIL node is the boot node id (the parameter wins if stored). */
     hal_can_hil_setup(&bus, (uint32_t)node_d);
     (void)hal_init();
-    if (mc_app_can_init(&ac, &app, &cfg, stp) != MC_OK) {
+    if (mc_app_can_init(&ac, &drive, &cfg, stp) != MC_OK) {
         fprintf(stderr, "virtual_drive: application init failed\n");
         return 1;
     }
@@ -166,6 +175,8 @@ int main(int argc, char **argv)
             t_last = mono_s();
             if (hal_can_hil_on_frame(&f) == HAL_CAN_HIL_ENCODER) {
                 (void)hal_can_hil_fire_tick();
+                /* The firmware's main loop runs after every tick (WFI). */
+                mc_app_can_background(&ac);
             }
         }
         mc_app_can_background(&ac);

@@ -16,7 +16,7 @@
 
 typedef enum { SIM_VARY_DESIGN = 0, SIM_VARY_PAYLOAD = 1 } sim_vary_t;
 typedef enum { SIM_TRAJ_MOVE = 0, SIM_TRAJ_SINE = 1, SIM_TRAJ_MULTI = 2 } sim_traj_t;
-/* Which controller pipeline runs: mc_app (float32) or mcq_app (integer). */
+/* Which arithmetic the drive runs: float32 (mc_pipe) or integer (mcq_pipe). */
 typedef enum { SIM_ARITH_FLOAT = 0, SIM_ARITH_FIXED = 1 } sim_arith_t;
 
 /* Which plant terms a run uses by default (host_sim/src/plant_model.c):

@@ -6,57 +6,10 @@
 #include "mc_status.h"
 #include "sim_internal.h"
 
-/* round(x * scale) into [lo, hi]; -1 if not finite or outside. */
-static int to_u32(double x, double scale, uint32_t lo, uint32_t hi, uint32_t *out)
-{
-    const double v = x * scale;
-    if (!isfinite(v) || v < (double)lo - 0.5 || v > (double)hi + 0.5) {
-        return -1;
-    }
-    *out = (uint32_t)llround(v);
-    return 0;
-}
-
 int sim_config_to_fixed(const mc_config_t *f, mcq_config_t *q)
 {
-    mcq_config_default(q);
-    int rc = 0;
-    rc |= to_u32((double)f->design_j_kg_m2, 1e9, 1u, 100000000u, &q->design_j_nkgm2);
-    rc |= to_u32((double)f->k_nm_per_v, 1e6, 1u, 100000000u, &q->k_unm_per_v);
-    rc |= to_u32((double)f->v_nm_s, 1e9, 1u, 1000000000u, &q->v_nnms);
-    rc |= to_u32((double)f->gear_ratio, 1e3, 1000u, 1000000u, &q->gear_ratio_milli);
-    rc |= to_u32((double)f->lambda_rad_s, 1e3, 1u, 2000000u, &q->lambda_mrad_s);
-    rc |= to_u32((double)f->rho_v, 1e3, 1u, 100000u, &q->rho_mv);
-    rc |= to_u32((double)f->gamma_rad_s, 1e6, 1u, 10000000u, &q->gamma_urad_s);
-    rc |= to_u32((double)f->vel_tau_s, 1e6, 0u, 1000000u, &q->vel_tau_us);
-    rc |= to_u32((double)f->traj_duration_s, 1e3, 1u, 3600000u, &q->traj_duration_ms);
-    rc |= to_u32((double)f->u_limit_v, 1e3, 1u, 10000u, &q->u_limit_mv);
-    const double a = (double)f->traj_amplitude_rad * 1e6;
-    if (!isfinite(a) || fabs(a) > 1e9) {
-        rc = -1;
-    } else {
-        q->traj_amplitude_urad = (int32_t)llround(a);
-    }
-    rc |= to_u32((double)f->pid_pos_kp_1_s, 1e3, 1u, 10000000u, &q->pid_pos_kp_milli_1_s);
-    rc |= to_u32((double)f->pid_vel_bw_rad_s, 1e3, 1u, 1000000u, &q->pid_vel_bw_mrad_s);
-    rc |= to_u32((double)f->pid_vel_ti_s, 1e6, 1000u, 100000000u, &q->pid_vel_ti_us);
-    rc |= to_u32((double)f->xi_nm, 1e6, 0u, 100000000u, &q->xi_unm);
-    rc |= to_u32((double)f->rob_lambda_rad_s, 1e3, 1u, 2000000u, &q->rob_lambda_mrad_s);
-    rc |= to_u32((double)f->rob_k_rad_s, 1e3, 1u, 2000000u, &q->rob_k_mrad_s);
-    rc |= to_u32((double)f->rob_wo_rad_s, 1e3, 1u, 500000u, &q->rob_wo_mrad_s);
-    rc |= to_u32((double)f->rob_adapt_rate_1_s, 1e3, 0u, 1000000u, &q->rob_adapt_rate_milli_1_s);
-    rc |= to_u32((double)f->rob_adapt_u0_v, 1e3, 1u, 100000u, &q->rob_adapt_u0_mv);
-    rc |= to_u32((double)f->rob_adapt_max_1_s, 1e3, 0u, 1000000u,
-                 &q->rob_adapt_max_milli_1_s);
-    rc |= to_u32((double)f->rob_j0_ratio, 1e6, 20000u, 50000000u, &q->rob_j0_ratio_ppm);
-    rc |= to_u32((double)f->rob_fric_eps_rad_s, 1e6, 1u, 10000000u, &q->rob_fric_eps_urad_s);
-    rc |= to_u32((double)f->rob_j_ref_kg_m2, 1e9, 1u, 100000000u, &q->rob_j_ref_nkgm2);
-    rc |= to_u32((double)f->rob_tau_per_j_s, 1e6, 0u, 1000000u, &q->rob_tau_per_j_us);
-    rc |= to_u32((double)f->rob_tau_max_s, 1e6, 0u, 1000000u, &q->rob_tau_max_us);
-    q->traj_kind = f->traj_kind;
-    q->enc_counts_per_rev = f->enc_counts_per_rev;
-    q->ctrl_mode = f->ctrl_mode;
-    return (rc != 0 || mcq_config_validate(q) != MC_OK) ? -1 : 0;
+    /* The schema's conversion (mc_config_schema.h): round to nearest. */
+    return (mc_config_to_fixed(f, q) == MC_OK) ? 0 : -1;
 }
 
 /* Validate the options and build the configuration of both paths. */

@@ -5,49 +5,40 @@
 #include "sim_internal.h"
 
 mc_status_t sim_drive_init(sim_drive_t *d, sim_arith_t arith, const mc_config_t *cfg,
-                              const mcq_config_t *qcfg)
+                           const mcq_config_t *qcfg)
 {
     d->arith = arith;
     d->rad_per_count = 2.0 * SIM_PI / (double)cfg->enc_counts_per_rev;
-    return (arith == SIM_ARITH_FIXED) ? mcq_app_init(&d->q, qcfg) : mc_app_init(&d->f, cfg);
+    static mc_drive_cfg_t c; /* 300 bytes; one set-up at a time */
+    c.arith = (arith == SIM_ARITH_FIXED) ? MC_ARITH_FIXED : MC_ARITH_FLOAT;
+    c.f = *cfg;
+    c.q = *qcfg;
+    return mc_drive_init(&d->d, &c);
 }
 
 mc_status_t sim_drive_start(sim_drive_t *d)
 {
-    return (d->arith == SIM_ARITH_FIXED) ? mcq_app_start(&d->q) : mc_app_start(&d->f);
+    return mc_drive_start(&d->d);
 }
-
-
-
-
-
-
 
 void sim_drive_set_cmd_timeout(sim_drive_t *d, uint32_t ticks)
 {
-    if (d->arith == SIM_ARITH_FIXED) {
-        mcq_sup_limits_t l = d->q.sup.lim;
-        l.cmd_timeout_ticks = ticks;
-        (void)mcq_app_set_sup_limits(&d->q, &l);
-    } else {
-        mc_sup_limits_t l = d->f.sup.lim;
-        l.cmd_timeout_ticks = ticks;
-        (void)mc_app_set_sup_limits(&d->f, &l);
-    }
+    mc_drive_set_cmd_timeout(&d->d, ticks);
 }
 
 /* A new move from where the reference stands (as a CAN move command
  * would start it), to target_rad in dur_s. */
 void sim_drive_segment(sim_drive_t *d, uint32_t k, double target_rad, double dur_s)
 {
+    mc_kernel_t *kn = MC_DRIVE_KERNEL(&d->d);
     if (d->arith == SIM_ARITH_FIXED) {
-        const int64_t from = (k == 0u) ? 0 : d->q.tel.theta_ref_q16;
+        const int64_t from = (k == 0u) ? 0 : kn->q.tel.theta_ref_q16;
         const int64_t to = llround(target_rad / d->rad_per_count * 65536.0);
-        (void)mcq_traj_start_q16(&d->q.traj, MC_TRAJ_MOVE, from, to - from,
+        (void)mcq_traj_start_q16(&kn->q.traj, MC_TRAJ_MOVE, from, to - from,
                                  (uint32_t)llround(dur_s * 1e3));
     } else {
-        const float from = (k == 0u) ? 0.0f : d->f.tel.theta_ref_rad;
-        (void)mc_traj_start(&d->f.traj, MC_TRAJ_MOVE, from, (float)target_rad - from,
+        const float from = (k == 0u) ? 0.0f : kn->f.tel.theta_ref_rad;
+        (void)mc_traj_start(&kn->f.traj, MC_TRAJ_MOVE, from, (float)target_rad - from,
                             (float)dur_s);
     }
 }
@@ -62,8 +53,8 @@ mc_status_t sim_cmd_init(sim_cmd_t *c, const sim_drive_t *d, const mc_config_t *
     if (d->arith == SIM_ARITH_FIXED) {
         return mcq_traj_init(&c->q, qcfg, counts0);
     }
-    /* mc_app_start's theta0: counts times the app's float rad/count */
-    return mc_traj_init(&c->f, cfg, (float)counts0 * d->f.rad_per_count);
+    /* mc_drive_start's theta0: counts times the kernel's float rad/count */
+    return mc_traj_init(&c->f, cfg, (float)counts0 * MC_DRIVE_KERNEL(&d->d)->f.rad_per_count);
 }
 
 

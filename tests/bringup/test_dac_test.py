@@ -27,7 +27,9 @@ def main():
     chain = canbus_util.Chain(bindir, tool, duration=30.0)
     try:
         proto = mcdrive_can.Protocol(1)
-        bus = mcdrive_can.open_bus(chain.iface, 1)
+        # Unfiltered: a host tool's filters (open_bus) leave out the HIL DAC
+        # frames, which are what this test watches.
+        bus = mcdrive_can.UdpLoopBus(chain.iface)
         seen = []
         r = subprocess.Popen(chain.tool_cmd("dac-test", "--hold", "0.3"), stdout=subprocess.PIPE,
                              stderr=subprocess.PIPE, text=True)
@@ -58,7 +60,7 @@ def main():
         chain.tool("disable")
         # Bad input: exit 2 with a clear message.
         r3 = chain.tool("dac-test", "--volts", "12", check=False)
-        assert r3.returncode == 2 and "-10 .. +10 V" in r3.stderr, (r3.returncode, r3.stderr)
+        assert r3.returncode == 2 and "--volts (V) must be in [-10, 10]" in r3.stderr, (r3.returncode, r3.stderr)
         # status --boot decodes an MCU boot frame (the virtual drive sends
         # none: this test plays the MCU's part on the bus).
         bus = mcdrive_can.open_bus(chain.iface, 1)

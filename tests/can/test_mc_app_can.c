@@ -11,6 +11,7 @@
 #include "hal_host.h"
 #include "mc_app_can.h"
 #include "mc_out.h"
+#include "mcq_smc.h"
 
 #define NODE 1u
 
@@ -39,16 +40,44 @@ static int32_t ram_write(void *ctx, const uint8_t *b, uint32_t len)
     return 0;
 }
 
-static mc_app_t app;
+static mc_drive_t app;
 static mc_app_can_t ac;
+static mc_arith_t arith;   /* the arithmetic under test: every test runs for both */
+static bool auto_bg;       /* run the main loop's work after every tick */
 
 static void boot(const mc_store_t *st)
 {
     hal_host_reset();
     (void)hal_init();
-    mc_config_t cfg;
-    mc_config_default(&cfg);
+    static mc_drive_cfg_t cfg;
+    mc_drive_cfg_default(&cfg, arith);
     assert_int_equal(mc_app_can_init(&ac, &app, &cfg, st), MC_OK);
+    auto_bg = true;
+}
+
+static const float rad_per_count = 6.28318530717959f / 90000.0f;
+
+/* The reference and the output of the last tick, in SI units. */
+static float ref_rad(void)
+{
+    if (app.arith == MC_ARITH_FIXED) {
+        return (float)((double)MC_DRIVE_KERNEL(&app)->q.tel.theta_ref_q16 / 65536.0 * (double)rad_per_count);
+    }
+    return MC_DRIVE_KERNEL(&app)->f.tel.theta_ref_rad;
+}
+
+static float u_v(void)
+{
+    if (app.arith == MC_ARITH_FIXED) {
+        return (float)((double)MC_DRIVE_KERNEL(&app)->q.tel.u_q24 / 16777216.0);
+    }
+    return MC_DRIVE_KERNEL(&app)->f.tel.u_v;
+}
+
+static int setup(void **s)
+{
+    arith = *(const mc_arith_t *)*s;
+    return 0;
 }
 
 static void inject(const hal_can_frame_t *f)
@@ -70,6 +99,9 @@ static int run_ticks(uint32_t n, mc_can_msg_t msg, hal_can_frame_t *out)
     int count = 0;
     for (uint32_t i = 0; i < n; ++i) {
         mc_app_can_tick(&ac);
+        if (auto_bg) {
+            mc_app_can_background(&ac); /* as the firmware's main loop after each tick */
+        }
         hal_can_frame_t f;
         while (hal_host_can_take(&f)) {
             if (mc_can_id_msg(f.id) == (uint32_t)msg) {
@@ -113,7 +145,7 @@ static void set_param(mc_can_param_t id, float v)
 static void run_following(uint32_t n)
 {
     for (uint32_t i = 0; i < n; ++i) {
-        hal_host_set_encoder_counts((int32_t)lroundf(app.tel.theta_ref_rad / app.rad_per_count));
+        hal_host_set_encoder_counts((int32_t)lroundf(ref_rad() / rad_per_count));
         run_ticks(1, MC_CAN_MSG_ACK, NULL);
     }
 }
@@ -132,18 +164,18 @@ static void test_no_traffic_matches_plain_tick(void **s)
     /* Plain application. */
     hal_host_reset();
     (void)hal_init();
-    mc_config_t cfg;
-    mc_config_default(&cfg);
-    assert_int_equal(mc_app_init(&app, &cfg), MC_OK);
-    assert_int_equal(mc_app_start(&app), MC_OK);
+    static mc_drive_cfg_t cfg;
+    mc_drive_cfg_default(&cfg, arith);
+    assert_int_equal(mc_drive_init(&app, &cfg), MC_OK);
+    assert_int_equal(mc_drive_start(&app), MC_OK);
     for (int k = 0; k < 300; ++k) {
         hal_host_set_encoder_counts(k * 7);
-        mc_app_tick(&app);
+        mc_drive_tick(&app);
         codes[k] = hal_host_dac_code();
     }
     /* Same application inside the CAN service, started the same way. */
     boot(NULL);
-    assert_int_equal(mc_app_start(&app), MC_OK);
+    assert_int_equal(mc_drive_start(&app), MC_OK);
     for (int k = 0; k < 300; ++k) {
         hal_host_set_encoder_counts(k * 7);
         mc_app_can_tick(&ac);
@@ -163,7 +195,7 @@ static void test_enable_move_disable(void **s)
     assert_true(hal_host_amp_enabled());
     /* Enable holds: the configured 1 rad move does not start by itself. */
     run_ticks(50, MC_CAN_MSG_ACK, NULL);
-    assert_true(fabsf(app.tel.theta_ref_rad) < 1e-6f);
+    assert_true(fabsf(ref_rad()) < 1e-6f);
 
     hal_can_frame_t f;
     const mc_can_move_t m = {500000, 200u};
@@ -171,10 +203,10 @@ static void test_enable_move_disable(void **s)
     inject(&f);
     expect_ack(MC_CAN_MSG_MOVE);
     run_following(99);
-    assert_true(app.tel.theta_ref_rad > 0.2f && app.tel.theta_ref_rad < 0.3f); /* mid-move */
+    assert_true(ref_rad() > 0.2f && ref_rad() < 0.3f); /* mid-move */
     run_following(150);
     assert_int_equal(ac.state, MC_CAN_STATE_ENABLED);
-    assert_true(fabsf(app.tel.theta_ref_rad - 0.5f) < 1e-6f);
+    assert_true(fabsf(ref_rad() - 0.5f) < 1e-6f);
 
     inject_empty(MC_CAN_MSG_DISABLE);
     assert_true(run_ticks(1, MC_CAN_MSG_HEARTBEAT, &hb) == 1); /* state change */
@@ -247,7 +279,13 @@ static void test_malformed_frames_change_nothing(void **s)
     mc_can_param_val_t p;
     assert_int_equal(mc_can_dec_param(&pv, &p), MC_CAN_ERR_NONE);
     assert_true(p.value == 3.0f);
-    assert_true(app.smc.rho_v == 3.0f);
+    /* Rebuilt by the main loop after that tick, taken at the next. */
+    run_ticks(1, MC_CAN_MSG_ACK, NULL);
+    if (arith == MC_ARITH_FIXED) {
+        assert_int_equal(MC_DRIVE_KERNEL(&app)->q.smc.rho_q24, mcq_mv_to_q24(3000u));
+    } else {
+        assert_true(MC_DRIVE_KERNEL(&app)->f.smc.rho_v == 3.0f);
+    }
 }
 
 static void test_command_timeout_ramps_and_faults(void **s)
@@ -267,25 +305,29 @@ static void test_command_timeout_ramps_and_faults(void **s)
      * There is no plant here, so the count is teleported; the supervisor
      * would rightly call that an encoder jump and over-speed, which is not
      * this test (tests/fault covers them). */
-    mc_sup_limits_t lim = app.sup.lim;
+    mc_sup_limits_t lim = app.lim;
     lim.jump_counts = 30000;
-    lim.overspeed_rad_s = 1.0e5f;
-    assert_int_equal(mc_app_set_sup_limits(&app, &lim), MC_OK);
-    hal_host_set_encoder_counts(-20000);
-    run_ticks(10, MC_CAN_MSG_ACK, NULL);
-    assert_true(app.tel.u_v > 5.0f);
+    lim.overspeed_urad_s = 2000000000;
+    assert_int_equal(mc_drive_set_limits(&app, &lim), MC_OK);
+    /* In 2000-count steps: the fixed path's Q8 velocity saturates (an
+     * over-speed by design) at one 20000-count step. */
+    for (int32_t c = -2000; c >= -20000; c -= 2000) {
+        hal_host_set_encoder_counts(c);
+        run_ticks(1, MC_CAN_MSG_ACK, NULL);
+    }
+    assert_true(u_v() > 5.0f);
     hal_can_frame_t hb;
     memset(&hb, 0, sizeof hb);
     run_ticks(40, MC_CAN_MSG_HEARTBEAT, &hb);
     assert_int_equal(ac.state, MC_CAN_STATE_RAMPING);
     assert_true(hal_host_amp_enabled());
     /* The ramp is monotone toward 0 and ends with the amplifier off. */
-    float prev = app.tel.u_v;
+    float prev = u_v();
     int ticks = 0;
     while (ac.state == MC_CAN_STATE_RAMPING && ticks < 200) {
         run_ticks(1, MC_CAN_MSG_HEARTBEAT, &hb);
-        assert_true(app.tel.u_v <= prev);
-        prev = app.tel.u_v;
+        assert_true(u_v() <= prev);
+        prev = u_v();
         ticks++;
     }
     assert_true(ticks > 10 && ticks <= 101);
@@ -351,7 +393,7 @@ static void test_command_timeout_arms_on_streaming(void **s)
     expect_ack(MC_CAN_MSG_ENABLE);
     run_following(1000);
     assert_int_equal(ac.state, MC_CAN_STATE_ENABLED);
-    const mc_can_setpoint_t sp = {(int32_t)lroundf(app.tel.theta_ref_rad * 1.0e6f)};
+    const mc_can_setpoint_t sp = {(int32_t)lroundf(ref_rad() * 1.0e6f)};
     mc_can_enc_setpoint(&f, NODE, &sp);
     inject(&f);
     run_following(50);
@@ -393,6 +435,7 @@ static void test_save_and_load(void **s)
     ram_store_t ram = {.len = 0};
     const mc_store_t st = {ram_read, ram_write, &ram};
     boot(&st);
+    auto_bg = false; /* the main loop runs where the test says */
     assert_int_equal(ac.param_src, MC_CAN_PSRC_EMPTY);
     set_param(MC_CAN_P_LAMBDA, 40.0f);
     run_ticks(1, MC_CAN_MSG_ACK, NULL);
@@ -416,10 +459,15 @@ static void test_save_and_load(void **s)
     boot(&st);
     assert_int_equal(ac.param_src, MC_CAN_PSRC_STORED);
     assert_true(ac.params.v[MC_CAN_P_LAMBDA] == 40.0f);
-    assert_true(app.cfg.lambda_rad_s == 40.0f);
+    if (arith == MC_ARITH_FIXED) {
+        assert_int_equal(ac.cfg.q.lambda_mrad_s, 40000u);
+    } else {
+        assert_true(ac.cfg.f.lambda_rad_s == 40.0f);
+    }
 
     ram.buf[10] ^= 0x40u;
     boot(&st);
+    auto_bg = false;
     assert_int_equal(ac.param_src, MC_CAN_PSRC_CORRUPT);
     assert_true(ac.params.v[MC_CAN_P_LAMBDA] == 30.0f);
     hal_can_frame_t hb;
@@ -514,18 +562,100 @@ static void test_dac_test_only_while_disabled(void **s)
     assert_int_equal(hal_host_dac_code(), MC_DAC_CODE_ZERO);
 }
 
+/* PARAM_SET then ENABLE in one tick: the enable waits for the rebuild
+ * and starts the drive on the new parameters; nothing is built in the
+ * tick. */
+static void test_enable_waits_for_rebuild(void **s)
+{
+    (void)s;
+    boot(NULL);
+    auto_bg = false;
+    set_param(MC_CAN_P_VEL_TAU, 0.005f);
+    inject_empty(MC_CAN_MSG_ENABLE);
+    assert_int_equal(run_ticks(1, MC_CAN_MSG_PARAM_VALUE, NULL), 1);
+    assert_int_equal(ac.state, MC_CAN_STATE_DISABLED); /* held */
+    assert_int_equal(run_ticks(3, MC_CAN_MSG_ACK, NULL), 0);
+    mc_kernel_t *const old = MC_DRIVE_KERNEL(&app);
+    mc_app_can_background(&ac);
+    assert_ptr_equal(MC_DRIVE_KERNEL(&app), old); /* prepared, not taken */
+    assert_int_equal(run_ticks(1, MC_CAN_MSG_ACK, NULL), 1);
+    assert_ptr_not_equal(MC_DRIVE_KERNEL(&app), old);
+    assert_int_equal(ac.state, MC_CAN_STATE_ENABLED);
+    /* 5 ms low-pass: alpha = T / (tau + T) */
+    if (arith == MC_ARITH_FLOAT) {
+        assert_float_equal(MC_DRIVE_KERNEL(&app)->f.vel.alpha, 1.0f / 6.0f, 1e-6f);
+    }
+    /* DISABLE while an enable is held cancels it. */
+    inject_empty(MC_CAN_MSG_DISABLE);
+    run_ticks(1, MC_CAN_MSG_ACK, NULL);
+    set_param(MC_CAN_P_VEL_TAU, 0.002f);
+    inject_empty(MC_CAN_MSG_ENABLE);
+    inject_empty(MC_CAN_MSG_DISABLE);
+    run_ticks(1, MC_CAN_MSG_ACK, NULL);
+    mc_app_can_background(&ac);
+    assert_int_equal(run_ticks(2, MC_CAN_MSG_ACK, NULL), 0);
+    assert_int_equal(ac.state, MC_CAN_STATE_DISABLED);
+}
+
+/* Telemetry in the frames' units from either arithmetic. */
+static void test_telemetry_units(void **s)
+{
+    (void)s;
+    boot(NULL);
+    set_param(MC_CAN_P_TEL_RATE, 1000.0f);
+    hal_can_frame_t f;
+    mc_can_setpoint_t sp = {250000};
+    inject_empty(MC_CAN_MSG_ENABLE);
+    run_ticks(2, MC_CAN_MSG_ACK, NULL);
+    assert_int_equal(ac.state, MC_CAN_STATE_ENABLED);
+    mc_can_enc_setpoint(&f, NODE, &sp);
+    inject(&f);
+    hal_host_set_encoder_counts(3581); /* 0.25 rad = 3580.99 counts */
+    hal_can_frame_t ref;
+    hal_can_frame_t meas;
+    run_ticks(3, MC_CAN_MSG_TEL_MEAS, &meas);
+    run_ticks(1, MC_CAN_MSG_TEL_REF, &ref);
+    mc_can_tel_t t;
+    memset(&t, 0, sizeof t);
+    assert_int_equal(mc_can_dec_tel(&ref, &t), MC_CAN_ERR_NONE);
+    assert_int_equal(mc_can_dec_tel(&meas, &t), MC_CAN_ERR_NONE);
+    assert_true(t.theta_ref_urad >= 249999 && t.theta_ref_urad <= 250001);
+    const int32_t want = (int32_t)lround(3581.0 * 6283185.307179586 / 90000.0);
+    assert_true(t.theta_urad >= want - 1 && t.theta_urad <= want + 1);
+}
+
 int main(void)
 {
-    const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_no_traffic_matches_plain_tick),
-        cmocka_unit_test(test_enable_move_disable),
-        cmocka_unit_test(test_malformed_frames_change_nothing),
-        cmocka_unit_test(test_command_timeout_ramps_and_faults),
-        cmocka_unit_test(test_command_timeout_arms_on_streaming),
-        cmocka_unit_test(test_heartbeat_and_telemetry_rates),
-        cmocka_unit_test(test_save_and_load),
-        cmocka_unit_test(test_rx_bounded_per_tick),
-        cmocka_unit_test(test_dac_test_only_while_disabled),
-    };
-    return cmocka_run_group_tests(tests, NULL, NULL);
+    static const mc_arith_t both[2] = {MC_ARITH_FLOAT, MC_ARITH_FIXED};
+    int fails = 0;
+    for (int a = 0; a < 2; ++a) {
+        const struct CMUnitTest tests[] = {
+            cmocka_unit_test_prestate_setup_teardown(test_no_traffic_matches_plain_tick, setup,
+                                                     NULL, (void *)&both[a]),
+            cmocka_unit_test_prestate_setup_teardown(test_enable_move_disable, setup, NULL,
+                                                     (void *)&both[a]),
+            cmocka_unit_test_prestate_setup_teardown(test_malformed_frames_change_nothing, setup,
+                                                     NULL, (void *)&both[a]),
+            cmocka_unit_test_prestate_setup_teardown(test_command_timeout_ramps_and_faults, setup,
+                                                     NULL, (void *)&both[a]),
+            cmocka_unit_test_prestate_setup_teardown(test_command_timeout_arms_on_streaming, setup,
+                                                     NULL,
+                                                     (void *)&both[a]),
+            cmocka_unit_test_prestate_setup_teardown(test_dac_test_only_while_disabled, setup, NULL,
+                                                     (void *)&both[a]),
+            cmocka_unit_test_prestate_setup_teardown(test_heartbeat_and_telemetry_rates, setup,
+                                                     NULL, (void *)&both[a]),
+            cmocka_unit_test_prestate_setup_teardown(test_save_and_load, setup, NULL,
+                                                     (void *)&both[a]),
+            cmocka_unit_test_prestate_setup_teardown(test_rx_bounded_per_tick, setup, NULL,
+                                                     (void *)&both[a]),
+            cmocka_unit_test_prestate_setup_teardown(test_enable_waits_for_rebuild, setup, NULL,
+                                                     (void *)&both[a]),
+            cmocka_unit_test_prestate_setup_teardown(test_telemetry_units, setup, NULL,
+                                                     (void *)&both[a]),
+        };
+        fails += cmocka_run_group_tests_name(a == 0 ? "mc_app_can float" : "mc_app_can fixed",
+                                             tests, NULL, NULL);
+    }
+    return fails;
 }

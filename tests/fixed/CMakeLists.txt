@@ -27,10 +27,12 @@ set_tests_properties(cli_arith_rejects_unknown PROPERTIES LABELS "fixed"
 add_test(NAME equiv_sine COMMAND host_sim equiv --trajectory sine)
 set_tests_properties(equiv_sine PROPERTIES LABELS "sil;fixed;equiv")
 
-# The mc_drive API, once per arithmetic.
+# The one drive, once per arithmetic.
 foreach(arith float fixed)
+    string(TOUPPER ${arith} A)
     mc_add_cmocka_test(test_mc_drive_${arith} SOURCES test_mc_drive.c
-                       LIBS mc_drive_${arith} hal_port LABELS fixed)
+                       LIBS mc_drive hal_port LABELS fixed)
+    target_compile_definitions(test_mc_drive_${arith} PRIVATE TEST_ARITH=MC_ARITH_${A})
 endforeach()
 
 # Multi-segment moves (commanded from where the reference stands).

@@ -48,7 +48,7 @@ static void test_config_ranges(void **state)
 static void test_smc_gains(void **state)
 {
     (void)state;
-    const uint32_t js[] = {3435u, 68700u, 1374000u, 100000000u};
+    const uint32_t js[] = {3435u, 68700u, 1374000u, 10000000u}; /* to the schema maximum, 1e-2 */
     const uint32_t lambdas[] = {1000u, 30000u, 500000u};
     const uint32_t cprs[] = {4096u, 90000u, 524288u};
     for (size_t a = 0; a < 4; ++a) {
@@ -88,7 +88,7 @@ static void test_smc_rejects_overflow(void **state)
     c.gear_ratio_milli = 1000000u;
     c.k_unm_per_v = 1u;
     c.lambda_mrad_s = 2000000u;
-    c.design_j_nkgm2 = 100000000u;
+    c.design_j_nkgm2 = 10000000u; /* the schema maximum, 1e-2 kg m^2 */
     assert_int_equal(mcq_config_validate(&c), MC_OK);
     mcq_smc_t g = {0};
     g.rho_q24 = 12345;

@@ -203,7 +203,7 @@ static void fake_guard(void *hw, bool begin)
 }
 
 static flash_store_t fs;
-static mc_store_t st;
+static hal_store_t st;
 
 static int setup(void **state)
 {

@@ -17,7 +17,7 @@
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
 
-static mc_app_t app;
+static mc_drive_t app;
 static mc_app_can_t ac;
 
 static void check_params(const mc_params_t *p)
@@ -40,8 +40,10 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 
     hal_host_reset();
     (void)hal_init();
-    mc_config_t cfg;
-    mc_config_default(&cfg);
+    static mc_drive_cfg_t cfg;
+    /* Both arithmetics: the first input byte picks one. */
+    mc_drive_cfg_default(&cfg, (size > 0u && (data[0] & 1u) != 0u) ? MC_ARITH_FIXED
+                                                                 : MC_ARITH_FLOAT);
     if (mc_app_can_init(&ac, &app, &cfg, NULL) != MC_OK) {
         abort();
     }

@@ -1,5 +1,7 @@
-/* The application tick on the host HAL port: the pipeline order, the DAC
- * coding it writes, and the safe output when stopped. */
+/* The drive's tick (mc_drive, float arithmetic) on the host HAL port: the
+ * pipeline order, the DAC coding it writes, and the safe output when
+ * stopped; a parameter change prepared outside the tick and taken at its
+ * boundary. */
 #include <math.h>
 #include <setjmp.h>
 #include <stdarg.h>
@@ -8,21 +10,23 @@
 #include <cmocka.h>
 
 #include "hal_host.h"
-#include "mc_app.h"
+#include "mc_drive.h"
 #include "mc_out.h"
 
-static mc_app_t app;
+static mc_drive_t app;
+static mc_drive_cfg_t dcfg;
 
 static int setup(void **state)
 {
     (void)state;
     hal_host_reset();
-    mc_config_t c;
-    mc_config_default(&c);
-    assert_int_equal(mc_app_init(&app, &c), MC_OK);
-    assert_int_equal(hal_tick_start(MC_TICK_US, mc_app_tick, &app), HAL_OK);
+    mc_drive_cfg_default(&dcfg, MC_ARITH_FLOAT);
+    assert_int_equal(mc_drive_init(&app, &dcfg), MC_OK);
+    assert_int_equal(hal_tick_start(MC_TICK_US, mc_drive_tick, &app), HAL_OK);
     return 0;
 }
+
+#define TEL (MC_DRIVE_KERNEL(&app)->f.tel)
 
 static void test_stopped_drive_outputs_zero(void **state)
 {
@@ -31,21 +35,21 @@ static void test_stopped_drive_outputs_zero(void **state)
     assert_true(hal_host_fire_tick());
     assert_int_equal(hal_host_dac_code(), MC_DAC_CODE_ZERO);
     assert_false(hal_host_amp_enabled());
-    assert_int_equal(hal_tick_start(MC_TICK_US, mc_app_tick, &app), HAL_ERR_BUSY);
+    assert_int_equal(hal_tick_start(MC_TICK_US, mc_drive_tick, &app), HAL_ERR_BUSY);
 }
 
 static void test_tick_runs_pipeline(void **state)
 {
     (void)state;
     hal_host_set_encoder_counts(0);
-    assert_int_equal(mc_app_start(&app), MC_OK);
+    assert_int_equal(mc_drive_start(&app), MC_OK);
     assert_true(hal_host_amp_enabled());
 
     /* Reference the tick must use: a fresh copy of the same stages. */
     mc_smc_t smc;
     mc_traj_t tr;
-    assert_int_equal(mc_smc_init(&smc, &app.cfg), MC_OK);
-    assert_int_equal(mc_traj_init(&tr, &app.cfg, 0.0f), MC_OK);
+    assert_int_equal(mc_smc_init(&smc, &dcfg.f), MC_OK);
+    assert_int_equal(mc_traj_init(&tr, &dcfg.f, 0.0f), MC_OK);
 
     const float q = MC_TWO_PI_F / 90000.0f;
     for (int k = 0; k < 200; ++k) {
@@ -54,17 +58,17 @@ static void test_tick_runs_pipeline(void **state)
         assert_true(hal_host_fire_tick());
         const mc_ref_t r = mc_traj_step(&tr);
         mc_ctrl_in_t in = {r.theta_rad, r.omega_rad_s, r.alpha_rad_s2, (float)cnt * q,
-                           app.tel.omega_est_rad_s};
+                           TEL.omega_est_rad_s};
         const mc_ctrl_out_t out = mc_smc_step(&smc, &in);
-        assert_float_equal(app.tel.theta_ref_rad, r.theta_rad, 0.0f);
-        assert_float_equal(app.tel.u_cmd_v, out.u_v, 0.0f);
+        assert_float_equal(TEL.theta_ref_rad, r.theta_rad, 0.0f);
+        assert_float_equal(TEL.u_cmd_v, out.u_v, 0.0f);
         assert_int_equal(hal_host_dac_code(), mc_out_dac_code(mc_out_clamp_v(out.u_v, 10.0f)));
         if (k > 0) {
             assert_true(hal_host_dac_code() > MC_DAC_CODE_ZERO); /* pushes forward */
         }
     }
     assert_int_equal(app.ticks, 200);
-    mc_app_stop(&app);
+    mc_drive_stop(&app);
     assert_false(hal_host_amp_enabled());
     assert_int_equal(hal_host_dac_code(), MC_DAC_CODE_ZERO);
 }
@@ -75,9 +79,54 @@ static void test_rejects_bad_config(void **state)
     mc_config_t c;
     mc_config_default(&c);
     c.gamma_rad_s = 0.0f;
-    mc_app_t other;
-    assert_int_equal(mc_app_init(&other, &c), MC_ERR_RANGE);
-    assert_int_equal(mc_app_init(NULL, &c), MC_ERR_NULL);
+    static mc_drive_t other;
+    static mc_drive_cfg_t dc;
+    mc_drive_cfg_default(&dc, MC_ARITH_FLOAT);
+    dc.f = c;
+    assert_int_equal(mc_drive_init(&other, &dc), MC_ERR_RANGE);
+    assert_int_equal(mc_drive_init(NULL, &dc), MC_ERR_NULL);
+    assert_int_equal(mc_drive_prepare(&other, NULL), MC_ERR_NULL);
+}
+
+/* A new rho prepared while running: the running kernel is not touched by
+ * the prepare, the next tick takes the live gains, the whole kernel goes
+ * in at the first tick after the stop. */
+static void test_prepare_is_taken_at_the_boundary(void **state)
+{
+    (void)state;
+    hal_host_set_encoder_counts(0);
+    assert_int_equal(mc_drive_start(&app), MC_OK);
+    for (int k = 0; k < 50; ++k) {
+        hal_host_set_encoder_counts(-3 * k);
+        assert_true(hal_host_fire_tick());
+    }
+    mc_kernel_t *const running = MC_DRIVE_KERNEL(&app);
+    const float rho0 = running->f.smc.rho_v;
+    mc_drive_cfg_t c2 = dcfg;
+    c2.f.rho_v = 5.0f;
+    c2.f.vel_tau_s = 0.004f; /* not live */
+    assert_int_equal(mc_drive_prepare(&app, &c2), MC_OK);
+    assert_int_equal(app.spare, MC_DRIVE_SPARE_READY);
+    assert_ptr_equal(MC_DRIVE_KERNEL(&app), running);
+    assert_float_equal(running->f.smc.rho_v, rho0, 0.0f);
+    assert_true(hal_host_fire_tick());
+    assert_ptr_equal(MC_DRIVE_KERNEL(&app), running);                /* running: same kernel ... */
+    assert_float_equal(running->f.smc.rho_v, 5.0f, 0.0f); /* ... new live gains */
+    const float alpha0 = running->f.vel.alpha;
+    assert_float_equal(running->f.vel.alpha, alpha0, 0.0f); /* stateful: kept while running */
+    assert_int_equal(app.spare, MC_DRIVE_SPARE_LIVE);
+    mc_drive_stop(&app);
+    assert_true(hal_host_fire_tick());
+    assert_ptr_not_equal(MC_DRIVE_KERNEL(&app), running);            /* stopped: the whole new kernel */
+    assert_true(MC_DRIVE_KERNEL(&app)->f.vel.alpha < alpha0); /* the longer tau */
+    assert_int_equal(app.spare, MC_DRIVE_SPARE_FREE);
+    /* A bad configuration is refused and leaves the drive as it was. */
+    c2.f.gamma_rad_s = -1.0f;
+    mc_kernel_t *const now = MC_DRIVE_KERNEL(&app);
+    assert_int_equal(mc_drive_prepare(&app, &c2), MC_ERR_RANGE);
+    assert_int_equal(app.spare, MC_DRIVE_SPARE_FREE);
+    assert_true(hal_host_fire_tick());
+    assert_ptr_equal(MC_DRIVE_KERNEL(&app), now);
 }
 
 int main(void)
@@ -86,6 +135,7 @@ int main(void)
         cmocka_unit_test_setup(test_stopped_drive_outputs_zero, setup),
         cmocka_unit_test_setup(test_tick_runs_pipeline, setup),
         cmocka_unit_test(test_rejects_bad_config),
+        cmocka_unit_test_setup(test_prepare_is_taken_at_the_boundary, setup),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

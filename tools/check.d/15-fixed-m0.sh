@@ -1,12 +1,14 @@
 #!/usr/bin/env bash
 # tools/check.d/15-fixed-m0.sh - the fixed-point path on a Cortex-M0.
 #
-# Compiles the integer core (firmware/core/mcq_*.c) and the fixed app
-# (firmware/app/mcq_app.c) for -mcpu=cortex-m0 -mthumb -mfloat-abi=soft -O2
-# and fails if the objects call any floating-point helper (__aeabi_f*,
-# __aeabi_d*, __aeabi_*2f/2d, libgcc's __addsf3-style names) or any libm
-# function, or if anything reachable from the 1 ms tick (mcq_app_tick)
-# calls a division helper. Self-test: the float core compiled the same way
+# Compiles the integer core (firmware/core/mcq_*.c, the shared supervisor
+# and trajectory clock, the schema's fixed record) and the drive
+# (firmware/app/mc_drive.c with the fixed arithmetic only) for
+# -mcpu=cortex-m0 -mthumb -mfloat-abi=soft -O2 and fails if the objects
+# call any floating-point helper (__aeabi_f*, __aeabi_d*, __aeabi_*2f/2d,
+# libgcc's __addsf3-style names) or any libm function, or if anything
+# reachable from the 1 ms tick (mc_drive_tick) calls a division helper.
+# Self-test: the float core compiled the same way
 # must be caught by the same rule. Prints the object sizes and the integer
 # helpers the tick uses.
 set -euo pipefail
@@ -23,17 +25,17 @@ cflags=(-mcpu=cortex-m0 -mthumb -mfloat-abi=soft -O2 -std=c99 -ffreestanding
         -Wundef -Ifirmware/core -Ifirmware/app -Ihal/include)
 srcs=(firmware/core/mcq_math.c firmware/core/mcq_config.c firmware/core/mcq_vel.c
       firmware/core/mcq_traj.c firmware/core/mcq_smc.c firmware/core/mcq_pid.c
-      firmware/core/mcq_rsmc.c
-      firmware/core/mcq_out.c firmware/core/mcq_sup.c firmware/core/mc_supsm.c
-      firmware/app/mcq_app.c)
+      firmware/core/mcq_rsmc.c firmware/core/mcq_out.c firmware/core/mcq_supchk.c
+      firmware/core/mcq_pipe.c firmware/core/mc_supsm.c firmware/core/mc_sup.c
+      firmware/core/mc_traj_clock.c)
 objs=()
 for s in "${srcs[@]}"; do
     o="$out/$(basename "${s%.c}").o"
     arm-none-eabi-gcc "${cflags[@]}" -c "$s" -o "$o"
     objs+=("$o")
 done
-# The one-API wrapper, bound to the fixed path.
-arm-none-eabi-gcc "${cflags[@]}" -DMC_ARITH_FIXED=1 -c firmware/app/mc_drive.c \
+# The one drive, with the fixed arithmetic only (as the MC_ARITH=fixed image).
+arm-none-eabi-gcc "${cflags[@]}" -DMC_HAVE_FLOAT=0 -DMC_HAVE_FIXED=1 -c firmware/app/mc_drive.c \
     -o "$out/mc_drive_fixed.o"
 objs+=("$out/mc_drive_fixed.o")
 
@@ -70,7 +72,7 @@ for line in open(sys.argv[1]):
     m = re.search(r'R_ARM_THM_(CALL|JUMP24|JUMP11)\s+(\S+)', line)
     if m and cur:
         calls[cur].add(m.group(2))
-seen, todo = set(), ['mcq_app_tick', 'mc_drive_tick']
+seen, todo = set(), ['mc_drive_tick']
 while todo:
     f = todo.pop()
     if f in seen:
@@ -79,7 +81,7 @@ while todo:
     todo.extend(calls.get(f, ()))
 ext = sorted(f for f in seen if f not in calls)
 div = [f for f in ext if 'div' in f]
-print('15-fixed-m0: reachable from mcq_app_tick/mc_drive_tick: %d functions; external calls: %s'
+print('15-fixed-m0: reachable from mc_drive_tick: %d functions; external calls: %s'
       % (len(seen - set(ext)), ', '.join(ext)))
 if div:
     print('15-fixed-m0: FAIL: the tick reaches division helpers: ' + ', '.join(div))

@@ -2,14 +2,16 @@
 # 20-mcu: cross-build every MCU image and check its budgets.
 #   stm32f4   NUCLEO-F446RE firmware, Cortex-M4F hard float (float path,
 #             CAN service: the tick is mc_app_can_tick)
-#   cortex-m0 template port on Cortex-M0, fixed-point path (MC_ARITH=fixed)
+#   cortex-m0 template port on Cortex-M0, fixed-point path (MC_ARITH=fixed),
+#             the same main and CAN service (tick mc_app_can_tick)
 #   pil-m4, pil-m3, pil-m0  QEMU images for tools/check.d/30-pil.sh (size
 #             reported, not budgeted: they carry the plant model; pil-m0
 #             must still fit the microbit's 16 KiB RAM, which its linker
 #             script enforces)
 # Budgets (tools/fw_budget.py): flash <= 32 KiB, RAM <= 8 KiB (incl. the
-# reserved main stack), tick stack <= 512 B incl. the exception frame, and
-# no heap or stdio symbol linked.
+# reserved main stack), tick stack <= 512 B incl. the exception frame
+# (stm32f4: <= 384 B, issue 10: nothing is built in the tick), and no heap
+# or stdio symbol linked.
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 . tools/lib/deps.sh
@@ -59,7 +61,7 @@ reset_calls() {
 # calls and the check must see them.
 sed 's/volatile uint32_t \*dst/uint32_t *dst/' hal/cortex_m/cm_startup.c >"$tmp/cm_startup_plain.c"
 arm-none-eabi-gcc -mcpu=cortex-m4 -mthumb -O2 -ffunction-sections -c "$tmp/cm_startup_plain.c" \
-    -Ihal/cortex_m -o "$tmp/startup_plain.o"
+    -Ihal/cortex_m -Ifirmware/core -o "$tmp/startup_plain.o"
 plain_calls="$(reset_calls "$tmp/startup_plain.o")"
 if ! grep -qE 'memcpy|memset' <<<"$plain_calls"; then
     echo "20-mcu: start-up check self-test: no memcpy/memset found in the plain loops" >&2
@@ -87,13 +89,25 @@ status=0
 # enabled reserves the FP context too: 26 words + 4 (ARMv7-M ARM B1.5.7).
 /usr/bin/python3 tools/fw_budget.py --elf build/stm32f4/bin/mc_stm32f4.elf \
     --build-dir build/stm32f4 --root TIM6_DAC_IRQHandler \
-    --indirect TIM6_DAC_IRQHandler=mc_app_can_tick --frame 108 "${prune[@]}" || status=1
+    --indirect TIM6_DAC_IRQHandler=mc_app_can_tick --frame 108 --stack-max 384 \
+    "${prune[@]}" || status=1
 /usr/bin/python3 tools/fw_budget.py --elf build/cortex-m0/bin/mc_template.elf \
     --build-dir build/cortex-m0 --root hal_template_tick_irq_handler \
-    --indirect hal_template_tick_irq_handler=mc_drive_tick --frame 36 "${prune[@]}" || status=1
+    --indirect hal_template_tick_irq_handler=mc_app_can_tick --frame 36 "${prune[@]}" || status=1
+# The Cortex-M0 image (fixed arithmetic, CAN service and parameter store
+# included) links no floating-point helper at all: the CAN values are
+# checked and converted from their IEEE-754 bits in integers.
+float_re='^(__aeabi_(f|d)[a-z0-9]*|__aeabi_[a-z0-9]+2(f|d)|__[a-z]+(sf|df)[0-9]?|__(fix|float)[a-z]*)$'
+m0_float=$(arm-none-eabi-nm build/cortex-m0/bin/mc_template.elf | awk '{print $3}' | grep -E "$float_re" || true)
+if [ -n "$m0_float" ]; then
+    echo "20-mcu: FAIL: the Cortex-M0 image links floating-point helpers: $m0_float" >&2
+    status=1
+else
+    echo "--> cortex-m0 image: no floating-point helper linked"
+fi
 echo "--> without the pruned edge (conservative, not budgeted):"
 for spec in stm32f4:mc_stm32f4:TIM6_DAC_IRQHandler:108:mc_app_can_tick \
-            cortex-m0:mc_template:hal_template_tick_irq_handler:36:mc_drive_tick; do
+            cortex-m0:mc_template:hal_template_tick_irq_handler:36:mc_app_can_tick; do
     IFS=: read -r p img root frame tick <<<"$spec"
     /usr/bin/python3 tools/fw_budget.py --elf "build/$p/bin/$img.elf" --build-dir "build/$p" \
         --root "$root" --indirect "$root=$tick" --frame "$frame" --stack-max 100000 |

@@ -105,24 +105,36 @@ def parse_dbc(path=DEFAULT_DBC):
     return msgs
 
 
-MC_CAN_C = os.path.join(HERE, "..", "..", "firmware", "can", "mc_can.c")
-_PINFO = re.compile(r'\[MC_CAN_P_\w+\]\s*=\s*\{\s*"(\w+)"\s*,\s*([-+0-9.eE]+)f?\s*,'
-                    r'\s*([-+0-9.eE]+)f?\s*,\s*(true|false)\s*,\s*(true|false)\s*\}')
+# The parameter table of docs/can.md, generated from the configuration
+# schema (firmware/core/mc_config_schema.h) and checked against it by the
+# config.schema test: the ranges the drive applies to a PARAM_SET.
+CAN_MD = os.path.join(HERE, "..", "..", "docs", "can.md")
+_PROW = re.compile(r"^\|\s*\d+\s*\|\s*`(\w+)`\s*\|[^|]*\|\s*([-+0-9.eE]+)\s*\u2026\s*"
+                   r"([-+0-9.eE]+)(,\s*whole)?\s*\|\s*(yes|no)\s*\|")
 
 
-def param_ranges(path=MC_CAN_C):
-    """{name: {min, max, live, integer}} from the drive's own table
-    (mc_can_param_info in firmware/can/mc_can.c), so the tool names the
-    limits the drive applies; {} if the source is not there."""
+def param_ranges(path=CAN_MD):
+    """{name: {min, max, live, integer}} from the drive's own table (the
+    schema's rows, as docs/can.md prints them between the param-table
+    markers), so the tool names the limits the drive applies; {} if the
+    file is not there."""
     try:
         with open(path, encoding="utf-8") as f:
             text = f.read()
     except OSError:
         return {}
     out = {}
-    for m in _PINFO.finditer(text):
-        out[m[1]] = {"name": m[1], "min": float(m[2]), "max": float(m[3]),
-                     "live": m[4] == "true", "integer": m[5] == "true"}
+    inside = False
+    for line in text.splitlines():
+        if "param-table begin" in line:
+            inside = True
+            continue
+        if "param-table end" in line:
+            break
+        m = _PROW.match(line) if inside else None
+        if m:
+            out[m[1]] = {"name": m[1], "min": float(m[2]), "max": float(m[3]),
+                         "live": m[5] == "yes", "integer": m[4] is not None}
     return out
 
 

@@ -25,7 +25,7 @@ declare -A groups=(
     [can_hil]="hal/can_hil/hal_can_hil.c"
     [stm32f4]="firmware/app/mc_main.c $(ls hal/stm32f4/*.c) hal/cortex_m/cm_startup.c"
     [qemu_mps2]="$(ls hal/qemu_mps2/*.c) hal/cortex_m/cm_startup.c"
-    [qemu_microbit]="$(ls hal/qemu_microbit/*.c) hal/qemu_mps2/pil_main.c hal/qemu_mps2/semihost.c hal/cortex_m/cm_startup.c"
+    [qemu_microbit]="$(ls hal/qemu_microbit/*.c) hal/qemu_mps2/semihost.c hal/cortex_m/cm_startup.c"
     [template]="firmware/app/mc_main.c hal/template/hal_template.c hal/cortex_m/cm_startup.c"
 )
 # MISRA_RAW=1: no deviations applied (to count what they cover).

@@ -1,7 +1,8 @@
 /*
- * pil_main.c - processor-in-the-loop run: the firmware's application and
- * control core on the target ISA, the RH-8D plant as the board's hardware
- * (hal_qemu_mps2.c), one experiment per QEMU run, result as one JSON line
+ * pil_main.c - processor-in-the-loop run (a test harness, not a port): the
+ * firmware's drive and control core on the target ISA over the qemu_mps2
+ * port, the RH-8D plant library (host_sim/plant) as the board's hardware
+ * (hal_qemu_board_t), one experiment per QEMU run, result as one JSON line
  * on the semihosting console, then exit.
  *
  * Arguments (QEMU: -semihosting-config enable=on,target=native,arg=pil,
@@ -43,8 +44,11 @@
 #else
 #include "hal_qemu_mps2.h"
 #endif
+#include "encoder.h"
 #include "mc_config.h"
 #include "mc_drive.h"
+#include "mcq_config.h"
+#include "rh8d_plant.h"
 #include "semihost.h"
 
 #define PIL_FINAL_TICKS 100u
@@ -62,8 +66,8 @@
 #define BENCH_BIN 1u
 #endif
 
-/* The image links mc_drive, the arithmetic MC_ARITH chose (float: mc_app,
- * fixed: mcq_app); the JSON says which. */
+/* The image links mc_drive in the arithmetic MC_ARITH chose; the JSON
+ * says which. */
 
 #if defined(__ARM_ARCH_7EM__)
 #define PIL_CPU "cortex-m4"
@@ -84,7 +88,26 @@ typedef struct {
     mc_ctrl_mode_t ctrl;
 } pil_args_t;
 
+/* The board's hardware: the plant and its encoder. */
 typedef struct {
+    plant_t plant;
+    encoder_t enc;
+} pil_board_t;
+
+static int32_t board_encoder(void *ctx)
+{
+    pil_board_t *b = (pil_board_t *)ctx;
+    return encoder_read(&b->enc, b->plant.theta_rad);
+}
+
+static void board_apply(void *ctx, double u_v, double dt_s)
+{
+    pil_board_t *b = (pil_board_t *)ctx;
+    plant_step(&b->plant, u_v, dt_s);
+}
+
+typedef struct {
+    pil_board_t board;
     mc_drive_t app;
     mc_drive_t snap;
     bool bench;
@@ -385,14 +408,15 @@ static void pil_tick(void *ctx)
 static void pil_observe(void *ctx)
 {
     pil_t *p = (pil_t *)ctx;
-    const double theta = hal_qemu_plant_theta_rad();
-#if MC_ARITH_FIXED
-    const mcq_app_telemetry_t *t = &p->app.tel;
-    const double ref =
-        (double)t->theta_ref_q16 / 65536.0 * hal_qemu_encoder_rad_per_count();
+    const double theta = p->board.plant.theta_rad;
+    const double rpc = p->board.enc.rad_per_count;
+    const mc_kernel_t *k = MC_DRIVE_KERNEL(&p->app);
+#if MC_HAVE_FIXED
+    const mcq_pipe_tel_t *t = &k->q.tel;
+    const double ref = (double)t->theta_ref_q16 / 65536.0 * rpc;
     const double u = (double)t->u_q24 / 16777216.0;
 #else
-    const mc_app_telemetry_t *t = &p->app.tel;
+    const mc_pipe_tel_t *t = &k->f.tel;
     const double ref = (double)t->theta_ref_rad;
     const double u = (double)t->u_v;
 #endif
@@ -404,7 +428,7 @@ static void pil_observe(void *ctx)
         p->max_err = fabs(e);
     }
     if ((p->k + PIL_FINAL_TICKS) >= p->n) {
-        p->final_acc += fabs(ref - ((double)t->enc_counts * hal_qemu_encoder_rad_per_count()));
+        p->final_acc += fabs(ref - ((double)t->enc_counts * rpc));
     }
     p->last_err = e;
     p->k++;
@@ -422,27 +446,28 @@ static uint32_t hist_median(const pil_t *p, uint32_t count)
     return (BENCH_HIST - 1u) * BENCH_BIN;
 }
 
-/* Build the drive from cfg. The fixed path takes the scaled integers host_sim
- * derives (sim_config_to_fixed), with the exact design inertia rather than
- * its float32 rounding; the float path takes cfg itself, as before. */
+/* Build the drive from cfg as host_sim does: the float path takes cfg
+ * itself, the fixed path its conversion (mc_config_to_fixed) with the
+ * exact design inertia rather than its float32 rounding. */
 static mc_status_t drive_init(pil_t *p, const pil_args_t *a, const mc_config_t *cfg,
                               double j_plant)
 {
-#if MC_ARITH_FIXED
-    mcq_config_t q;
-    mcq_config_default(&q);
-    if (!a->vary_payload) {
-        q.design_j_nkgm2 = (uint32_t)lround(a->delta * j_plant * 1e9);
+    static mc_drive_cfg_t c;
+#if MC_HAVE_FIXED
+    c.arith = MC_ARITH_FIXED;
+    if (mc_config_to_fixed(cfg, &c.q) != MC_OK) {
+        return MC_ERR_RANGE;
     }
-    q.traj_kind = cfg->traj_kind;
-    q.ctrl_mode = cfg->ctrl_mode;
-    q.traj_duration_ms = (uint32_t)lround((double)cfg->traj_duration_s * 1e3);
-    return mc_drive_init(&p->app, &q);
+    if (!a->vary_payload) {
+        c.q.design_j_nkgm2 = (uint32_t)lround(a->delta * j_plant * 1e9);
+    }
 #else
     (void)a;
     (void)j_plant;
-    return mc_app_init(&p->app, cfg);
+    c.arith = MC_ARITH_FLOAT;
+    c.f = *cfg;
 #endif
+    return mc_drive_init(&p->app, &c);
 }
 
 static __attribute__((noreturn)) void fail(const char *msg)
@@ -477,9 +502,11 @@ int main(void)
         cfg.traj_kind = MC_TRAJ_SINE;
         cfg.traj_duration_s = 2.0f;
     }
-    if ((mc_config_validate(&cfg) != MC_OK) ||
-        (hal_qemu_setup(&pp, cfg.enc_counts_per_rev) != 0) || (hal_init() != HAL_OK) ||
-        (drive_init(&pil, &a, &cfg, pp.j_kg_m2) != MC_OK)) {
+    static const hal_qemu_board_t board = {board_encoder, board_apply, &pil.board};
+    hal_qemu_set_board(&board);
+    if ((mc_config_validate(&cfg) != MC_OK) || (plant_init(&pil.board.plant, &pp) != 0) ||
+        (encoder_init(&pil.board.enc, cfg.enc_counts_per_rev, 0.0, 1u) != 0) ||
+        (hal_init() != HAL_OK) || (drive_init(&pil, &a, &cfg, pp.j_kg_m2) != MC_OK)) {
         fail("set-up rejected");
     }
 
@@ -507,13 +534,13 @@ int main(void)
     const uint32_t nf = (pil.n < PIL_FINAL_TICKS) ? pil.n : PIL_FINAL_TICKS;
     const double max_error_pct = 100.0 * pil.max_err / pil.theta_amp;
     const double final_error_counts =
-        (pil.final_acc / (double)nf) / hal_qemu_encoder_rad_per_count();
+        (pil.final_acc / (double)nf) / pil.board.enc.rad_per_count;
     const bool stable = pil.finite_bounded && (fabs(pil.last_err) < (0.05 * pil.theta_amp));
 
     out_str("{\"controller\": \"");
     out_str((a.ctrl == MC_CTRL_ROBUST) ? "robust" : ((a.ctrl == MC_CTRL_PID) ? "pid" : "paper"));
     out_str("\", \"arith\": \"");
-    out_str(mc_drive_arith());
+    out_str(mc_arith_name(pil.app.arith));
     out_str("\", \"cpu\": \"" PIL_CPU "\", \"delta\": ");
     out_fixed(a.delta, 9);
     out_str(a.vary_payload ? ", \"vary\": \"payload\"" : ", \"vary\": \"design\"");

@@ -1,0 +1,33 @@
+#include "mc_traj_clock.h"
+
+void mc_traj_clock_start(mc_traj_clock_t *c, uint32_t n)
+{
+    c->duration_ticks = n;
+    c->tick = 0u;
+    c->phase_tick = 0u;
+}
+
+void mc_traj_clock_reset(mc_traj_clock_t *c)
+{
+    c->tick = 0u;
+    c->phase_tick = 0u;
+}
+
+void mc_traj_clock_advance(mc_traj_clock_t *c)
+{
+    if (c->tick < UINT32_MAX) {
+        c->tick++;
+    }
+    c->phase_tick = ((c->phase_tick + 1u) >= c->duration_ticks) ? 0u : (c->phase_tick + 1u);
+}
+
+int mc_traj_clock_done(const mc_traj_clock_t *c, mc_traj_kind_t kind)
+{
+    if (kind == MC_TRAJ_HOLD) {
+        return 1;
+    }
+    if (kind == MC_TRAJ_MOVE) {
+        return (c->tick >= c->duration_ticks) ? 1 : 0;
+    }
+    return 0;
+}
