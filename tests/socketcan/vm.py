@@ -165,7 +165,7 @@ def inputs(bindir, ver, vmlinuz):
                 p = os.path.join(dirpath, fn)
                 files.append((p, p))
     for rel in ["tools/mcdrive", "tools/identify.py", "firmware/can/mc_drive.dbc",
-                "firmware/can/mc_can.c"] + \
+                "docs/can.md"] + \
             [os.path.relpath(p, ROOT) for p in glob.glob(os.path.join(ROOT, "tools/pylib/*.py"))] + \
             [os.path.relpath(p, ROOT) for p in glob.glob(os.path.join(ROOT, "tests/hil/*.py"))] + \
             [os.path.relpath(p, ROOT) for p in glob.glob(os.path.join(ROOT, "tests/socketcan/*"))
