@@ -86,6 +86,11 @@ mc_status_t mc_drive_prepare(mc_drive_t *d, const mc_drive_cfg_t *cfg)
     d->spare = MC_DRIVE_SPARE_BUILDING;
     mc_kernel_t *spare = &d->kbuf[(d->active == 0u) ? 1u : 0u];
     const mc_status_t st = build(spare, cfg, &d->lim);
+    /* READY only after the spare is complete in memory: build() calls into
+     * other translation units, so the compiler cannot sink its stores below
+     * this volatile store (the images are built without LTO), and on one
+     * core the tick runs between this function's instructions, never
+     * beside them, so no hardware fence is needed. */
     d->spare = (st == MC_OK) ? MC_DRIVE_SPARE_READY : MC_DRIVE_SPARE_FREE;
     return st;
 }

@@ -105,7 +105,8 @@ typedef enum {
  * MISRA-DEV-10: the constants are used (as uint32_t ids on the wire), the
  * type name documents them (rule 2.4 as cppcheck reports an unused type). */
 #define MC_CAN_P_ENUM(k, f, q, s, d, lo, hi, live, unit, doc, id, sym, name) MC_CAN_P_##sym = (id),
-#define MC_CAN_P_ONE(k, f, q, s, d, lo, hi, live, unit, doc, id, sym, name) +1
+/* Counts rows: expands to "+1" per row inside (0 ...), so it cannot be parenthesised. */
+#define MC_CAN_P_ONE(k, f, q, s, d, lo, hi, live, unit, doc, id, sym, name) +1 /* NOLINT(bugprone-macro-parentheses) */
 // cppcheck-suppress misra-c2012-2.4
 typedef enum {
     MC_CONFIG_TABLE(MC_CFG_NO_ROW, MC_CAN_P_ENUM)

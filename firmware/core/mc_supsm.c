@@ -75,12 +75,13 @@ void mc_supsm_update(mc_supsm_t *sm, uint16_t found, bool ramp_ok)
     }
     const mc_sup_state_t was = sm->state;
     mc_supsm_raise(sm, found);
-    if ((was == MC_SUP_RUNNING) && ramp_ok && ((sm->latched & hard) == 0u)) {
+    /* A rampable fault alone starts the ramp from RUNNING, and a ramp under
+     * way goes on while no hard fault joins; anything else stays FAULT, as
+     * mc_supsm_raise left it. */
+    const bool ramp_starts = (was == MC_SUP_RUNNING) && ramp_ok && ((sm->latched & hard) == 0u);
+    const bool ramp_goes_on = (was == MC_SUP_RAMPING) && ((found & hard) == 0u);
+    if (ramp_starts || ramp_goes_on) {
         sm->state = MC_SUP_RAMPING;
-    } else if ((was == MC_SUP_RAMPING) && ((found & hard) == 0u)) {
-        sm->state = MC_SUP_RAMPING;
-    } else {
-        /* FAULT, as mc_supsm_raise left it */
     }
 }
 

@@ -22,10 +22,15 @@
 /* The bench histogram of pil_main.c in 16 KiB of RAM: 2048 bins of 4
  * instructions (4 KiB) cover ticks up to 8192 instructions; min and max
  * are kept exactly, the median to the bin. */
+/* MISRA-DEV-05: these three are read by the PIL harness (tests/pil/target),
+ * outside the analysed set. */
+// cppcheck-suppress misra-c2012-2.5
 #define HAL_QEMU_BENCH_HIST_BINS 2048u
+// cppcheck-suppress misra-c2012-2.5
 #define HAL_QEMU_BENCH_BIN_INSTR 4u
 /* Repetitions per timed tick: one SysTick count is 62.5 instructions at
  * icount shift 0, so 64 repetitions resolve one instruction. */
+// cppcheck-suppress misra-c2012-2.5
 #define HAL_QEMU_BENCH_REPS 64u
 
 /* The hardware behind the port's encoder and DAC (as hal_qemu_mps2.h). */

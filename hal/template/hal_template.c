@@ -164,7 +164,8 @@ bool hal_can_recv(hal_can_frame_t *frame)
  * in a sector (hal/stm32f4/flash_store.h shows how). The template stores
  * nothing: reads find no record (the drive boots on the schema defaults),
  * writes fail (SAVE is answered ERROR storage). */
-static int32_t tpl_store_read(void *ctx, uint8_t *buf, uint32_t len)
+/* buf is not const: the signature is hal_store_t's read. */
+static int32_t tpl_store_read(void *ctx, uint8_t *buf, uint32_t len) /* NOLINT(readability-non-const-parameter) */
 {
     (void)ctx;
     (void)buf;
