@@ -4,7 +4,7 @@
 # units: instructions per simulated millisecond (valgrind callgrind), for the
 # closed loop `host_sim bench` times (paper mode, float path, sine of period
 # 2 s, delta 1, supervisor in the tick), split into the firmware under test
-# (mc_app_tick and what it calls), the plant (plant_step, encoder_read) and
+# (mc_drive_tick and what it calls), the plant (plant_step, encoder_read) and
 # the harness (everything else per tick: the loop, metrics, logging).
 #
 # Two runs of different length are measured and subtracted, so set-up and
@@ -59,11 +59,11 @@ ticks = (long_ - short) * 1000
 def per(name):
     return (f1.get(name, 0) - f0.get(name, 0)) / ticks
 total = (t1 - t0) / ticks
-fw = per("mc_app_tick")
+fw = per("mc_drive_tick")
 plant = per("plant_step") + per("encoder_read")
 print(f"bench_sim: {total:.0f} instructions per simulated ms (callgrind, closed-loop paper mode, "
       f"sine, delta 1; goal 550: {'met' if total <= 550 else 'NOT met'})")
-print(f"    firmware tick (mc_app_tick incl.)   {fw:7.1f}")
+print(f"    firmware tick (mc_drive_tick incl.) {fw:7.1f}")
 print(f"    plant (plant_step + encoder_read)   {plant:7.1f}")
 print(f"    harness (the rest)                  {total - fw - plant:7.1f}")
 rows = sorted(((per(n), n) for n in f1), reverse=True)

@@ -38,6 +38,15 @@ static int pos_finite(double x)
     return isfinite(x) && x > 0.0;
 }
 
+/* The per-step constants of plant_t (see rh8d_plant.h). */
+static void derive(plant_t *pl)
+{
+    pl->jn = pl->p.j_kg_m2 * pl->p.gear_ratio;
+    pl->a_1_s = pl->p.v_nm_s / pl->p.j_kg_m2;
+    pl->mu_rad_s2 = pl->p.xi_nm / pl->jn;
+    pl->realistic = plant_is_realistic(&pl->p);
+}
+
 int plant_init(plant_t *pl, const plant_params_t *p)
 {
     if (!pos_finite(p->j_kg_m2) || !pos_finite(p->v_nm_s) ||
@@ -71,6 +80,7 @@ int plant_init(plant_t *pl, const plant_params_t *p)
     pl->memo_a = 0.0; /* a > 0 always: the first call fills the memo */
     pl->memo_h = 0.0;
     pl->memo_decay = 0.0;
+    derive(pl);
     return 0;
 }
 
@@ -82,9 +92,11 @@ int plant_set_inertia(plant_t *pl, double j_kg_m2)
     if (pl->p.j_load_kg_m2 > 0.0) {
         /* A payload change is a change of the load behind the gear. */
         pl->p.j_load_kg_m2 = fmax(j_kg_m2 - pl->p.j_kg_m2, 1e-3 * pl->p.j_kg_m2);
+        derive(pl);
         return 0;
     }
     pl->p.j_kg_m2 = j_kg_m2;
+    derive(pl);
     return 0;
 }
 
@@ -156,11 +168,9 @@ static void advance_fr(double *th, double *wp, double a, double bu, double mu_mo
 
 static void advance(plant_t *pl, double u_v, double dt_s)
 {
-    const double jn = pl->p.j_kg_m2 * pl->p.gear_ratio;
-    const double a = pl->p.v_nm_s / pl->p.j_kg_m2;
-    const double bu = pl->p.k_nm_per_v * u_v / jn;   /* drive acceleration */
-    const double mu = pl->p.xi_nm / jn;              /* friction acceleration */
-    advance_fr(&pl->theta_rad, &pl->omega_rad_s, a, bu, mu, mu, dt_s, pl);
+    const double bu = pl->p.k_nm_per_v * u_v / pl->jn; /* drive acceleration */
+    const double mu = pl->mu_rad_s2;                    /* friction acceleration */
+    advance_fr(&pl->theta_rad, &pl->omega_rad_s, pl->a_1_s, bu, mu, mu, dt_s, pl);
 }
 
 double plant_friction_nm(const plant_params_t *p, double w_rad_s)
@@ -263,7 +273,7 @@ void plant_step(plant_t *pl, double u_v, double dt_s)
     } else if (u < -pl->p.u_sat_v) {
         u = -pl->p.u_sat_v;
     }
-    if (plant_is_realistic(&pl->p)) {
+    if (pl->realistic) {
         uint32_t ns = (uint32_t)ceil(dt_s / PLANT_REAL_STEP_S);
         ns = ns > pl->p.substeps ? ns : pl->p.substeps;
         ns = ns > 0u ? ns : 1u;
@@ -274,9 +284,13 @@ void plant_step(plant_t *pl, double u_v, double dt_s)
         }
         return;
     }
-    const double h = dt_s / (double)pl->p.substeps;
-    for (uint32_t i = 0; i < pl->p.substeps; ++i) {
-        advance(pl, u, h);
+    if (pl->p.substeps == 1u) {
+        advance(pl, u, dt_s); /* dt_s / 1 is dt_s: the same step, no division */
+    } else {
+        const double h = dt_s / (double)pl->p.substeps;
+        for (uint32_t i = 0; i < pl->p.substeps; ++i) {
+            advance(pl, u, h);
+        }
     }
     pl->theta_motor_rad = pl->theta_rad;
     pl->omega_motor_rad_s = pl->omega_rad_s;

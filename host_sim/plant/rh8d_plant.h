@@ -79,6 +79,14 @@ typedef struct {
     double memo_a;
     double memo_h;
     double memo_decay;
+    /* The ideal plant's per-step constants, derived from p by plant_init
+     * and plant_set_inertia with the very operations plant_step used to
+     * do each step (so the values, and the trajectories, are the same to
+     * the bit): J n, v/J, xi/(J n), and whether a realistic term is on. */
+    double jn;
+    double a_1_s;
+    double mu_rad_s2;
+    int realistic;
 } plant_t;
 
 /* The paper's Sec. 5 values, u_sat = 10 V, one sub-step. */

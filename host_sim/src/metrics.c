@@ -15,6 +15,8 @@ void metrics_init(metrics_t *m, const metrics_cfg_t *c)
     m->tol_rad = fmax(METRICS_SETTLE_COUNTS * c->rad_per_count,
                       METRICS_SETTLE_FRAC * m->theta_amp_rad);
     m->bounded = true;
+    m->final_from = c->ticks > METRICS_FINAL_TICKS ? c->ticks - METRICS_FINAL_TICKS : 0u;
+    m->per_left = c->sine_period_ticks;
 }
 
 void metrics_tick(metrics_t *m, double ref_rad, double theta_rad, double theta_meas_rad,
@@ -37,17 +39,19 @@ void metrics_tick(metrics_t *m, double ref_rad, double theta_rad, double theta_m
     if (fabs(u_v) > m->u_max_v) {
         m->u_max_v = fabs(u_v);
     }
+    /* Counters instead of k mod N: the same ticks, fewer instructions per
+     * tick (host_sim's cost, tools/bench_sim.sh). */
     const uint32_t k = m->k;
-    if (k + METRICS_FINAL_TICKS >= m->c.ticks) {
+    if (k >= m->final_from) {
         m->final_acc_rad += fabs(ref_rad - theta_meas_rad);
         m->final_n++;
         /* NaN compares false: a non-finite tail is caught by bounded */
         m->final_max_true_rad = e > m->final_max_true_rad ? e : m->final_max_true_rad;
     }
-    const uint32_t per = m->c.sine_period_ticks;
-    if (per > 0u) {
+    if (m->c.sine_period_ticks > 0u) {
         m->per_cur_rad = e > m->per_cur_rad ? e : m->per_cur_rad;
-        if ((k + 1u) % per == 0u) {
+        if (--m->per_left == 0u) {
+            m->per_left = m->c.sine_period_ticks;
             m->per_prev_rad = m->per_last_rad;
             m->per_last_rad = m->per_cur_rad;
             m->per_cur_rad = 0.0;
@@ -55,15 +59,19 @@ void metrics_tick(metrics_t *m, double ref_rad, double theta_rad, double theta_m
         }
     }
     /* Chatter, in the very order of metrics_chatter_rms_v's sums. */
-    const uint32_t slot = k % METRICS_CHATTER_WIN;
+    const uint32_t slot = m->slot;
     if (k < METRICS_CHATTER_WIN) {
         m->win_sum += u_v;
     } else {
         m->win_sum += u_v - m->ring[slot];
     }
     m->ring[slot] = u_v;
+    m->slot = (slot + 1u == METRICS_CHATTER_WIN) ? 0u : slot + 1u;
     if (k + 1u >= METRICS_CHATTER_WIN) {
-        const double mid = m->ring[(k - METRICS_CHATTER_HALF) % METRICS_CHATTER_WIN];
+        /* (k - 10) mod 21 = (slot + 11) mod 21 */
+        const uint32_t mid_at = slot + (METRICS_CHATTER_WIN - METRICS_CHATTER_HALF);
+        const double mid = m->ring[mid_at >= METRICS_CHATTER_WIN ? mid_at - METRICS_CHATTER_WIN
+                                                                 : mid_at];
         const double d = mid - m->win_sum / (double)METRICS_CHATTER_WIN;
         m->chat_acc += d * d;
         m->chat_n++;

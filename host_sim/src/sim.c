@@ -169,6 +169,7 @@ static int run_loop(const sim_opts_t *o, sim_result_t *r, sim_lockstep_t *ls, FI
             sim_drive_set_host_alive(&drive, true);
         }
         hal_host_set_encoder_counts(counts);
+        const bool cmd_same = sim_cmd_same(&cmd, &drive);
         if (ls != NULL) {
             /* The shadow sees the same counts; the driver ticks last, so
              * its DAC code is the one the plant receives. */
@@ -218,7 +219,7 @@ static int run_loop(const sim_opts_t *o, sim_result_t *r, sim_lockstep_t *ls, FI
                 fault_tick = (int64_t)k;
             }
         }
-        const double ref = sim_cmd_step(&cmd);
+        const double ref = sim_cmd_follow(&cmd, &drive, cmd_same);
         const double u = t.u_v;
         metrics_tick(&met, ref, theta, (double)t.enc_counts * enc.rad_per_count,
                      plant.omega_rad_s, u);

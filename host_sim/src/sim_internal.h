@@ -18,6 +18,7 @@
 #include <stdbool.h>
 #include <stddef.h>
 #include <stdint.h>
+#include <string.h>
 
 #include "hal_host.h"
 #include "mc_drive.h"
@@ -154,6 +155,51 @@ static inline double sim_cmd_step(sim_cmd_t *c)
     const mc_ref_t r = mc_traj_step(&c->f);
     c->last_rad = (double)r.theta_rad;
     return c->last_rad;
+}
+
+/* Before the drive's tick: whether the command generator stands in the
+ * very state of the drive's own trajectory (byte for byte). */
+static inline bool sim_cmd_same(const sim_cmd_t *c, const sim_drive_t *d)
+{
+    const mc_kernel_t *k = MC_DRIVE_KERNEL(&d->d);
+    return (c->arith == SIM_ARITH_FIXED) ? memcmp(&c->q, &k->q.traj, sizeof c->q) == 0
+                                         : memcmp(&c->f, &k->f.traj, sizeof c->f) == 0;
+}
+
+/* After the drive's tick: sim_cmd_step's value, taken from the drive where
+ * that is exact. When the two stood in the same state before the tick
+ * (same_before) and the drive's trajectory now stands where one clock tick
+ * takes the generator, the drive evaluated the same law on the same state
+ * this tick, so its reference is the commanded one; the generator only
+ * advances its clock (the sine's sinf/cosf and the quintic not twice per
+ * tick: host_sim's cost, tools/bench_sim.sh). Otherwise (a fault froze or
+ * replaced the drive's trajectory) the generator evaluates its own. */
+static inline double sim_cmd_follow(sim_cmd_t *c, const sim_drive_t *d, bool same_before)
+{
+    if (same_before) {
+        const mc_kernel_t *k = MC_DRIVE_KERNEL(&d->d);
+        if (c->arith == SIM_ARITH_FIXED) {
+            mcq_traj_t next;
+            memcpy(&next, &c->q, sizeof next); /* padding too: compared below */
+            mcq_traj_advance(&next);
+            if (memcmp(&next, &k->q.traj, sizeof next) == 0) {
+                memcpy(&c->q, &next, sizeof next);
+                c->last_q16 = k->q.tel.theta_ref_q16;
+                c->last_rad = (double)c->last_q16 / 65536.0 * c->rad_per_count;
+                return c->last_rad;
+            }
+        } else {
+            mc_traj_t next;
+            memcpy(&next, &c->f, sizeof next);
+            mc_traj_clock_advance(&next.clk);
+            if (memcmp(&next, &k->f.traj, sizeof next) == 0) {
+                memcpy(&c->f, &next, sizeof next);
+                c->last_rad = (double)k->f.tel.theta_ref_rad;
+                return c->last_rad;
+            }
+        }
+    }
+    return sim_cmd_step(c);
 }
 
 /* Double-precision evaluation of the same pipeline (mc_vel, mc_traj,
