@@ -44,7 +44,15 @@ int32_t encoder_read(encoder_t *enc, double theta_rad)
     if (enc->noise_rms_counts > 0.0) {
         c += enc->noise_rms_counts * encoder_gauss(&enc->rng);
     }
-    c = floor(c);
+    /* floor(c) through the integer conversion where that is exact (|c| < 2^62;
+     * the generic x86-64 build has no rounding instruction, and this is
+     * once per tick), the library's elsewhere (NaN included). */
+    if (fabs(c) < 4.611686018427388e18) {
+        const double t = (double)(int64_t)c; /* towards zero */
+        c = (t > c) ? t - 1.0 : t;
+    } else {
+        c = floor(c);
+    }
     if (c > 2147483647.0) {
         return INT32_MAX;
     }

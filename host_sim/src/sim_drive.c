@@ -51,6 +51,7 @@ mc_status_t sim_cmd_init(sim_cmd_t *c, const sim_drive_t *d, const mc_config_t *
     c->rad_per_count = d->rad_per_count;
     c->last_rad = 0.0;
     c->last_q16 = 0;
+    c->synced = false;
     if (d->arith == SIM_ARITH_FIXED) {
         return mcq_traj_init(&c->q, qcfg, counts0);
     }
@@ -63,6 +64,7 @@ mc_status_t sim_cmd_init(sim_cmd_t *c, const sim_drive_t *d, const mc_config_t *
  * twin on the command side). */
 void sim_cmd_segment(sim_cmd_t *c, uint32_t k, double target_rad, double dur_s)
 {
+    c->synced = false; /* compared again before the next tick */
     if (c->arith == SIM_ARITH_FIXED) {
         const int64_t from = (k == 0u) ? 0 : c->last_q16;
         const int64_t to = llround(target_rad / c->rad_per_count * 65536.0);

@@ -136,6 +136,8 @@ typedef struct {
     mcq_traj_t q;
     int64_t last_q16;
     double last_rad;
+    bool synced;    /* the last sim_cmd_follow took the drive's value and no
+                       segment was commanded since: still the drive's state */
 } sim_cmd_t;
 
 mc_status_t sim_cmd_init(sim_cmd_t *c, const sim_drive_t *d, const mc_config_t *cfg,
@@ -161,6 +163,9 @@ static inline double sim_cmd_step(sim_cmd_t *c)
  * very state of the drive's own trajectory (byte for byte). */
 static inline bool sim_cmd_same(const sim_cmd_t *c, const sim_drive_t *d)
 {
+    if (c->synced) {
+        return true;
+    }
     const mc_kernel_t *k = MC_DRIVE_KERNEL(&d->d);
     return (c->arith == SIM_ARITH_FIXED) ? memcmp(&c->q, &k->q.traj, sizeof c->q) == 0
                                          : memcmp(&c->f, &k->f.traj, sizeof c->f) == 0;
@@ -184,6 +189,7 @@ static inline double sim_cmd_follow(sim_cmd_t *c, const sim_drive_t *d, bool sam
             mcq_traj_advance(&next);
             if (memcmp(&next, &k->q.traj, sizeof next) == 0) {
                 memcpy(&c->q, &next, sizeof next);
+                c->synced = true;
                 c->last_q16 = k->q.tel.theta_ref_q16;
                 c->last_rad = (double)c->last_q16 / 65536.0 * c->rad_per_count;
                 return c->last_rad;
@@ -194,11 +200,13 @@ static inline double sim_cmd_follow(sim_cmd_t *c, const sim_drive_t *d, bool sam
             mc_traj_clock_advance(&next.clk);
             if (memcmp(&next, &k->f.traj, sizeof next) == 0) {
                 memcpy(&c->f, &next, sizeof next);
+                c->synced = true;
                 c->last_rad = (double)k->f.tel.theta_ref_rad;
                 return c->last_rad;
             }
         }
     }
+    c->synced = false;
     return sim_cmd_step(c);
 }
 
