@@ -27,7 +27,13 @@ endif()
 
 # HIL-over-CAN port (hal/can_hil): portable, so it is built beside the
 # selected port; the host virtual drive links it instead of hal_port.
+# Its two frames are the port's own (hal_can_hil_frame.h): a pure codec the
+# plant side links too, so hal/ includes nothing from firmware/can.
+add_library(hal_can_hil_frame STATIC can_hil/hal_can_hil_frame.c)
+target_include_directories(hal_can_hil_frame PUBLIC can_hil)
+target_link_libraries(hal_can_hil_frame PUBLIC hal_api)
+target_compile_options(hal_can_hil_frame PRIVATE ${MC_FW_WARNINGS})
 add_library(hal_port_can_hil STATIC can_hil/hal_can_hil.c)
 target_include_directories(hal_port_can_hil PUBLIC can_hil)
-target_link_libraries(hal_port_can_hil PUBLIC hal_api mc_can hal_assert_host)
+target_link_libraries(hal_port_can_hil PUBLIC hal_api hal_can_hil_frame hal_assert_host)
 target_compile_options(hal_port_can_hil PRIVATE ${MC_FW_WARNINGS})

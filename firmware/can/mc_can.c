@@ -368,21 +368,6 @@ void mc_can_enc_tel(hal_can_frame_t out[3], uint32_t node, const mc_can_tel_t *t
     put_i24(&out[2].data[5], t->s_e4);
 }
 
-void mc_can_enc_hil_enc(hal_can_frame_t *f, uint32_t node, const mc_can_hil_enc_t *e)
-{
-    frame_init(f, MC_CAN_MSG_HIL_ENC, node, 8u);
-    put_u32(&f->data[0], e->tick);
-    put_u32(&f->data[4], (uint32_t)e->counts);
-}
-
-void mc_can_enc_hil_dac(hal_can_frame_t *f, uint32_t node, const mc_can_hil_dac_t *d)
-{
-    frame_init(f, MC_CAN_MSG_HIL_DAC, node, 7u);
-    put_u32(&f->data[0], d->tick);
-    put_u16(&f->data[4], d->dac_code);
-    f->data[6] = d->amp_on;
-}
-
 /* --- decoders ---------------------------------------------------------------- */
 mc_can_err_t mc_can_dec_move(const hal_can_frame_t *f, mc_can_move_t *m)
 {
@@ -471,27 +456,6 @@ mc_can_err_t mc_can_dec_dac_test(const hal_can_frame_t *f, int16_t *out_mv)
         return MC_CAN_ERR_DLC;
     }
     *out_mv = (int16_t)get_u16(&f->data[0]);
-    return MC_CAN_ERR_NONE;
-}
-
-mc_can_err_t mc_can_dec_hil_enc(const hal_can_frame_t *f, mc_can_hil_enc_t *e)
-{
-    if (f->dlc != 8u) {
-        return MC_CAN_ERR_DLC;
-    }
-    e->tick = get_u32(&f->data[0]);
-    e->counts = u32_to_i32(get_u32(&f->data[4]));
-    return MC_CAN_ERR_NONE;
-}
-
-mc_can_err_t mc_can_dec_hil_dac(const hal_can_frame_t *f, mc_can_hil_dac_t *d)
-{
-    if (f->dlc != 7u) {
-        return MC_CAN_ERR_DLC;
-    }
-    d->tick = get_u32(&f->data[0]);
-    d->dac_code = get_u16(&f->data[4]);
-    d->amp_on = f->data[6];
     return MC_CAN_ERR_NONE;
 }
 

@@ -197,8 +197,8 @@ typedef struct {
     uint8_t param_src;      /* 4 bits */
     uint16_t dac_ctrl;      /* control register as read back (11 bits) */
 } mc_can_boot_t;
-typedef struct { uint32_t tick; int32_t counts; } mc_can_hil_enc_t;
-typedef struct { uint32_t tick; uint16_t dac_code; uint8_t amp_on; } mc_can_hil_dac_t;
+/* HIL_ENC / HIL_DAC are the HIL port's frames: their codec is
+ * hal/can_hil/hal_can_hil_frame.h (tests/can checks codes and DLCs agree). */
 
 /* Conversions used by the app and telemetry. Saturate to the field range;
  * NaN becomes 0 (callers reject non-finite values before this). */
@@ -220,8 +220,6 @@ void mc_can_enc_heartbeat(hal_can_frame_t *f, uint32_t node, const mc_can_heartb
 void mc_can_enc_tel(hal_can_frame_t out[3], uint32_t node, const mc_can_tel_t *t);
 void mc_can_enc_boot(hal_can_frame_t *f, uint32_t node, const mc_can_boot_t *b);
 void mc_can_enc_dac_test(hal_can_frame_t *f, uint32_t node, int16_t out_mv);
-void mc_can_enc_hil_enc(hal_can_frame_t *f, uint32_t node, const mc_can_hil_enc_t *e);
-void mc_can_enc_hil_dac(hal_can_frame_t *f, uint32_t node, const mc_can_hil_dac_t *d);
 
 /* Decoders: MC_CAN_ERR_NONE, or MC_CAN_ERR_DLC when f->dlc is not the
  * message's length (the output is then untouched). They do not check the
@@ -234,8 +232,6 @@ mc_can_err_t mc_can_dec_error(const hal_can_frame_t *f, mc_can_error_t *e);
 mc_can_err_t mc_can_dec_heartbeat(const hal_can_frame_t *f, mc_can_heartbeat_t *h);
 mc_can_err_t mc_can_dec_boot(const hal_can_frame_t *f, mc_can_boot_t *b);
 mc_can_err_t mc_can_dec_dac_test(const hal_can_frame_t *f, int16_t *out_mv);
-mc_can_err_t mc_can_dec_hil_enc(const hal_can_frame_t *f, mc_can_hil_enc_t *e);
-mc_can_err_t mc_can_dec_hil_dac(const hal_can_frame_t *f, mc_can_hil_dac_t *d);
 /* One telemetry frame (any of the three) into the matching fields of t. */
 mc_can_err_t mc_can_dec_tel(const hal_can_frame_t *f, mc_can_tel_t *t);
 

@@ -1,12 +1,12 @@
 /* SPDX-License-Identifier: MIT */
 /* hal_can_hil.c - HAL port for hardware-in-the-loop over CAN: the encoder comes from HIL_ENC
- * frames, the DAC command goes out as HIL_DAC frames (firmware/can/mc_can.h); contract in
+ * frames, the DAC command goes out as HIL_DAC frames (hal_can_hil_frame.h); contract in
  * hal_can_hil.h. */
 #include "hal_can_hil.h"
 
 #include <stddef.h>
 #include <string.h>
-#include "mc_can.h"
+#include "hal_can_hil_frame.h"
 
 /* The port is a singleton like the hardware it replaces. */
 typedef struct {
@@ -172,9 +172,9 @@ static bool is_future(uint32_t ahead)
 
 hal_can_hil_rx_t hal_can_hil_on_frame(const hal_can_frame_t *f)
 {
-    if (mc_can_id(MC_CAN_MSG_HIL_ENC, hw.node) == f->id) {
-        mc_can_hil_enc_t e;
-        if (mc_can_dec_hil_enc(f, &e) != MC_CAN_ERR_NONE) {
+    if (hal_can_hil_id(HAL_CAN_HIL_MSG_ENC, hw.node) == f->id) {
+        hal_can_hil_enc_t e;
+        if (!hal_can_hil_enc_decode(f, &e)) {
             hw.st.rx_dropped++;
             return HAL_CAN_HIL_DROPPED;
         }
@@ -223,8 +223,8 @@ bool hal_can_hil_fire_tick(void)
     /* The DAC output as the hardware would show it: 0 V with the amplifier
      * off, except a bring-up test code (hal_dac_test_hold). */
     const uint16_t code = (hw.amp_on || hw.dac_test) ? hw.dac_code : 0x8000u;
-    const mc_can_hil_dac_t d = {hw.st.last_tick, code, hw.amp_on ? 1u : 0u};
-    mc_can_enc_hil_dac(&hw.last_dac, hw.node, &d);
+    const hal_can_hil_dac_t d = {hw.st.last_tick, code, hw.amp_on ? 1u : 0u};
+    hal_can_hil_dac_encode(&hw.last_dac, hw.node, &d);
     hw.have_dac = true;
     (void)hal_can_send(&hw.last_dac);
     return true;

@@ -2,7 +2,7 @@
 /*
  * hal_can_hil.h - HAL port for hardware-in-the-loop over CAN: the encoder
  * comes from HIL_ENC frames, the DAC command goes out as HIL_DAC frames
- * (firmware/can/mc_can.h). Portable C: on the MCU the bxCAN driver and the
+ * (hal_can_hil_frame.h). Portable C: on the MCU the bxCAN driver and the
  * timer ISR call in; on the host the virtual drive does (host_sim/can).
  *
  * Timing contract (docs/can.md, "HIL timing"):
@@ -33,6 +33,7 @@
 #include <stdbool.h>
 #include <stdint.h>
 #include "hal.h"
+#include "hal_can_hil_frame.h"
 
 #define HAL_CAN_HIL_QUEUE 64u
 #define HAL_CAN_HIL_REORDER_WINDOW 16u

@@ -14,6 +14,7 @@
 #include "encoder.h"
 #include "hil.h"
 #include "fault.h"
+#include "hal_can_hil_frame.h"
 #include "mc_can.h"
 #include "mc_config.h"
 #include "mc_out.h"
@@ -287,7 +288,7 @@ int hil_main(int argc, char **argv)
         cli_error("%s", err);
         return orc == MC_TP_UNSUPPORTED ? 77 : 1;
     }
-    const uint32_t id_dac = mc_can_id(MC_CAN_MSG_HIL_DAC, h.node);
+    const uint32_t id_dac = hal_can_hil_id(HAL_CAN_HIL_MSG_DAC, h.node);
     const uint32_t id_ref = mc_can_id(MC_CAN_MSG_TEL_REF, h.node);
     (void)mc_tp_add_filter(&tp, id_dac, 0x7FFu);
     (void)mc_tp_add_filter(&tp, id_ref, 0x7FFu);
@@ -325,9 +326,9 @@ int hil_main(int argc, char **argv)
     for (uint32_t k = 0; k < n_end && rc == 0; ++k) {
         const double theta = plant.theta_rad;
         const int32_t counts = encoder_read(&enc, theta);
-        const mc_can_hil_enc_t e = {k, counts};
+        const hal_can_hil_enc_t e = {k, counts};
         hal_can_frame_t ef;
-        mc_can_enc_hil_enc(&ef, h.node, &e);
+        hal_can_hil_enc_encode(&ef, h.node, &e);
         /* --fault can_*: which kind acts on this tick's encoder frame. */
         bool f_lost = false, f_late = false, f_dup = false, f_reorder = false;
         /* With --after-move the fault times count from the move's start. */
@@ -375,9 +376,9 @@ int hil_main(int argc, char **argv)
             }
             if (f_reorder) {
                 /* the previous tick's frame arrives after this one */
-                const mc_can_hil_enc_t old = {k - 1u, prev_counts};
+                const hal_can_hil_enc_t old = {k - 1u, prev_counts};
                 hal_can_frame_t of;
-                mc_can_enc_hil_enc(&of, h.node, &old);
+                hal_can_hil_enc_encode(&of, h.node, &old);
                 (void)mc_tp_send(&tp, &of);
                 s.can_fault[3]++;
             }
@@ -386,9 +387,9 @@ int hil_main(int argc, char **argv)
             s.can_fault[1]++;
         }
         if (h.spoof_ahead > 0u && f_clock && kf == (uint32_t)llround(h.spoof_s * 1000.0)) {
-            const mc_can_hil_enc_t sp = {k + h.spoof_ahead, counts};
+            const hal_can_hil_enc_t sp = {k + h.spoof_ahead, counts};
             hal_can_frame_t sf;
-            mc_can_enc_hil_enc(&sf, h.node, &sp);
+            hal_can_hil_enc_encode(&sf, h.node, &sp);
             (void)mc_tp_send(&tp, &sf);
             s.spoofed++;
         }
@@ -443,8 +444,8 @@ int hil_main(int argc, char **argv)
                         have_ref = true;
                     }
                 } else if (f.id == id_dac) {
-                    mc_can_hil_dac_t d;
-                    if (mc_can_dec_hil_dac(&f, &d) != MC_CAN_ERR_NONE || d.tick != k) {
+                    hal_can_hil_dac_t d;
+                    if (!hal_can_hil_dac_decode(&f, &d) || d.tick != k) {
                         s.stale++;
                         continue;
                     }

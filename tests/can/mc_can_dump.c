@@ -6,6 +6,7 @@
  */
 #include <math.h>
 #include <stdio.h>
+#include "hal_can_hil_frame.h"
 #include "mc_can.h"
 
 static void frame(const char *name, const hal_can_frame_t *f, int last)
@@ -79,11 +80,11 @@ int main(void)
     frame("boot", &f, 0);
     mc_can_enc_dac_test(&f, 3u, -2500);
     frame("dac_test", &f, 0);
-    const mc_can_hil_enc_t he = {70000u, -45000};
-    mc_can_enc_hil_enc(&f, 3u, &he);
+    const hal_can_hil_enc_t he = {70000u, -45000};
+    hal_can_hil_enc_encode(&f, 3u, &he);
     frame("hil_enc", &f, 0);
-    const mc_can_hil_dac_t hd = {70000u, 0x7000u, 1u};
-    mc_can_enc_hil_dac(&f, 3u, &hd);
+    const hal_can_hil_dac_t hd = {70000u, 0x7000u, 1u};
+    hal_can_hil_dac_encode(&f, 3u, &hd);
     frame("hil_dac", &f, 0);
     const mc_can_tel_t tel = {4321u,
                               mc_can_rad_to_urad(-1.0f),

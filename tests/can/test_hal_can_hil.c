@@ -39,9 +39,9 @@ static void tick(void *ctx)
 
 static hal_can_hil_rx_t feed(uint32_t t, int32_t counts)
 {
-    const mc_can_hil_enc_t e = {t, counts};
+    const hal_can_hil_enc_t e = {t, counts};
     hal_can_frame_t f;
-    mc_can_enc_hil_enc(&f, 1u, &e);
+    hal_can_hil_enc_encode(&f, 1u, &e);
     const hal_can_hil_rx_t r = hal_can_hil_on_frame(&f);
     if (r == HAL_CAN_HIL_ENCODER) {
         (void)hal_can_hil_fire_tick();
@@ -162,9 +162,58 @@ static void test_recovery_after_bad_frame(void **s)
     hal_tick_stop();
 }
 
+/* The port's HIL codec: round trip of both frames, the DLC check, and the
+ * agreement with the drive protocol's reserved codes and its DBC table
+ * (mc_can.h, mc_drive.dbc), which list these frames for bus tools. */
+static void test_frame_codec(void **s)
+{
+    (void)s;
+    hal_can_frame_t f;
+    const hal_can_hil_dac_t dac = {123456u, 0x8001u, 1u};
+    hal_can_hil_dac_encode(&f, 3u, &dac);
+    assert_int_equal(f.id, ((uint32_t)MC_CAN_MSG_HIL_DAC << 4) | 3u);
+    assert_int_equal(f.id, mc_can_id(MC_CAN_MSG_HIL_DAC, 3u));
+    hal_can_hil_dac_t dd = {0u, 0u, 0u};
+    assert_true(hal_can_hil_dac_decode(&f, &dd));
+    assert_int_equal(dd.tick, 123456u);
+    assert_int_equal(dd.dac_code, 0x8001u);
+    assert_int_equal(dd.amp_on, 1u);
+    const hal_can_hil_enc_t enc = {0xFFFFFFF0u, -90000};
+    hal_can_hil_enc_encode(&f, 1u, &enc);
+    assert_int_equal(f.id, mc_can_id(MC_CAN_MSG_HIL_ENC, 1u));
+    hal_can_hil_enc_t de = {0u, 0};
+    assert_true(hal_can_hil_enc_decode(&f, &de));
+    assert_int_equal(de.tick, 0xFFFFFFF0u);
+    assert_int_equal(de.counts, -90000);
+    const hal_can_hil_enc_t lim = {1u, INT32_MIN};
+    hal_can_hil_enc_encode(&f, 1u, &lim);
+    assert_true(hal_can_hil_enc_decode(&f, &de));
+    assert_int_equal(de.counts, INT32_MIN);
+    for (uint8_t dlc = 0u; dlc <= 8u; ++dlc) {
+        f.dlc = dlc;
+        assert_int_equal(hal_can_hil_enc_decode(&f, &de), dlc == 8u);
+        assert_int_equal(hal_can_hil_dac_decode(&f, &dd), dlc == 7u);
+    }
+    assert_int_equal(HAL_CAN_HIL_MSG_ENC, (uint32_t)MC_CAN_MSG_HIL_ENC);
+    assert_int_equal(HAL_CAN_HIL_MSG_DAC, (uint32_t)MC_CAN_MSG_HIL_DAC);
+    int seen = 0;
+    for (uint32_t i = 0u; i < mc_can_msg_table_len; ++i) {
+        const mc_can_msg_desc_t *m = &mc_can_msg_table[i];
+        if (m->msg == HAL_CAN_HIL_MSG_ENC) {
+            assert_int_equal(m->dlc, HAL_CAN_HIL_ENC_DLC);
+            seen++;
+        } else if (m->msg == HAL_CAN_HIL_MSG_DAC) {
+            assert_int_equal(m->dlc, HAL_CAN_HIL_DAC_DLC);
+            seen++;
+        }
+    }
+    assert_int_equal(seen, 2);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_frame_codec),
         cmocka_unit_test(test_reorder_and_repeat),
         cmocka_unit_test(test_future_frame_dropped),
         cmocka_unit_test(test_recovery_after_bad_frame),

@@ -108,17 +108,7 @@ static void test_param_float_and_hil(void **s)
     assert_int_equal(mc_can_dec_param(&f, &d), MC_CAN_ERR_NONE);
     assert_int_equal(d.id, MC_CAN_P_RHO);
     assert_true(d.value == 2.5f);
-    const mc_can_hil_dac_t dac = {123456u, 0x8001u, 1u};
-    mc_can_enc_hil_dac(&f, 1u, &dac);
-    mc_can_hil_dac_t dd;
-    assert_int_equal(mc_can_dec_hil_dac(&f, &dd), MC_CAN_ERR_NONE);
-    assert_int_equal(dd.tick, 123456u);
-    assert_int_equal(dd.dac_code, 0x8001u);
-    const mc_can_hil_enc_t enc = {9u, -90000};
-    mc_can_enc_hil_enc(&f, 1u, &enc);
-    mc_can_hil_enc_t de;
-    assert_int_equal(mc_can_dec_hil_enc(&f, &de), MC_CAN_ERR_NONE);
-    assert_int_equal(de.counts, -90000);
+    /* The HIL frames are the HIL port's (tests/can/test_hal_can_hil.c). */
 }
 
 static void test_crc32_check_value(void **s)
@@ -207,8 +197,6 @@ static void test_every_decoder_checks_dlc_exactly(void **state)
         mc_can_param_val_t pv;
         mc_can_error_t er;
         mc_can_heartbeat_t hb;
-        mc_can_hil_enc_t he;
-        mc_can_hil_dac_t hd;
         mc_can_tel_t t;
         f.id = mc_can_id(MC_CAN_MSG_MOVE, 1u);
         assert_int_equal(mc_can_dec_move(&f, &mv) == MC_CAN_ERR_DLC, dlc != 6);
@@ -217,8 +205,6 @@ static void test_every_decoder_checks_dlc_exactly(void **state)
         assert_int_equal(mc_can_dec_param(&f, &pv) == MC_CAN_ERR_DLC, dlc != 5);
         assert_int_equal(mc_can_dec_error(&f, &er) == MC_CAN_ERR_DLC, dlc != 4);
         assert_int_equal(mc_can_dec_heartbeat(&f, &hb) == MC_CAN_ERR_DLC, dlc != 8);
-        assert_int_equal(mc_can_dec_hil_enc(&f, &he) == MC_CAN_ERR_DLC, dlc != 8);
-        assert_int_equal(mc_can_dec_hil_dac(&f, &hd) == MC_CAN_ERR_DLC, dlc != 7);
         f.id = mc_can_id(MC_CAN_MSG_TEL_EST, 1u);
         assert_int_equal(mc_can_dec_tel(&f, &t) == MC_CAN_ERR_DLC, dlc != 8);
     }

@@ -14,6 +14,7 @@
 #include <sys/socket.h>
 #include <unistd.h>
 
+#include "hal_can_hil_frame.h"
 #include "mc_can.h"
 #include "mc_tp.h"
 
@@ -127,14 +128,14 @@ int main(int argc, char **argv)
     CHECK(g.id == mc_can_id(MC_CAN_MSG_DISABLE, 3u) && g.dlc == 0u);
     /* b -> a direction, a burst of 200 frames arrives complete and in order. */
     for (uint32_t i = 0; i < 200u; ++i) {
-        const mc_can_hil_enc_t e = {i, (int32_t)i};
-        mc_can_enc_hil_enc(&f, 1u, &e);
+        const hal_can_hil_enc_t e = {i, (int32_t)i};
+        hal_can_hil_enc_encode(&f, 1u, &e);
         CHECK(mc_tp_send(&b, &f) == 0);
     }
     uint32_t got = 0;
     while (recv_wait(&a, &g, NULL, 200000) == 1) {
-        mc_can_hil_enc_t e;
-        CHECK(mc_can_dec_hil_enc(&g, &e) == MC_CAN_ERR_NONE && e.tick == got);
+        hal_can_hil_enc_t e;
+        CHECK(hal_can_hil_enc_decode(&g, &e) && e.tick == got);
         got++;
     }
     CHECK(got == 200u);

@@ -6,7 +6,7 @@
 # own result. MC_SOCKETCAN_STRICT=1 (tools/check.d/45-socketcan.sh): nothing
 # skips; without it a missing package is a skip (exit 77) with the reason.
 add_executable(test_socketcan_tp test_socketcan_tp.c)
-target_link_libraries(test_socketcan_tp PRIVATE mc_transport)
+target_link_libraries(test_socketcan_tp PRIVATE mc_transport hal_can_hil_frame)
 target_compile_options(test_socketcan_tp PRIVATE ${MC_WARNINGS})
 
 set(MC_SOCKETCAN_OUT ${CMAKE_BINARY_DIR}/socketcan)

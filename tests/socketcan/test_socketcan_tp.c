@@ -29,6 +29,7 @@
 #include <time.h>
 #include <unistd.h>
 
+#include "hal_can_hil_frame.h"
 #include "mc_can.h"
 #include "mc_tp.h"
 
@@ -191,16 +192,16 @@ static void test_burst(mc_tp_t *a, mc_tp_t *b)
 {
     hal_can_frame_t f, g;
     for (uint32_t i = 0; i < 200u; ++i) {
-        const mc_can_hil_enc_t e = {i, (int32_t)i};
-        mc_can_enc_hil_enc(&f, 1u, &e);
+        const hal_can_hil_enc_t e = {i, (int32_t)i};
+        hal_can_hil_enc_encode(&f, 1u, &e);
         CHECK(mc_tp_send(b, &f) == 0);
     }
     uint32_t got = 0;
     uint64_t prev_ts = 0;
     uint64_t ts = 0;
     while (recv_wait(a, &g, &ts, 500000) == 1) {
-        mc_can_hil_enc_t e;
-        CHECK(mc_can_dec_hil_enc(&g, &e) == MC_CAN_ERR_NONE && e.tick == got);
+        hal_can_hil_enc_t e;
+        CHECK(hal_can_hil_enc_decode(&g, &e) && e.tick == got);
         CHECK(ts >= prev_ts);
         prev_ts = ts;
         got++;
@@ -220,8 +221,8 @@ static void test_full_tx_queue(const char *qiface)
     hal_can_frame_t f, g;
     uint32_t sent = 0, refused = 0, enobufs = 0;
     for (uint32_t i = 0; i < 64u; ++i) {
-        const mc_can_hil_enc_t e = {i, 0};
-        mc_can_enc_hil_enc(&f, 1u, &e);
+        const hal_can_hil_enc_t e = {i, 0};
+        hal_can_hil_enc_encode(&f, 1u, &e);
         errno = 0;
         if (mc_tp_send(&q, &f) == 0) {
             sent++;
