@@ -35,6 +35,7 @@ add_subdirectory(hal)
 # The plant model: the simulator's and the PIL harness's, never the firmware's.
 if(MC_PORT STREQUAL "host" OR MC_PORT STREQUAL "qemu_mps2" OR MC_PORT STREQUAL "qemu_microbit")
     add_subdirectory(host_sim/plant)
+    add_subdirectory(host_sim/metrics) # the scoring, for SIL, HIL and PIL alike
 endif()
 if(MC_PORT STREQUAL "qemu_mps2" OR MC_PORT STREQUAL "qemu_microbit")
     add_subdirectory(tests/pil/target) # the PIL image

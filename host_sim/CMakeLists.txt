@@ -7,11 +7,11 @@ target_include_directories(rsmc_ref PUBLIC src)
 target_compile_options(rsmc_ref PRIVATE ${MC_WARNINGS})
 target_link_libraries(rsmc_ref PUBLIC mcq_core m)
 
-add_library(sim STATIC src/sim.c src/sim_opts.c src/sim_config.c src/sim_drive.c src/sim_dref.c src/sim_json.c src/metrics.c src/plant_model.c src/outpath.c src/options.c src/sweep.c src/cli.c src/plant_csv.c src/equiv.c src/fault.c)
+add_library(sim STATIC src/sim.c src/sim_opts.c src/sim_config.c src/sim_drive.c src/sim_dref.c src/sim_json.c src/plant_model.c src/outpath.c src/options.c src/sweep.c src/cli.c src/plant_csv.c src/equiv.c src/fault.c)
 target_include_directories(sim PUBLIC src)
 target_compile_options(sim PRIVATE ${MC_WARNINGS})
 target_compile_definitions(sim PUBLIC _POSIX_C_SOURCE=200809L)
-target_link_libraries(sim PUBLIC rsmc_ref mc_drive hal_port rh8d_plant mc_can)
+target_link_libraries(sim PUBLIC rsmc_ref mc_drive hal_port rh8d_plant sim_metrics mc_can)
 
 add_executable(host_sim src/main.c src/cmd_run.c src/cmd_sweep.c src/cmd_plant.c src/cmd_bench.c src/montecarlo.c)
 target_compile_options(host_sim PRIVATE ${MC_WARNINGS})
@@ -28,7 +28,7 @@ target_link_libraries(mc_transport PUBLIC hal_api mc_can)
 
 add_library(hil STATIC can/hil.c)
 target_compile_options(hil PRIVATE ${MC_WARNINGS})
-target_link_libraries(hil PUBLIC sim mc_transport)
+target_link_libraries(hil PUBLIC sim mc_transport hal_can_hil_frame)
 target_link_libraries(host_sim PRIVATE hil)
 
 add_executable(virtual_drive can/virtual_drive.c)

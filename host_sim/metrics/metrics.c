@@ -15,7 +15,6 @@ void metrics_init(metrics_t *m, const metrics_cfg_t *c)
     m->tol_rad = fmax(METRICS_SETTLE_COUNTS * c->rad_per_count,
                       METRICS_SETTLE_FRAC * m->theta_amp_rad);
     m->bounded = true;
-    m->final_from = c->ticks > METRICS_FINAL_TICKS ? c->ticks - METRICS_FINAL_TICKS : 0u;
     m->per_left = c->sine_period_ticks;
 }
 
@@ -42,7 +41,7 @@ void metrics_tick(metrics_t *m, double ref_rad, double theta_rad, double theta_m
     /* Counters instead of k mod N: the same ticks, fewer instructions per
      * tick (host_sim's cost, tools/bench_sim.sh). */
     const uint32_t k = m->k;
-    if (k >= m->final_from) {
+    if (k + METRICS_FINAL_TICKS >= m->c.ticks) { /* c.ticks may be set late (hil) */
         m->final_acc_rad += fabs(ref_rad - theta_meas_rad);
         m->final_n++;
         /* NaN compares false: a non-finite tail is caught by bounded */

@@ -65,7 +65,6 @@ typedef struct {
     /* chatter: ring of the last 21 u, running window sum */
     double ring[METRICS_CHATTER_WIN];
     uint32_t slot;          /* k mod 21, kept as a wrapping counter */
-    uint32_t final_from;    /* first tick of the final window */
     uint32_t per_left;      /* sine: ticks left in the current period */
     double win_sum;
     double chat_acc;

@@ -15,9 +15,12 @@
  *                of period 2 s (host_sim's --trajectory defaults) (move)
  *   bench=1      also time every tick (see below)
  *   ctrl=paper|robust|pid  controller mode (paper)
- * Metrics are computed exactly as host_sim/src/sim.c does (max_error_pct on
- * the true angle, final_error_counts on the measured angle over the last
- * 100 ticks, stable = bounded and |e| < 5 % of Theta at the end).
+ * The run is scored by the simulator's own metrics module (host_sim/metrics,
+ * portable C linked into this image): the same E%, final error, settled,
+ * bounded and chatter definitions as host_sim and host_sim hil, against
+ * the commanded trajectory (the drive's trajectory law in its arithmetic,
+ * stepped by its own instance, as host_sim's command generator), and
+ * stable = bounded and settled and no supervisor fault.
  *
  * Bench: with QEMU's -icount shift=0 one instruction is one nanosecond of
  * virtual time, and SysTick counts the 25 MHz clock, so one SysTick count
@@ -49,10 +52,10 @@
 #include "mc_config.h"
 #include "mc_drive.h"
 #include "mcq_config.h"
+#include "metrics.h"
 #include "rh8d_plant.h"
 #include "semihost.h"
 
-#define PIL_FINAL_TICKS 100u
 /* Bench sizing; a board with little RAM or another clock sets its own. */
 #if defined(HAL_QEMU_BENCH_REPS)
 #define BENCH_REPS HAL_QEMU_BENCH_REPS
@@ -113,13 +116,15 @@ typedef struct {
     mc_drive_t snap;
     bool bench;
     uint32_t n;
-    uint32_t k;
-    double theta_amp;
-    double bound_rad;
-    double max_err;
-    double final_acc;
-    double last_err;
-    bool finite_bounded;
+    /* The commanded trajectory (host_sim's sim_cmd_t): the drive's law in
+     * its arithmetic, not frozen when the drive faults. */
+#if MC_HAVE_FIXED
+    mcq_traj_t cmd;
+#else
+    mc_traj_t cmd;
+#endif
+    double rad_per_count;
+    metrics_t met;
     uint32_t copy_clocks;           /* BENCH_REPS state copies alone */
     uint32_t nop1000_instr;         /* time base check, see bench_nops */
     uint32_t instr_min;
@@ -409,30 +414,20 @@ static void pil_tick(void *ctx)
 static void pil_observe(void *ctx)
 {
     pil_t *p = (pil_t *)ctx;
-    const double theta = p->board.plant.theta_rad;
-    const double rpc = p->board.enc.rad_per_count;
+    const double rpc = p->rad_per_count;
     const mc_kernel_t *k = MC_DRIVE_KERNEL(&p->app);
 #if MC_HAVE_FIXED
     const mcq_pipe_tel_t *t = &k->q.tel;
-    const double ref = (double)t->theta_ref_q16 / 65536.0 * rpc;
+    const double ref = (double)mcq_traj_step(&p->cmd).theta_q16 / 65536.0 * rpc;
     const double u = (double)t->u_q24 / 16777216.0;
 #else
     const mc_pipe_tel_t *t = &k->f.tel;
-    const double ref = (double)t->theta_ref_rad;
+    const double ref = (double)mc_traj_step(&p->cmd).theta_rad;
     const double u = (double)t->u_v;
 #endif
-    const double e = ref - theta;
-    if (!isfinite(theta) || !isfinite(u) || fabs(theta) > p->bound_rad) {
-        p->finite_bounded = false;
-    }
-    if (fabs(e) > p->max_err) {
-        p->max_err = fabs(e);
-    }
-    if ((p->k + PIL_FINAL_TICKS) >= p->n) {
-        p->final_acc += fabs(ref - ((double)t->enc_counts * rpc));
-    }
-    p->last_err = e;
-    p->k++;
+    /* the plant before this tick's output acts, as host_sim scores it */
+    metrics_tick(&p->met, ref, p->board.plant.theta_rad, (double)t->enc_counts * rpc,
+                 p->board.plant.omega_rad_s, u);
 }
 
 static uint32_t hist_median(const pil_t *p, uint32_t count)
@@ -447,28 +442,44 @@ static uint32_t hist_median(const pil_t *p, uint32_t count)
     return (BENCH_HIST - 1u) * BENCH_BIN;
 }
 
+/* The drive's configuration (static: it outlives drive_init, since the
+ * fixed command trajectory is built from it too). */
+static mc_drive_cfg_t drive_cfg;
+
 /* Build the drive from cfg as host_sim does: the float path takes cfg
  * itself, the fixed path its conversion (mc_config_to_fixed) with the
  * exact design inertia rather than its float32 rounding. */
 static mc_status_t drive_init(pil_t *p, const pil_args_t *a, const mc_config_t *cfg,
                               double j_plant)
 {
-    static mc_drive_cfg_t c;
 #if MC_HAVE_FIXED
-    c.arith = MC_ARITH_FIXED;
-    if (mc_config_to_fixed(cfg, &c.q) != MC_OK) {
+    drive_cfg.arith = MC_ARITH_FIXED;
+    if (mc_config_to_fixed(cfg, &drive_cfg.q) != MC_OK) {
         return MC_ERR_RANGE;
     }
     if (!a->vary_payload) {
-        c.q.design_j_nkgm2 = (uint32_t)lround(a->delta * j_plant * 1e9);
+        drive_cfg.q.design_j_nkgm2 = (uint32_t)lround(a->delta * j_plant * 1e9);
     }
 #else
     (void)a;
     (void)j_plant;
-    c.arith = MC_ARITH_FLOAT;
-    c.f = *cfg;
+    drive_cfg.arith = MC_ARITH_FLOAT;
+    drive_cfg.f = *cfg;
 #endif
-    return mc_drive_init(&p->app, &c);
+    return mc_drive_init(&p->app, &drive_cfg);
+}
+
+/* The commanded trajectory from the drive's start angle, as host_sim's
+ * sim_cmd_init: the fixed law from the fixed configuration and counts0,
+ * the float law from counts0 times the kernel's float rad/count. */
+static mc_status_t cmd_init(pil_t *p, const mc_config_t *cfg, int32_t counts0)
+{
+#if MC_HAVE_FIXED
+    (void)cfg;
+    return mcq_traj_init(&p->cmd, &drive_cfg.q, counts0);
+#else
+    return mc_traj_init(&p->cmd, cfg, (float)counts0 * MC_DRIVE_KERNEL(&p->app)->f.rad_per_count);
+#endif
 }
 
 static __attribute__((noreturn)) void fail(const char *msg)
@@ -513,14 +524,19 @@ int main(void)
 
     pil.bench = a.bench;
     pil.n = (uint32_t)lround(a.duration_s / 1.0e-3);
-    const double amp = fabs((double)cfg.traj_amplitude_rad);
-    pil.theta_amp = (amp > 0.0) ? amp : 1.0;
-    pil.bound_rad = (10.0 * pil.theta_amp) + 1.0;
-    pil.finite_bounded = true;
+    pil.rad_per_count = pil.board.enc.rad_per_count;
     pil.instr_min = UINT32_MAX;
+    const metrics_cfg_t mcfg = {(double)cfg.traj_amplitude_rad, pil.rad_per_count, pil.n,
+                                a.sine ? (uint32_t)lround((double)cfg.traj_duration_s / 1.0e-3)
+                                       : 0u};
+    metrics_init(&pil.met, &mcfg);
 
+    const int32_t counts0 = encoder_read(&pil.board.enc, pil.board.plant.theta_motor_rad);
     if (mc_drive_start(&pil.app) != MC_OK) {
         fail("application failed to start");
+    }
+    if (cmd_init(&pil, &cfg, counts0) != MC_OK) {
+        fail("command trajectory rejected");
     }
     hal_qemu_set_observer(pil_observe, &pil);
     hal_qemu_set_tick_limit(pil.n);
@@ -532,11 +548,10 @@ int main(void)
     }
     hal_tick_stop();
 
-    const uint32_t nf = (pil.n < PIL_FINAL_TICKS) ? pil.n : PIL_FINAL_TICKS;
-    const double max_error_pct = 100.0 * pil.max_err / pil.theta_amp;
-    const double final_error_counts =
-        (pil.final_acc / (double)nf) / pil.board.enc.rad_per_count;
-    const bool stable = pil.finite_bounded && (fabs(pil.last_err) < (0.05 * pil.theta_amp));
+    metrics_result_t mr;
+    metrics_finish(&pil.met, &mr);
+    const uint16_t latched = mc_drive_latched(&pil.app);
+    const bool stable = mr.bounded && mr.settled && (latched == 0u);
 
     out_str("{\"controller\": \"");
     out_str((a.ctrl == MC_CTRL_ROBUST) ? "robust" : ((a.ctrl == MC_CTRL_PID) ? "pid" : "paper"));
@@ -549,10 +564,18 @@ int main(void)
     out_str(", \"duration_s\": ");
     out_fixed(a.duration_s, 3);
     out_str(", \"max_error_pct\": ");
-    out_fixed(max_error_pct, 9);
+    out_fixed(mr.max_error_pct, 9);
     out_str(", \"final_error_counts\": ");
-    out_fixed(final_error_counts, 9);
+    out_fixed(mr.final_error_counts, 9);
     out_str(stable ? ", \"stable\": true" : ", \"stable\": false");
+    out_str(mr.bounded ? ", \"bounded\": true" : ", \"bounded\": false");
+    out_str(mr.settled ? ", \"settled\": true" : ", \"settled\": false");
+    out_str(", \"faults_latched\": ");
+    out_u64(latched);
+    out_str(", \"u_max_abs_v\": ");
+    out_fixed(mr.u_max_abs_v, 9);
+    out_str(", \"chatter_rms_v\": ");
+    out_fixed(mr.chatter_rms_v, 9);
     out_str(", \"ticks\": ");
     out_u64(hal_qemu_ticks());
     out_str(", \"overruns\": ");
