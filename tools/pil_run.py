@@ -11,7 +11,9 @@ one instruction = 1 ns, idle time skipped), reads its JSON result line from
 the semihosting console, runs `host_sim run --delta D --vary V --json` with
 the same options (and --arith when the image is not the float path), and
 checks: same stable outcome, |dE%| <= 0.05 percentage points, final error
-within 1 count. Prints both results and the differences.
+within 1 count, and (both sides are scored by the same metrics module,
+host_sim/metrics) the same bounded and settled verdicts and chatter RMS
+within TOL_CHATTER_V. Prints both results and the differences.
 With --report-only a mismatch is printed but not failed (rows outside the
 issue's sweep, e.g. the sine, whose end-of-run error is taken mid-motion).
 Exit: 0 pass, 1 mismatch or failed run, 77 image or QEMU missing (CTest
@@ -27,6 +29,9 @@ import sys
 SKIP = 77
 TOL_E_PP = 0.05
 TOL_FINAL_COUNTS = 1.0
+# Chatter RMS (V): the same definition on both sides; 1 mV is ~3 DAC LSB
+# (20 V / 65536), far above the x86-vs-Arm differences seen (< 1e-5 V).
+TOL_CHATTER_V = 1.0e-3
 
 
 def run_pil(qemu, machine, image, delta, vary, duration, traj, bench, timeout, ctrl="paper"):
@@ -129,6 +134,16 @@ def main():
         if abs(d_f) > TOL_FINAL_COUNTS:
             print(f"FAIL: |d final error| = {abs(d_f):.6g} counts > {TOL_FINAL_COUNTS}")
             ok = False
+    for key in ("bounded", "settled"):
+        if key in pil and key in host and pil[key] != host[key]:
+            print(f"FAIL: {key} differs: pil {pil[key]} host {host[key]}")
+            ok = False
+    d_c = None
+    if pil.get("chatter_rms_v") is not None and "chatter_rms_v" in host:
+        d_c = pil["chatter_rms_v"] - host["chatter_rms_v"]
+        if abs(d_c) > TOL_CHATTER_V:
+            print(f"FAIL: |d chatter| = {abs(d_c):.6g} V > {TOL_CHATTER_V}")
+            ok = False
     if pil.get("overruns", 0) != 0:
         print(f"FAIL: {pil['overruns']} tick overruns in QEMU")
         ok = False
@@ -146,7 +161,8 @@ def main():
                       f"(PIL printed to 1e-9)")
     print(f"{a.trajectory} delta {a.delta} vary {a.vary} on {pil.get('cpu')}: dE% = "
           f"{d_e if d_e is None else f'{d_e:+.6f}'} pp, d final = "
-          f"{d_f if d_f is None else f'{d_f:+.6f}'} counts, stable {pil['stable']} -> "
+          f"{d_f if d_f is None else f'{d_f:+.6f}'} counts, d chatter = "
+          f"{d_c if d_c is None else f'{d_c:+.2e}'} V, stable {pil['stable']} -> "
           f"{'PASS' if ok else 'FAIL'}")
     if a.report_only:
         return 0

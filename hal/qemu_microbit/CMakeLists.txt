@@ -4,7 +4,10 @@
 # too). The image that uses it (the PIL harness, tests/pil/target) plugs in
 # the hardware model behind the encoder and DAC (hal_qemu_board_t); only the
 # board (clock, memory, histogram size) differs from mps2.
-add_library(hal_port STATIC hal_qemu_microbit.c ${PROJECT_SOURCE_DIR}/hal/qemu_mps2/semihost.c)
+# The port's code is the mps2 one, built with this board's constants.
+add_library(hal_port STATIC ${PROJECT_SOURCE_DIR}/hal/qemu_mps2/hal_qemu_mps2.c
+            ${PROJECT_SOURCE_DIR}/hal/qemu_mps2/semihost.c)
+target_compile_definitions(hal_port PUBLIC HAL_QEMU_MICROBIT=1)
 target_include_directories(hal_port PUBLIC . ${PROJECT_SOURCE_DIR}/hal/qemu_mps2
                            PRIVATE ${PROJECT_SOURCE_DIR}/hal/cortex_m)
 target_link_libraries(hal_port PUBLIC hal_api)

@@ -4,15 +4,12 @@
  * micro:bit, nRF51822: Cortex-M0, ARMv6-M, no FPU, no divide, 16 KiB RAM),
  * whose "hardware" is the board the image plugs in (hal_qemu_board_t: the
  * PIL harness's RH-8D plant library), exactly as on the mps2 boards
- * (hal_qemu_mps2.h has the loop). The test-bench functions are the same as
- * hal_qemu_mps2.h's, so the one harness (tests/pil/target/pil_main.c)
- * drives either board.
+ * (hal_qemu_mps2.h has the loop). Only the board's constants are its own;
+ * the port's code and interface are hal_qemu_mps2's, so the one harness
+ * (tests/pil/target/pil_main.c) drives either board.
  */
 #ifndef HAL_QEMU_MICROBIT_H
 #define HAL_QEMU_MICROBIT_H
-
-#include <stdint.h>
-#include "hal.h"
 
 /* SysTick counts the processor clock, 16 MHz on the nRF51 (nRF51822
  * Product Specification v3.1, 16 MHz HFCLK; QEMU hw/arm/nrf51_soc.c
@@ -28,32 +25,9 @@
  * icount shift 0, so 64 repetitions resolve one instruction. */
 #define HAL_QEMU_BENCH_REPS 64u
 
-/* The hardware behind the port's encoder and DAC (as hal_qemu_mps2.h). */
-typedef struct {
-    /* The encoder count now (read at hal_init and at each tick's start). */
-    int32_t (*encoder)(void *ctx);
-    /* The amplifier output u_v (0 when disabled) held for dt_s. */
-    void (*apply)(void *ctx, double u_v, double dt_s);
-    void *ctx;
-} hal_qemu_board_t;
-
-/* Before hal_init; b must stay valid. */
-void hal_qemu_set_board(const hal_qemu_board_t *b);
-
-/* Called after every tick, before the plant step; NULL for none. */
-void hal_qemu_set_observer(hal_tick_fn_t fn, void *ctx);
-
-/* Stop the tick by itself after this many ticks (0 = run forever). */
-void hal_qemu_set_tick_limit(uint32_t ticks);
-
-/* Ticks run so far, and whether the tick limit has been reached. */
-uint32_t hal_qemu_ticks(void);
-int hal_qemu_done(void);
-
-/* SysTick current value (counts down at HAL_QEMU_SYSCLK_HZ from the
- * reload value) and the elapsed processor clocks between two readings
- * taken less than one tick period apart. */
-uint32_t hal_qemu_systick_now(void);
-uint32_t hal_qemu_systick_elapsed(uint32_t earlier, uint32_t later);
+/* The port itself, board hook and test-bench functions: the mps2 one
+ * (hal/qemu_mps2/hal_qemu_mps2.c, built for this board with
+ * HAL_QEMU_MICROBIT), with the constants above. */
+#include "hal_qemu_mps2.h"
 
 #endif /* HAL_QEMU_MICROBIT_H */

@@ -1,15 +1,21 @@
 /* SPDX-License-Identifier: MIT */
 /* hal_qemu_mps2.c - the PIL port: hal.h on QEMU's mps2-an385 (Cortex-M3) and mps2-an386
- * (Cortex-M4F) boards, whose "hardware" is the RH-8D plant model of host_sim/plant compiled into
- * the image; contract in hal_qemu_mps2.h. */
+ * (Cortex-M4F) boards, and built with HAL_QEMU_MICROBIT on the microbit (Cortex-M0, its
+ * constants in hal_qemu_microbit.h), whose "hardware" is the RH-8D plant model of host_sim/plant
+ * compiled into the image; contract in hal_qemu_mps2.h. */
+#if defined(HAL_QEMU_MICROBIT)
+#include "hal_qemu_microbit.h"
+#else
 #include "hal_qemu_mps2.h"
+#endif
 
 #include <stddef.h>
 
 #include "cm_startup.h"
 #include "hal_main.h"
 
-/* ARMv7-M ARM B3.3 (SysTick) and B3.2.4 (ICSR). */
+/* ARMv7-M ARM B3.3 (SysTick) and B3.2.4 (ICSR); ARMv6-M has the same registers (word access,
+ * as here). The nRF51 peripherals are not used: SysTick is part of the Cortex-M0 core. */
 #define SYST_CSR (*(volatile uint32_t *)0xE000E010u)
 #define SYST_RVR (*(volatile uint32_t *)0xE000E014u)
 #define SYST_CVR (*(volatile uint32_t *)0xE000E018u)

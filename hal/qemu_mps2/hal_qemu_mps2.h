@@ -20,7 +20,9 @@
 #include "hal.h"
 
 /* Processor clock of both boards in QEMU (hw/arm/mps2.c: 25 MHz). */
+#if !defined(HAL_QEMU_SYSCLK_HZ) /* another board (hal_qemu_microbit.h) sets its own */
 #define HAL_QEMU_SYSCLK_HZ 25000000u
+#endif
 
 /* The hardware behind the port's encoder and DAC. */
 typedef struct {

@@ -9,6 +9,7 @@
 
 #include "cli.h"
 #include "commands.h"
+#include "options.h"
 #include "plant_csv.h"
 
 int cmd_plant_main(int argc, char **argv)
@@ -20,14 +21,8 @@ int cmd_plant_main(int argc, char **argv)
         const char *a = argv[i];
         const char *val = (i + 1 < argc) ? argv[i + 1] : NULL;
         if (strcmp(a, "--input") == 0 || strcmp(a, "--output") == 0) {
-            if (val == NULL) {
-                cli_error("%s needs a file name", a);
+            if (options_path(a, val, a[2] == 'i' ? &in_path : &out_path) != 0) {
                 return 2;
-            }
-            if (a[2] == 'i') {
-                in_path = val;
-            } else {
-                out_path = val;
             }
             i++;
         } else if (strcmp(a, "--payload-ratio") == 0) {
@@ -39,12 +34,8 @@ int cmd_plant_main(int argc, char **argv)
                 return 2;
             }
             i++;
-        } else if (strcmp(a, "--help") == 0 || strcmp(a, "-h") == 0) {
-            host_sim_usage(stdout);
-            return 0;
         } else {
-            cli_error("plant: unknown option '%s' (see host_sim --help)", a);
-            return 2;
+            return options_help_or_unknown("plant", a, host_sim_usage, "host_sim --help");
         }
     }
     if (in_path == NULL || out_path == NULL) {

@@ -45,11 +45,9 @@ int cmd_run_main(int argc, char **argv)
             }
             i++;
         } else if (strcmp(a, "--csv") == 0) {
-            if (val == NULL) {
-                cli_error("--csv needs a file name");
+            if (options_path(a, val, &csv_path) != 0) {
                 return 2;
             }
-            csv_path = val;
             i++;
         } else if (strcmp(a, "--json") == 0) {
             json = true;
@@ -65,17 +63,11 @@ int cmd_run_main(int argc, char **argv)
                 return 2;
             }
             i++;
-        } else if (strcmp(a, "--help") == 0 || strcmp(a, "-h") == 0) {
-            host_sim_usage(stdout);
-            return 0;
         } else {
-            cli_error("run: unknown option '%s' (see host_sim --help)", a);
-            return 2;
+            return options_help_or_unknown("run", a, host_sim_usage, "host_sim --help");
         }
     }
-    if (o.trajectory == SIM_TRAJ_SINE && !move_time_set) {
-        o.move_s = 2.0;
-    }
+    options_finish(&o, move_time_set);
     FILE *csv = NULL;
     if (csv_path != NULL && (csv = outpath_open(csv_path)) == NULL) {
         return 1;
@@ -83,7 +75,7 @@ int cmd_run_main(int argc, char **argv)
     sim_result_t r;
     char err[160];
     const int rc = sim_run(&o, &r, csv, err, sizeof err);
-    if (csv != NULL && fclose(csv) != 0) {
+    if (csv != NULL && outpath_close(csv, csv_path) != 0) {
         cli_error("writing '%s' failed", csv_path);
         return 1;
     }

@@ -54,27 +54,15 @@ int cmd_sweep_main(int argc, char **argv)
             continue;
         }
         if (strcmp(a, "--json") == 0 || strcmp(a, "--csv-dir") == 0) {
-            if (val == NULL) {
-                cli_error("%s needs a path", a);
+            if (options_path(a, val, a[2] == 'j' ? &json_path : &csv_dir) != 0) {
                 return 2;
             }
-            if (a[2] == 'j') {
-                json_path = val;
-            } else {
-                csv_dir = val;
-            }
             i++;
-        } else if (strcmp(a, "--help") == 0 || strcmp(a, "-h") == 0) {
-            host_sim_usage(stdout);
-            return 0;
         } else {
-            cli_error("sweep: unknown option '%s' (see host_sim --help)", a);
-            return 2;
+            return options_help_or_unknown("sweep", a, host_sim_usage, "host_sim --help");
         }
     }
-    if (o.trajectory == SIM_TRAJ_SINE && !move_time_set) {
-        o.move_s = 2.0;
-    }
+    options_finish(&o, move_time_set);
     if (csv_dir != NULL && options_ensure_dir(csv_dir) != 0) {
         return 1;
     }

@@ -33,6 +33,7 @@
 #include "encoder.h"
 #include "mc_supsm.h"
 #include "metrics.h"
+#include "options.h"
 #include "outpath.h"
 
 #define MONTECARLO_MAX_JOBS 64u
@@ -748,18 +749,13 @@ int montecarlo_main(int argc, char **argv)
             }
             i++;
         } else if (strcmp(a, "--json") == 0) {
-            if (val == NULL) {
-                cli_error("--json needs a file name");
+            if (options_path(a, val, &json_path) != 0) {
                 return 2;
             }
-            json_path = val;
             i++;
-        } else if (strcmp(a, "--help") == 0 || strcmp(a, "-h") == 0) {
-            usage_mc(stdout);
-            return 0;
         } else {
-            cli_error("montecarlo: unknown option '%s' (see host_sim montecarlo --help)", a);
-            return 2;
+            return options_help_or_unknown("montecarlo", a, usage_mc,
+                                           "host_sim montecarlo --help");
         }
     }
     set_share(&s);

@@ -230,3 +230,31 @@ int options_ensure_dir(const char *dir)
     }
     return 0;
 }
+
+int options_path(const char *opt, const char *val, const char **path)
+{
+    if (val == NULL) {
+        cli_error("%s needs a path", opt);
+        return -1;
+    }
+    *path = val;
+    return 0;
+}
+
+int options_help_or_unknown(const char *cmd, const char *a, void (*usage)(FILE *f),
+                            const char *see)
+{
+    if (strcmp(a, "--help") == 0 || strcmp(a, "-h") == 0) {
+        usage(stdout);
+        return 0;
+    }
+    cli_error("%s: unknown option '%s' (see %s)", cmd, a, see);
+    return 2;
+}
+
+void options_finish(sim_opts_t *o, bool move_time_set)
+{
+    if (o->trajectory == SIM_TRAJ_SINE && !move_time_set) {
+        o->move_s = 2.0;
+    }
+}

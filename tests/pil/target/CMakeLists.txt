@@ -13,7 +13,4 @@ mc_add_image(mc_pil
     LINKER_SCRIPT ${MC_PIL_LD}
     SOURCES pil_main.c
     LIBS mc_drive hal_port rh8d_plant sim_metrics)
-if(MC_PORT STREQUAL "qemu_microbit")
-    # pil_main.c includes its board's header by this.
-    target_compile_definitions(mc_pil PRIVATE MC_PIL_BOARD_MICROBIT=1)
-endif()
+# pil_main.c includes its board's header by HAL_QEMU_MICROBIT (hal_port sets it).

@@ -43,7 +43,7 @@
 #include "hal.h"
 #include "hal_main.h"
 /* The board: mps2 (default) or microbit (hal/qemu_microbit sets this). */
-#if defined(MC_PIL_BOARD_MICROBIT)
+#if defined(HAL_QEMU_MICROBIT)
 #include "hal_qemu_microbit.h"
 #else
 #include "hal_qemu_mps2.h"
@@ -116,6 +116,7 @@ typedef struct {
     mc_drive_t snap;
     bool bench;
     uint32_t n;
+    uint32_t k;                     /* ticks observed */
     /* The commanded trajectory (host_sim's sim_cmd_t): the drive's law in
      * its arithmetic, not frozen when the drive faults. */
 #if MC_HAVE_FIXED
@@ -428,6 +429,7 @@ static void pil_observe(void *ctx)
     /* the plant before this tick's output acts, as host_sim scores it */
     metrics_tick(&p->met, ref, p->board.plant.theta_rad, (double)t->enc_counts * rpc,
                  p->board.plant.omega_rad_s, u);
+    p->k++;
 }
 
 static uint32_t hist_median(const pil_t *p, uint32_t count)
