@@ -149,8 +149,14 @@ static void advance_fr(double *th, double *wp, double a, double bu, double mu_mo
             /* Decelerating: w(t) = w_inf + (w0 - w_inf) e^{-at} hits 0 at
              * t0 = log(1 - w0/w_inf)/a (w0, w_inf of opposite sign). */
             const double w_inf = c / a;
-            const double t0 = log1p(-*wp / w_inf) / a;
-            if (t0 <= left) {
+            const double x = -*wp / w_inf; /* > 0 */
+            /* log1p(x) >= x / (1 + x): when that bound already puts t0 past
+             * the step (with a 1e-6 margin for every rounding involved), the
+             * shaft does not stop within it and log1p is not needed; the
+             * branch taken is the one log1p would have chosen. */
+            const bool stops_later = x / (1.0 + x) > a * left * (1.0 + 1.0e-6);
+            const double t0 = stops_later ? left : log1p(x) / a;
+            if (!stops_later && t0 <= left) {
                 double w = *wp;
                 linear_segment(th, &w, a, c, t0, NULL);
                 *wp = 0.0;

@@ -177,7 +177,11 @@ static int run_loop(const sim_opts_t *o, sim_result_t *r, sim_lockstep_t *ls, FI
         }
         (void)hal_host_fire_tick();
         sim_tel_t t;
-        sim_drive_tel(&drive, &t);
+        if (ls != NULL || csv != NULL) {
+            sim_drive_tel(&drive, &t);
+        } else {
+            sim_drive_tel_core(&drive, &t);
+        }
 
         if (ls != NULL) {
             sim_tel_t sh;

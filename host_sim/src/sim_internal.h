@@ -110,6 +110,24 @@ static inline void sim_drive_tel(const sim_drive_t *d, sim_tel_t *t)
     }
 }
 
+/* The part of sim_drive_tel a plain run scores (counts, u, omega): the
+ * others are converted only where a CSV or the lockstep reads them. */
+static inline void sim_drive_tel_core(const sim_drive_t *d, sim_tel_t *t)
+{
+    const mc_kernel_t *k = MC_DRIVE_KERNEL(&d->d);
+    if (d->arith == SIM_ARITH_FIXED) {
+        const mcq_pipe_tel_t *q = &k->q.tel;
+        t->enc_counts = q->enc_counts;
+        t->omega_est_rad_s = (double)q->omega_est_q8 / 256.0 * d->rad_per_count;
+        t->u_v = (double)q->u_q24 / 16777216.0;
+    } else {
+        const mc_pipe_tel_t *f = &k->f.tel;
+        t->enc_counts = f->enc_counts;
+        t->omega_est_rad_s = (double)f->omega_est_rad_s;
+        t->u_v = (double)f->u_v;
+    }
+}
+
 static inline void sim_drive_set_host_alive(sim_drive_t *d, bool alive)
 {
     d->d.host_alive = alive;

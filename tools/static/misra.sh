@@ -23,12 +23,14 @@ declare -A plat=([stm32f4]=--platform=unix32 [qemu_mps2]=--platform=unix32
                  [qemu_microbit]=--platform=unix32 [template]=--platform=unix32)
 declare -A groups=(
     [host]="hal/host/hal_host.c"
-    [can_hil]="hal/can_hil/hal_can_hil.c"
+    [can_hil]="hal/can_hil/hal_can_hil.c hal/can_hil/hal_can_hil_frame.c"
     [stm32f4]="firmware/app/mc_main.c $(ls hal/stm32f4/*.c) hal/cortex_m/cm_startup.c"
     [qemu_mps2]="$(ls hal/qemu_mps2/*.c) hal/cortex_m/cm_startup.c"
-    [qemu_microbit]="$(ls hal/qemu_microbit/*.c) hal/qemu_mps2/semihost.c hal/cortex_m/cm_startup.c"
+    [qemu_microbit]="hal/qemu_mps2/hal_qemu_mps2.c hal/qemu_mps2/semihost.c hal/cortex_m/cm_startup.c"
     [template]="firmware/app/mc_main.c hal/template/hal_template.c hal/cortex_m/cm_startup.c"
 )
+# The microbit port is the mps2 port's code built with its board header.
+declare -A defs=([qemu_microbit]="-DHAL_QEMU_MICROBIT=1 -Ihal/qemu_microbit")
 # MISRA_RAW=1: no deviations applied (to count what they cover).
 if [ "${MISRA_RAW:-0}" = 1 ]; then
     supp=()
@@ -44,7 +46,7 @@ for g in "${!groups[@]}"; do
     rm -rf "$out/cppcheck_$g"
     mkdir -p "$out/cppcheck_$g"
     # shellcheck disable=SC2086
-    cppcheck --addon=misra --std=c99 -q ${plat[$g]:-} "${supp[@]}" \
+    cppcheck --addon=misra --std=c99 -q ${plat[$g]:-} ${defs[$g]:-} "${supp[@]}" \
         --cppcheck-build-dir="$out/cppcheck_$g" \
         --suppress=missingIncludeSystem \
         "${inc[@]}" "${port_inc[@]}" \
