@@ -213,11 +213,18 @@ static inline double sim_cmd_follow(sim_cmd_t *c, const sim_drive_t *d, bool sam
                 return c->last_rad;
             }
         } else {
-            mc_traj_t next;
-            memcpy(&next, &c->f, sizeof next);
-            mc_traj_clock_advance(&next.clk);
-            if (memcmp(&next, &k->f.traj, sizeof next) == 0) {
-                memcpy(&c->f, &next, sizeof next);
+            /* The float law's state is its parameters and its clock: the
+             * parameters unchanged and the clock one tick on (tick + 1, the
+             * phase wrapping at N) means mc_traj_clock_advance ran once and
+             * nothing restarted it (a restart sets tick 0). */
+            const mc_traj_t *t = &k->f.traj;
+            const mc_traj_clock_t *ck = &c->f.clk;
+            const uint32_t ph = (ck->phase_tick + 1u >= ck->duration_ticks) ? 0u
+                                                                            : ck->phase_tick + 1u;
+            if (t->clk.tick == ck->tick + 1u && t->clk.phase_tick == ph &&
+                t->clk.duration_ticks == ck->duration_ticks &&
+                memcmp(&c->f, t, offsetof(mc_traj_t, clk)) == 0) {
+                memcpy(&c->f, t, sizeof c->f);
                 c->synced = true;
                 c->last_rad = (double)k->f.tel.theta_ref_rad;
                 return c->last_rad;
