@@ -129,3 +129,10 @@ add_test(NAME sil.honest_scoring
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_honest_scoring.py
                  $<TARGET_FILE:host_sim>)
 set_tests_properties(sil.honest_scoring PROPERTIES LABELS "sil;cli;plant")
+
+# The commanded trajectory is the host's whatever the drive does (host_sim
+# takes it from the drive only while both stand in the same state).
+add_test(NAME sil.cmd_reference
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_cmd_reference.py
+                 $<TARGET_FILE:host_sim>)
+set_tests_properties(sil.cmd_reference PROPERTIES LABELS "sil;fault")
