@@ -86,30 +86,6 @@ static inline void *sim_drive_ctx(sim_drive_t *d)
     return &d->d;
 }
 
-static inline void sim_drive_tel(const sim_drive_t *d, sim_tel_t *t)
-{
-    const mc_kernel_t *k = MC_DRIVE_KERNEL(&d->d);
-    if (d->arith == SIM_ARITH_FIXED) {
-        const mcq_pipe_tel_t *q = &k->q.tel;
-        t->enc_counts = q->enc_counts;
-        t->theta_ref_rad = (double)q->theta_ref_q16 / 65536.0 * d->rad_per_count;
-        t->theta_meas_rad = (double)q->enc_counts * d->rad_per_count;
-        t->omega_est_rad_s = (double)q->omega_est_q8 / 256.0 * d->rad_per_count;
-        t->u_v = (double)q->u_q24 / 16777216.0;
-        t->s_rad_s = (double)q->s_q16 / 65536.0 * d->rad_per_count;
-        t->dac_code = q->dac_code;
-    } else {
-        const mc_pipe_tel_t *f = &k->f.tel;
-        t->enc_counts = f->enc_counts;
-        t->theta_ref_rad = (double)f->theta_ref_rad;
-        t->theta_meas_rad = (double)f->theta_meas_rad;
-        t->omega_est_rad_s = (double)f->omega_est_rad_s;
-        t->u_v = (double)f->u_v;
-        t->s_rad_s = (double)f->s_rad_s;
-        t->dac_code = f->dac_code;
-    }
-}
-
 /* The part of sim_drive_tel a plain run scores (counts, u, omega): the
  * others are converted only where a CSV or the lockstep reads them. */
 static inline void sim_drive_tel_core(const sim_drive_t *d, sim_tel_t *t)
@@ -125,6 +101,26 @@ static inline void sim_drive_tel_core(const sim_drive_t *d, sim_tel_t *t)
         t->enc_counts = f->enc_counts;
         t->omega_est_rad_s = (double)f->omega_est_rad_s;
         t->u_v = (double)f->u_v;
+    }
+}
+
+/* Everything the tick did (sim_drive_tel_core and the rest). */
+static inline void sim_drive_tel(const sim_drive_t *d, sim_tel_t *t)
+{
+    sim_drive_tel_core(d, t);
+    const mc_kernel_t *k = MC_DRIVE_KERNEL(&d->d);
+    if (d->arith == SIM_ARITH_FIXED) {
+        const mcq_pipe_tel_t *q = &k->q.tel;
+        t->theta_ref_rad = (double)q->theta_ref_q16 / 65536.0 * d->rad_per_count;
+        t->theta_meas_rad = (double)q->enc_counts * d->rad_per_count;
+        t->s_rad_s = (double)q->s_q16 / 65536.0 * d->rad_per_count;
+        t->dac_code = q->dac_code;
+    } else {
+        const mc_pipe_tel_t *f = &k->f.tel;
+        t->theta_ref_rad = (double)f->theta_ref_rad;
+        t->theta_meas_rad = (double)f->theta_meas_rad;
+        t->s_rad_s = (double)f->s_rad_s;
+        t->dac_code = f->dac_code;
     }
 }
 
