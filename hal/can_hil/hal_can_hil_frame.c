@@ -50,8 +50,9 @@ bool hal_can_hil_enc_decode(const hal_can_frame_t *f, hal_can_hil_enc_t *e)
     }
     e->tick = get_u32(&f->data[0]);
     const uint32_t u = get_u32(&f->data[4]);
+    const uint32_t inv = ~u;
     /* two's-complement reinterpretation without an implementation-defined cast */
-    e->counts = (u <= 0x7FFFFFFFu) ? (int32_t)u : (-(int32_t)(~u) - 1);
+    e->counts = (u <= 0x7FFFFFFFu) ? (int32_t)u : (-(int32_t)inv - 1);
     return true;
 }
 

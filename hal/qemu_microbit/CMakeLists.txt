@@ -4,7 +4,8 @@
 # too). The image that uses it (the PIL harness, tests/pil/target) plugs in
 # the hardware model behind the encoder and DAC (hal_qemu_board_t); only the
 # board (clock, memory, histogram size) differs from mps2.
-# The port's code is the mps2 one, built with this board's constants.
+# The port's code is the mps2 one (it takes the clock from the board); the
+# define tells the image (tests/pil/target) which board header to include.
 add_library(hal_port STATIC ${PROJECT_SOURCE_DIR}/hal/qemu_mps2/hal_qemu_mps2.c
             ${PROJECT_SOURCE_DIR}/hal/qemu_mps2/semihost.c)
 target_compile_definitions(hal_port PUBLIC HAL_QEMU_MICROBIT=1)

@@ -26,8 +26,8 @@
 #define HAL_QEMU_BENCH_REPS 64u
 
 /* The port itself, board hook and test-bench functions: the mps2 one
- * (hal/qemu_mps2/hal_qemu_mps2.c, built for this board with
- * HAL_QEMU_MICROBIT), with the constants above. */
+ * (hal/qemu_mps2/hal_qemu_mps2.c, the same object code for ARMv6-M: it
+ * takes the clock from the board, hal_qemu_board_t.sysclk_hz). */
 #include "hal_qemu_mps2.h"
 
 #endif /* HAL_QEMU_MICROBIT_H */

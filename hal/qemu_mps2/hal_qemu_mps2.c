@@ -1,13 +1,9 @@
 /* SPDX-License-Identifier: MIT */
 /* hal_qemu_mps2.c - the PIL port: hal.h on QEMU's mps2-an385 (Cortex-M3) and mps2-an386
- * (Cortex-M4F) boards, and built with HAL_QEMU_MICROBIT on the microbit (Cortex-M0, its
- * constants in hal_qemu_microbit.h), whose "hardware" is the RH-8D plant model of host_sim/plant
- * compiled into the image; contract in hal_qemu_mps2.h. */
-#if defined(HAL_QEMU_MICROBIT)
-#include "hal_qemu_microbit.h"
-#else
+ * (Cortex-M4F) boards, and unchanged on the microbit (Cortex-M0; its constants in
+ * hal_qemu_microbit.h, its clock in the board the image plugs in), whose "hardware" is the RH-8D
+ * plant model of host_sim/plant compiled into the image; contract in hal_qemu_mps2.h. */
 #include "hal_qemu_mps2.h"
-#endif
 
 #include <stddef.h>
 
@@ -107,7 +103,10 @@ bool hal_amp_fault(void)
 
 hal_status_t hal_tick_start(uint32_t period_us, hal_tick_fn_t fn, void *ctx)
 {
-    if ((fn == NULL) || (period_us == 0u) || (period_us > 600000u)) {
+    const uint32_t clk_mhz = (hal_q.board != NULL) ? (hal_q.board->sysclk_hz / 1000000u) : 0u;
+    /* SysTick's reload register has 24 bits (ARMv7-M / ARMv6-M ARM B3.3.3) */
+    if ((fn == NULL) || (period_us == 0u) || (period_us > 600000u) || (clk_mhz == 0u) ||
+        ((clk_mhz * period_us) > 0x1000000u)) {
         return HAL_ERR_PARAM;
     }
     if (hal_q.tick_fn != NULL) {
@@ -115,7 +114,7 @@ hal_status_t hal_tick_start(uint32_t period_us, hal_tick_fn_t fn, void *ctx)
     }
     hal_q.tick_ctx = ctx;
     hal_q.tick_fn = fn;
-    hal_q.reload = (HAL_QEMU_SYSCLK_HZ / 1000000u) * period_us;
+    hal_q.reload = clk_mhz * period_us;
     SCB_SHPR3 = (SCB_SHPR3 & 0x00FFFFFFu); /* SysTick priority 0 (highest) */
     SYST_RVR = hal_q.reload - 1u;
     SYST_CVR = 0u;

@@ -31,6 +31,9 @@ typedef struct {
     /* The amplifier output u_v (0 when disabled) held for dt_s. */
     void (*apply)(void *ctx, double u_v, double dt_s);
     void *ctx;
+    /* The processor clock SysTick counts (HAL_QEMU_SYSCLK_HZ of the board's
+     * header), whole MHz; the one board-specific figure the port needs. */
+    uint32_t sysclk_hz;
 } hal_qemu_board_t;
 
 /* Before hal_init; b must stay valid. */

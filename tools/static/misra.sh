@@ -20,17 +20,16 @@ fw_app=$(find firmware/app -name '*.c' ! -name mc_main.c | sort)
 inc=(-Ifirmware/core -Ifirmware/app -Ifirmware/can -Ihal/include -Ihal/cortex_m)
 # The MCU ports are analysed with 32-bit pointers (uintptr_t = uint32_t).
 declare -A plat=([stm32f4]=--platform=unix32 [qemu_mps2]=--platform=unix32
-                 [qemu_microbit]=--platform=unix32 [template]=--platform=unix32)
+                 [template]=--platform=unix32)
 declare -A groups=(
     [host]="hal/host/hal_host.c"
     [can_hil]="hal/can_hil/hal_can_hil.c hal/can_hil/hal_can_hil_frame.c"
     [stm32f4]="firmware/app/mc_main.c $(ls hal/stm32f4/*.c) hal/cortex_m/cm_startup.c"
     [qemu_mps2]="$(ls hal/qemu_mps2/*.c) hal/cortex_m/cm_startup.c"
-    [qemu_microbit]="hal/qemu_mps2/hal_qemu_mps2.c hal/qemu_mps2/semihost.c hal/cortex_m/cm_startup.c"
     [template]="firmware/app/mc_main.c hal/template/hal_template.c hal/cortex_m/cm_startup.c"
 )
-# The microbit port is the mps2 port's code built with its board header.
-declare -A defs=([qemu_microbit]="-DHAL_QEMU_MICROBIT=1 -Ihal/qemu_microbit")
+# (The microbit port is the qemu_mps2 group's code, unchanged: hal/qemu_microbit
+# holds only its board header and linker script.)
 # MISRA_RAW=1: no deviations applied (to count what they cover).
 if [ "${MISRA_RAW:-0}" = 1 ]; then
     supp=()
@@ -46,7 +45,7 @@ for g in "${!groups[@]}"; do
     rm -rf "$out/cppcheck_$g"
     mkdir -p "$out/cppcheck_$g"
     # shellcheck disable=SC2086
-    cppcheck --addon=misra --std=c99 -q ${plat[$g]:-} ${defs[$g]:-} "${supp[@]}" \
+    cppcheck --addon=misra --std=c99 -q ${plat[$g]:-} "${supp[@]}" \
         --cppcheck-build-dir="$out/cppcheck_$g" \
         --suppress=missingIncludeSystem \
         "${inc[@]}" "${port_inc[@]}" \
@@ -60,7 +59,7 @@ for g in "${!groups[@]}"; do
     fi
 done
 for p in "${pids[@]}"; do wait "$p" || { echo "misra: cppcheck failed" >&2; exit 2; }; done
-cat "$out"/misra_{host,can_hil,stm32f4,qemu_mps2,qemu_microbit,template}.txt |
+cat "$out"/misra_{host,can_hil,stm32f4,qemu_mps2,template}.txt |
     sed 's/:misra violation.*//' | sort -u >"$out/misra_findings.txt"
 { echo $fw_common $fw_app; for g in "${!groups[@]}"; do echo ${groups[$g]}; done; } |
     tr ' ' '\n' | grep . | sort -u >"$out/misra_files.txt"

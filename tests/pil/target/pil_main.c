@@ -516,7 +516,8 @@ int main(void)
         cfg.traj_kind = MC_TRAJ_SINE;
         cfg.traj_duration_s = 2.0f;
     }
-    static const hal_qemu_board_t board = {board_encoder, board_apply, &pil.board};
+    static const hal_qemu_board_t board = {board_encoder, board_apply, &pil.board,
+                                           HAL_QEMU_SYSCLK_HZ};
     hal_qemu_set_board(&board);
     if ((mc_config_validate(&cfg) != MC_OK) || (plant_init(&pil.board.plant, &pp) != 0) ||
         (encoder_init(&pil.board.enc, cfg.enc_counts_per_rev, 0.0, 1u) != 0) ||
