@@ -1,7 +1,8 @@
 /* SPDX-License-Identifier: MIT */
 /* hal_qemu_mps2.c - the PIL port: hal.h on QEMU's mps2-an385 (Cortex-M3) and mps2-an386
- * (Cortex-M4F) boards, whose "hardware" is the RH-8D plant model of host_sim/plant compiled into
- * the image; contract in hal_qemu_mps2.h. */
+ * (Cortex-M4F) boards, and unchanged on the microbit (Cortex-M0; its constants in
+ * hal_qemu_microbit.h, its clock in the board the image plugs in), whose "hardware" is the RH-8D
+ * plant model of host_sim/plant compiled into the image; contract in hal_qemu_mps2.h. */
 #include "hal_qemu_mps2.h"
 
 #include <stddef.h>
@@ -9,7 +10,8 @@
 #include "cm_startup.h"
 #include "hal_main.h"
 
-/* ARMv7-M ARM B3.3 (SysTick) and B3.2.4 (ICSR). */
+/* ARMv7-M ARM B3.3 (SysTick) and B3.2.4 (ICSR); ARMv6-M has the same registers (word access,
+ * as here). The nRF51 peripherals are not used: SysTick is part of the Cortex-M0 core. */
 #define SYST_CSR (*(volatile uint32_t *)0xE000E010u)
 #define SYST_RVR (*(volatile uint32_t *)0xE000E014u)
 #define SYST_CVR (*(volatile uint32_t *)0xE000E018u)
@@ -101,7 +103,10 @@ bool hal_amp_fault(void)
 
 hal_status_t hal_tick_start(uint32_t period_us, hal_tick_fn_t fn, void *ctx)
 {
-    if ((fn == NULL) || (period_us == 0u) || (period_us > 600000u)) {
+    const uint32_t clk_mhz = (hal_q.board != NULL) ? (hal_q.board->sysclk_hz / 1000000u) : 0u;
+    /* SysTick's reload register has 24 bits (ARMv7-M / ARMv6-M ARM B3.3.3) */
+    if ((fn == NULL) || (period_us == 0u) || (period_us > 600000u) || (clk_mhz == 0u) ||
+        ((clk_mhz * period_us) > 0x1000000u)) {
         return HAL_ERR_PARAM;
     }
     if (hal_q.tick_fn != NULL) {
@@ -109,7 +114,7 @@ hal_status_t hal_tick_start(uint32_t period_us, hal_tick_fn_t fn, void *ctx)
     }
     hal_q.tick_ctx = ctx;
     hal_q.tick_fn = fn;
-    hal_q.reload = (HAL_QEMU_SYSCLK_HZ / 1000000u) * period_us;
+    hal_q.reload = clk_mhz * period_us;
     SCB_SHPR3 = (SCB_SHPR3 & 0x00FFFFFFu); /* SysTick priority 0 (highest) */
     SYST_RVR = hal_q.reload - 1u;
     SYST_CVR = 0u;

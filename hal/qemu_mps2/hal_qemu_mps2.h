@@ -20,7 +20,9 @@
 #include "hal.h"
 
 /* Processor clock of both boards in QEMU (hw/arm/mps2.c: 25 MHz). */
+#if !defined(HAL_QEMU_SYSCLK_HZ) /* another board (hal_qemu_microbit.h) sets its own */
 #define HAL_QEMU_SYSCLK_HZ 25000000u
+#endif
 
 /* The hardware behind the port's encoder and DAC. */
 typedef struct {
@@ -29,6 +31,9 @@ typedef struct {
     /* The amplifier output u_v (0 when disabled) held for dt_s. */
     void (*apply)(void *ctx, double u_v, double dt_s);
     void *ctx;
+    /* The processor clock SysTick counts (HAL_QEMU_SYSCLK_HZ of the board's
+     * header), whole MHz; the one board-specific figure the port needs. */
+    uint32_t sysclk_hz;
 } hal_qemu_board_t;
 
 /* Before hal_init; b must stay valid. */

@@ -18,6 +18,7 @@
 #include <stdbool.h>
 #include <stddef.h>
 #include <stdint.h>
+#include <string.h>
 
 #include "hal_host.h"
 #include "mc_drive.h"
@@ -85,25 +86,39 @@ static inline void *sim_drive_ctx(sim_drive_t *d)
     return &d->d;
 }
 
-static inline void sim_drive_tel(const sim_drive_t *d, sim_tel_t *t)
+/* The part of sim_drive_tel a plain run scores (counts, u, omega): the
+ * others are converted only where a CSV or the lockstep reads them. */
+static inline void sim_drive_tel_core(const sim_drive_t *d, sim_tel_t *t)
 {
     const mc_kernel_t *k = MC_DRIVE_KERNEL(&d->d);
     if (d->arith == SIM_ARITH_FIXED) {
         const mcq_pipe_tel_t *q = &k->q.tel;
         t->enc_counts = q->enc_counts;
-        t->theta_ref_rad = (double)q->theta_ref_q16 / 65536.0 * d->rad_per_count;
-        t->theta_meas_rad = (double)q->enc_counts * d->rad_per_count;
         t->omega_est_rad_s = (double)q->omega_est_q8 / 256.0 * d->rad_per_count;
         t->u_v = (double)q->u_q24 / 16777216.0;
+    } else {
+        const mc_pipe_tel_t *f = &k->f.tel;
+        t->enc_counts = f->enc_counts;
+        t->omega_est_rad_s = (double)f->omega_est_rad_s;
+        t->u_v = (double)f->u_v;
+    }
+}
+
+/* Everything the tick did (sim_drive_tel_core and the rest). */
+static inline void sim_drive_tel(const sim_drive_t *d, sim_tel_t *t)
+{
+    sim_drive_tel_core(d, t);
+    const mc_kernel_t *k = MC_DRIVE_KERNEL(&d->d);
+    if (d->arith == SIM_ARITH_FIXED) {
+        const mcq_pipe_tel_t *q = &k->q.tel;
+        t->theta_ref_rad = (double)q->theta_ref_q16 / 65536.0 * d->rad_per_count;
+        t->theta_meas_rad = (double)q->enc_counts * d->rad_per_count;
         t->s_rad_s = (double)q->s_q16 / 65536.0 * d->rad_per_count;
         t->dac_code = q->dac_code;
     } else {
         const mc_pipe_tel_t *f = &k->f.tel;
-        t->enc_counts = f->enc_counts;
         t->theta_ref_rad = (double)f->theta_ref_rad;
         t->theta_meas_rad = (double)f->theta_meas_rad;
-        t->omega_est_rad_s = (double)f->omega_est_rad_s;
-        t->u_v = (double)f->u_v;
         t->s_rad_s = (double)f->s_rad_s;
         t->dac_code = f->dac_code;
     }
@@ -135,6 +150,8 @@ typedef struct {
     mcq_traj_t q;
     int64_t last_q16;
     double last_rad;
+    bool synced;    /* the last sim_cmd_follow took the drive's value and no
+                       segment was commanded since: still the drive's state */
 } sim_cmd_t;
 
 mc_status_t sim_cmd_init(sim_cmd_t *c, const sim_drive_t *d, const mc_config_t *cfg,
@@ -154,6 +171,64 @@ static inline double sim_cmd_step(sim_cmd_t *c)
     const mc_ref_t r = mc_traj_step(&c->f);
     c->last_rad = (double)r.theta_rad;
     return c->last_rad;
+}
+
+/* Before the drive's tick: whether the command generator stands in the
+ * very state of the drive's own trajectory (byte for byte). */
+static inline bool sim_cmd_same(const sim_cmd_t *c, const sim_drive_t *d)
+{
+    if (c->synced) {
+        return true;
+    }
+    const mc_kernel_t *k = MC_DRIVE_KERNEL(&d->d);
+    return (c->arith == SIM_ARITH_FIXED) ? memcmp(&c->q, &k->q.traj, sizeof c->q) == 0
+                                         : memcmp(&c->f, &k->f.traj, sizeof c->f) == 0;
+}
+
+/* After the drive's tick: sim_cmd_step's value, taken from the drive where
+ * that is exact. When the two stood in the same state before the tick
+ * (same_before) and the drive's trajectory now stands where one clock tick
+ * takes the generator, the drive evaluated the same law on the same state
+ * this tick, so its reference is the commanded one; the generator only
+ * advances its clock (the sine's sinf/cosf and the quintic not twice per
+ * tick: host_sim's cost, tools/bench_sim.sh). Otherwise (a fault froze or
+ * replaced the drive's trajectory) the generator evaluates its own. */
+static inline double sim_cmd_follow(sim_cmd_t *c, const sim_drive_t *d, bool same_before)
+{
+    if (same_before) {
+        const mc_kernel_t *k = MC_DRIVE_KERNEL(&d->d);
+        if (c->arith == SIM_ARITH_FIXED) {
+            mcq_traj_t next;
+            memcpy(&next, &c->q, sizeof next); /* padding too: compared below */
+            mcq_traj_advance(&next);
+            if (memcmp(&next, &k->q.traj, sizeof next) == 0) {
+                memcpy(&c->q, &next, sizeof next);
+                c->synced = true;
+                c->last_q16 = k->q.tel.theta_ref_q16;
+                c->last_rad = (double)c->last_q16 / 65536.0 * c->rad_per_count;
+                return c->last_rad;
+            }
+        } else {
+            /* The float law's state is its parameters and its clock: the
+             * parameters unchanged and the clock one tick on (tick + 1, the
+             * phase wrapping at N) means mc_traj_clock_advance ran once and
+             * nothing restarted it (a restart sets tick 0). */
+            const mc_traj_t *t = &k->f.traj;
+            const mc_traj_clock_t *ck = &c->f.clk;
+            const uint32_t ph = (ck->phase_tick + 1u >= ck->duration_ticks) ? 0u
+                                                                            : ck->phase_tick + 1u;
+            if (t->clk.tick == ck->tick + 1u && t->clk.phase_tick == ph &&
+                t->clk.duration_ticks == ck->duration_ticks &&
+                memcmp(&c->f, t, offsetof(mc_traj_t, clk)) == 0) {
+                memcpy(&c->f, t, sizeof c->f);
+                c->synced = true;
+                c->last_rad = (double)k->f.tel.theta_ref_rad;
+                return c->last_rad;
+            }
+        }
+    }
+    c->synced = false;
+    return sim_cmd_step(c);
 }
 
 /* Double-precision evaluation of the same pipeline (mc_vel, mc_traj,
