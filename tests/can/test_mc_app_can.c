@@ -626,6 +626,23 @@ static void test_heartbeat_and_telemetry_rates(void **s)
     set_param(MC_CAN_P_TEL_RATE, 250.0f);
     run_ticks(1, MC_CAN_MSG_TEL_REF, NULL);
     assert_int_equal(run_ticks(100, MC_CAN_MSG_TEL_MEAS, NULL), 25);
+    /* The lower bound of the range, 1 Hz: one frame set per 1000 ticks
+     * (the count carried over from 250 Hz is < 4 ticks, so 2500 ticks
+     * hold exactly two), not "off". */
+    set_param(MC_CAN_P_TEL_RATE, 1.0f);
+    run_ticks(1, MC_CAN_MSG_TEL_REF, NULL);
+    assert_int_equal(run_ticks(2500, MC_CAN_MSG_TEL_REF, NULL), 2);
+    /* And from one frame to the next, exactly 1000 ticks. */
+    int wait = 0;
+    while (run_ticks(1, MC_CAN_MSG_TEL_REF, NULL) == 0 && wait < 2000) {
+        wait++;
+    }
+    assert_true(wait < 1000);
+    int gap = 1;
+    while (run_ticks(1, MC_CAN_MSG_TEL_REF, NULL) == 0 && gap < 2000) {
+        gap++;
+    }
+    assert_int_equal(gap, 1000);
 }
 
 static void test_save_and_load(void **s)

@@ -183,6 +183,19 @@ static void test_record(void **s)
     b3[n + 2u] = (uint8_t)(c >> 16);
     b3[n + 3u] = (uint8_t)(c >> 24);
     assert_int_equal(mc_params_unpack(b3, sizeof b3, &q), MC_CAN_PSRC_OLD);
+    /* The version is 16 bits: a record that differs from this one in the
+     * version's high byte only (257 = 0x0101 for version 1) is another
+     * version too, not this one read with a truncated mask. */
+    memcpy(b3, buf, sizeof b3);
+    b3[4] = (uint8_t)(MC_PARAMS_VERSION & 0xFFu);
+    b3[5] = (uint8_t)(((MC_PARAMS_VERSION >> 8) & 0xFFu) ^ 0x01u);
+    const uint32_t c2 = mc_crc32(b3, n);
+    b3[n] = (uint8_t)c2;
+    b3[n + 1u] = (uint8_t)(c2 >> 8);
+    b3[n + 2u] = (uint8_t)(c2 >> 16);
+    b3[n + 3u] = (uint8_t)(c2 >> 24);
+    assert_int_equal(mc_params_unpack(b3, sizeof b3, &q), MC_CAN_PSRC_OLD);
+    assert_memory_equal(&q, &d, sizeof q); /* an old record is not taken */
 
     /* In-CRC but out-of-range value: corrupt. */
     mc_params_t bad = p;

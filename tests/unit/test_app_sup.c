@@ -252,6 +252,13 @@ static void test_fixed_checks_match_float(void **s)
     /* Over-speed, saturated Q24 output (the "out of range" of the fixed path). */
     in.omega_est_q8 = q.overspeed_q8 + 1;
     assert_int_equal(mcq_supchk_step(&q, in.enc_counts, in.theta_ref_q16, in.omega_est_q8, in.u_cmd_q24, true, &hard), MC_FAULT_OVERSPEED);
+    /* On the magnitude: backwards too; the limit itself is allowed. */
+    in.omega_est_q8 = -(q.overspeed_q8 + 1);
+    assert_int_equal(mcq_supchk_step(&q, in.enc_counts, in.theta_ref_q16, in.omega_est_q8, in.u_cmd_q24, true, &hard), MC_FAULT_OVERSPEED);
+    in.omega_est_q8 = -q.overspeed_q8;
+    assert_int_equal(mcq_supchk_step(&q, in.enc_counts, in.theta_ref_q16, in.omega_est_q8, in.u_cmd_q24, true, &hard), 0);
+    in.omega_est_q8 = q.overspeed_q8;
+    assert_int_equal(mcq_supchk_step(&q, in.enc_counts, in.theta_ref_q16, in.omega_est_q8, in.u_cmd_q24, true, &hard), 0);
     in.omega_est_q8 = 0;
     in.u_cmd_q24 = INT32_MAX;
     assert_int_equal(mcq_supchk_step(&q, in.enc_counts, in.theta_ref_q16, in.omega_est_q8, in.u_cmd_q24, true, &hard) & MC_FAULT_NONFINITE,
@@ -290,6 +297,41 @@ static void test_stale_after_50_ticks(void **s)
     }
 }
 
+/* Over-speed through the whole drive tick, both arithmetics: the shaft
+ * is made to turn at 50 rad/s (716 counts a tick, under the 900-count jump
+ * limit, caught long before the 2 rad following limit), forwards and
+ * backwards; the fault is found on the same tick in both directions,
+ * within the few ticks the 2 ms velocity low-pass takes to pass 40 rad/s. */
+static int overspeed_tick(mc_arith_t a, int32_t dir)
+{
+    boot(a);
+    assert_int_equal(mc_drive_start(&drv), MC_OK);
+    const int32_t step = 716 * dir; /* 50 rad/s at 90000 counts/rev, 1 ms */
+    int k = 0;
+    while (mc_drive_state(&drv) == MC_SUP_RUNNING && k < 100) {
+        k++;
+        hal_host_set_encoder_counts(step * k);
+        drv.host_alive = true;
+        mc_drive_tick(&drv);
+    }
+    assert_int_equal(mc_drive_latched(&drv), MC_FAULT_OVERSPEED);
+    assert_int_equal(mc_drive_state(&drv), MC_SUP_FAULT);
+    assert_false(hal_host_amp_enabled());
+    assert_int_equal(hal_host_dac_code(), MC_DAC_CODE_ZERO);
+    return k;
+}
+
+static void test_overspeed_both_directions(void **s)
+{
+    (void)s;
+    for (int a = 0; a < 2; ++a) {
+        const int fwd = overspeed_tick((mc_arith_t)a, 1);
+        const int back = overspeed_tick((mc_arith_t)a, -1);
+        assert_true(fwd >= 2 && fwd <= 10);
+        assert_int_equal(back, fwd);
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -300,6 +342,7 @@ int main(void)
         cmocka_unit_test(test_hard_fault_ends_ramp),
         cmocka_unit_test(test_fixed_checks_match_float),
         cmocka_unit_test(test_stale_after_50_ticks),
+        cmocka_unit_test(test_overspeed_both_directions),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -167,6 +167,22 @@ static void test_timeout_overspeed_limits_overrun_nonfinite(void **state)
     a.omega_est_rad_s = 0.0f;
     (void)check(&a);
     assert_int_equal(mc_supsm_clear(&sup.sm), MC_OK);
+    /* The limit is on the magnitude: backwards too, and 40 rad/s itself
+     * is still allowed in either direction. */
+    a.omega_est_rad_s = -41.0f;
+    run_to_running();
+    assert_int_equal(check(&a), MC_FAULT_OVERSPEED);
+    a.omega_est_rad_s = 0.0f;
+    (void)check(&a);
+    assert_int_equal(mc_supsm_clear(&sup.sm), MC_OK);
+    run_to_running();
+    a.omega_est_rad_s = -40.0f;
+    assert_int_equal(check(&a), 0);
+    a.omega_est_rad_s = 40.0f;
+    assert_int_equal(check(&a), 0);
+    a.omega_est_rad_s = 0.0f;
+    assert_int_equal(sup.sm.state, MC_SUP_RUNNING);
+    assert_int_equal(mc_supsm_disable(&sup.sm), MC_OK);
 
     a.theta_meas_rad = -100.5f;
     a.theta_ref_rad = -100.5f;
