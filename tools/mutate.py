@@ -41,10 +41,18 @@ ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 DEFAULT_LIST = os.path.join(ROOT, "tools", "mutants.toml")
 # Never used to judge: PIL needs QEMU images of this tree, HIL depends on
 # wall-clock scheduling of two processes (issue 15: fails 1 run in 3 here).
-ALWAYS_EXCLUDED = ("pil", "hil")
+# socketcan: the emulated-Linux VM tests (minutes each, run by
+# tools/check.d/45-socketcan.sh); the transport they test has its own
+# `can` tests (transport_udp, test_hal_can_hil).
+ALWAYS_EXCLUDED = ("pil", "hil", "socketcan")
 # Labels of the slow tests (seconds each): a mutant runs them only after
 # every quick test of its labels passed, so a kill costs seconds.
 SLOW = ("equiv", "robust", "identify", "montecarlo")
+# A test of the quick labels that took this long (seconds, CTest's own
+# average in the scratch build's CTestCostData.txt, written by the
+# baseline) runs after the other quick tests: CTest starts the costliest
+# test first, so one 100 s CLI test would otherwise delay every kill.
+HEAVY_S = 5.0
 
 
 def log(msg):
@@ -144,11 +152,33 @@ def label_regex(labels):
     return "^(" + "|".join(re.escape(x) for x in labels) + ")$"
 
 
-def ctest_args(bld_dir, m, jobs, nice=True, stage=None):
+def heavy_tests(bld_dir):
+    """Names of the tests whose recorded average cost is >= HEAVY_S."""
+    p = os.path.join(bld_dir, "Testing", "Temporary", "CTestCostData.txt")
+    names = []
+    try:
+        with open(p) as f:
+            for ln in f:
+                if ln.startswith("---"):
+                    break
+                parts = ln.split()
+                if len(parts) == 3 and float(parts[2]) >= HEAVY_S:
+                    names.append(parts[0])
+    except (OSError, ValueError):
+        return []
+    return names
+
+
+def name_regex(names):
+    return "^(" + "|".join(re.escape(x) for x in names) + ")$"
+
+
+def ctest_args(bld_dir, m, jobs, nice=True, stage=None, heavy=()):
     """stage None: every test of m's labels; "quick": those without a
-    SLOW label; "slow": those with one (of m's labels)."""
+    SLOW label (less the heavy ones, if given); "heavy": the heavy ones
+    of those; "slow": those with a SLOW label (of m's labels)."""
     labels, exclude = list(m["labels"]), list(ALWAYS_EXCLUDED)
-    if stage == "quick":
+    if stage in ("quick", "heavy"):
         exclude += SLOW
     elif stage == "slow":
         labels = [lb for lb in labels if lb in SLOW]
@@ -158,6 +188,10 @@ def ctest_args(bld_dir, m, jobs, nice=True, stage=None):
              str(m.get("timeout", 300))]
     if "tests" in m:
         args += ["-R", m["tests"]]
+    elif stage == "quick" and heavy:
+        args += ["-E", name_regex(heavy)]
+    elif stage == "heavy":
+        args += ["-R", name_regex(heavy)]
     return args
 
 
@@ -177,16 +211,19 @@ def failed_tests(bld_dir):
 
 
 def run_tests(bld_dir, m, jobs, stop_on_failure=True):
-    """(exit status, failed test names): the quick stage, then (if it
-    passed, or always without stop_on_failure) the slow one."""
+    """(exit status, failed test names): the quick stage, the heavy one,
+    then (if they passed, or always without stop_on_failure) the slow one."""
     p = os.path.join(bld_dir, "Testing", "Temporary", "LastTestsFailed.log")
     rc_all, failed_all = 0, []
-    for stage in ("quick", "slow"):
+    heavy = [] if "tests" in m else heavy_tests(bld_dir)
+    for stage in ("quick", "heavy", "slow"):
+        if stage == "heavy" and not heavy:
+            continue
         if stage == "slow" and not [lb for lb in m["labels"] if lb in SLOW]:
             break
         if os.path.exists(p):
             os.remove(p)
-        args = ctest_args(bld_dir, m, jobs, stage=stage)
+        args = ctest_args(bld_dir, m, jobs, stage=stage, heavy=heavy)
         if stop_on_failure:
             args.append("--stop-on-failure")
         r = run(args, timeout=3600)
