@@ -41,6 +41,13 @@
 #define MC_RSMC_HOLD_RATE 5.0f
 #define MC_RSMC_HOLD_MAX 0.5f
 #define MC_RSMC_HOLD_LEAK 0.99f
+/* Observer bandwidth scheduling (see mc_rsmc.h, docs/robust_control.md
+ * §2): after REST_TICKS with the reference at rest the observer runs at
+ * WO_REST of the configured bandwidth and the friction direction's
+ * smoothing at EPS_REST times its floor. */
+#define MC_RSMC_WO_REST 0.6f
+#define MC_RSMC_REST_TICKS 100u
+#define MC_RSMC_EPS_REST 2.0f
 
 mc_status_t mc_rsmc_init(mc_rsmc_t *c, const mc_config_t *cfg)
 {
@@ -51,12 +58,21 @@ mc_status_t mc_rsmc_init(mc_rsmc_t *c, const mc_config_t *cfg)
     if (st != MC_OK) {
         return st;
     }
-    const float wo = cfg->rob_wo_rad_s;
+    /* In motion the observer bandwidth follows the encoder: the noise a
+     * count makes in radians, hence in u through m^ wo^2, shrinks as the
+     * encoder gets finer (mc_rsmc_wo_scale_milli). */
+    const float wo_cfg = cfg->rob_wo_rad_s;
+    const float wo_m = (wo_cfg * (float)mc_rsmc_wo_scale_milli(cfg->enc_counts_per_rev)) / 1000.0f;
+    const float wo = (wo_m < MC_RSMC_WO_MAX_RAD_S) ? wo_m : MC_RSMC_WO_MAX_RAD_S;
+    const float wr = MC_RSMC_WO_REST * wo_cfg;
     c->lambda_rad_s = cfg->rob_lambda_rad_s;
     c->k_rad_s = cfg->rob_k_rad_s;
     c->l1_1_s = 3.0f * wo;
     c->l2_1_s2 = 3.0f * wo * wo;
     c->l3_1_s3 = wo * wo * wo;
+    c->l1r_1_s = 3.0f * wr;
+    c->l2r_1_s2 = 3.0f * wr * wr;
+    c->l3r_1_s3 = wr * wr * wr;
     c->m_a_v_s2_rad = (cfg->design_j_kg_m2 * cfg->gear_ratio) / cfg->k_nm_per_v;
     c->c_a_v_s_rad = (cfg->v_nm_s * cfg->gear_ratio) / cfg->k_nm_per_v;
     c->f_a_v = cfg->xi_nm / cfg->k_nm_per_v;
@@ -96,6 +112,7 @@ void mc_rsmc_reset(mc_rsmc_t *c)
     c->u_prev_v = 0.0f;
     c->guard_score = 0.0f;
     c->guard_trips = 0u;
+    c->rest_ticks = 0u;
     c->primed = 0;
 }
 
@@ -131,12 +148,6 @@ mc_ctrl_out_t mc_rsmc_step(mc_rsmc_t *c, const mc_ctrl_in_t *in)
      * kept as its residual to the measurement (res = theta^ - theta_meas):
      * a float32 angle near 1 rad has a 1.2e-7 rad ulp, too coarse for the
      * observer's per-tick increments; the residual is a few counts. */
-    float res = c->res_rad - (in->theta_meas_rad - c->theta_prev_rad);
-    const float ez = -res;
-    res += t_s * c->l1_1_s * ez;
-    c->omega_hat_rad_s += t_s * c->l2_1_s2 * ez;
-    c->d_hat_rad_s2 += t_s * c->l3_1_s3 * ez;
-
     /* At rest: below a count per second and per second squared (the fixed
      * path's reference is quantised: an exact zero test would disagree with
      * it at the end of a move). At rest within one count the loop holds
@@ -144,6 +155,17 @@ mc_ctrl_out_t mc_rsmc_step(mc_rsmc_t *c, const mc_ctrl_in_t *in)
      * observer's integral effect would otherwise creep on for seconds. */
     const bool rest = (fabsf(in->omega_ref_rad_s) <= c->count_rad) &&
                       (fabsf(in->alpha_ref_rad_s2) <= c->count_rad);
+    c->rest_ticks = rest ? ((c->rest_ticks < MC_RSMC_REST_TICKS) ? (c->rest_ticks + 1u)
+                                                                  : c->rest_ticks)
+                         : 0u;
+    /* A settled rest needs no fast disturbance estimate (friction is
+     * static there), and the fast one only feeds noise into u. */
+    const bool slow = c->rest_ticks >= MC_RSMC_REST_TICKS;
+    float res = c->res_rad - (in->theta_meas_rad - c->theta_prev_rad);
+    const float ez = -res;
+    res += t_s * (slow ? c->l1r_1_s : c->l1_1_s) * ez;
+    c->omega_hat_rad_s += t_s * (slow ? c->l2r_1_s2 : c->l2_1_s2) * ez;
+    c->d_hat_rad_s2 += t_s * (slow ? c->l3r_1_s3 : c->l3_1_s3) * ez;
     const float e_raw = (in->theta_meas_rad - in->theta_ref_rad) + res;
     const bool inside = fabsf(e_raw) <= c->count_rad;
     const float e = (rest && inside) ? 0.0f : e_raw;
@@ -155,7 +177,10 @@ mc_ctrl_out_t mc_rsmc_step(mc_rsmc_t *c, const mc_ctrl_in_t *in)
     const float a_cmd =
         (in->alpha_ref_rad_s2 - (c->lambda_rad_s * de)) - (c->k_rad_s * out.s_rad_s);
     const float w = in->omega_ref_rad_s - (c->lambda_rad_s * e);
-    const float sig = w / (fabsf(w) + c->fric_eps_rad_s);
+    /* At rest a wider smoothing: noise of a count or two then flips less
+     * of f^ (it was a third of the rest chatter at 16,384 counts/rev). */
+    const float sig =
+        w / (fabsf(w) + (rest ? (MC_RSMC_EPS_REST * c->fric_eps_rad_s) : c->fric_eps_rad_s));
     /* Standstill integral (see MC_RSMC_HOLD_RATE). */
     if (rest) {
         if ((e_raw * c->u_hold_v) > 0.0f) {

@@ -47,6 +47,10 @@
  *    much loop gain (m^ above the real m); past a score J^ is halved.
  * 5. Heavy loads amplify encoder quantisation by m^: the output passes a
  *    first-order low-pass whose time constant grows with J^/J_ref.
+ * 2b. Observer bandwidth: in motion it follows the encoder (0.9 wo at
+ *    20,000 counts/rev or coarser, 1.4 wo at 90,000 or finer); after
+ *    100 ms with the reference at rest 0.6 wo, and the friction direction
+ *    smoothed twice as wide at rest (chatter, docs §2).
  * 6. At rest (reference below a count per second and per second squared):
  *    within one count e is taken as 0 (below the encoder's resolution);
  *    beyond it a bounded volts integral (|.| <= f^/2, restarted when e
@@ -68,6 +72,9 @@ typedef struct {
     float l1_1_s;           /* observer gains 3 wo, 3 wo^2, wo^3 */
     float l2_1_s2;
     float l3_1_s3;
+    float l1r_1_s;          /* the same at a settled rest (0.6 wo) */
+    float l2r_1_s2;
+    float l3r_1_s3;
     float m_a_v_s2_rad;     /* J_a n/k */
     float c_a_v_s_rad;      /* v n/k */
     float f_a_v;            /* xi/k */
@@ -96,8 +103,24 @@ typedef struct {
     float u_prev_v;         /* last output beyond the guard level */
     float guard_score;
     uint32_t guard_trips;   /* times the gain guard halved J^ */
+    uint32_t rest_ticks;    /* ticks with the reference at rest, saturating */
     int primed;
 } mc_rsmc_t;
+
+/* Observer bandwidth in motion: the configured wo times
+ * mc_rsmc_wo_scale_milli(cpr)/1000, at most 500 rad/s (wo T <= 0.5). The
+ * scale is 0.9 up to 20,000 counts/rev, 1.4 from 90,000, linear between:
+ * encoder noise in radians, amplified by m^ wo^2 into u, shrinks with
+ * the count, so a finer encoder affords a faster observer. Integer, so
+ * both arithmetics derive the same bandwidth. */
+#define MC_RSMC_WO_MAX_RAD_S 500.0f
+static inline uint32_t mc_rsmc_wo_scale_milli(uint32_t cpr)
+{
+    const uint32_t lo = 20000u;
+    const uint32_t hi = 90000u;
+    const uint32_t x = (cpr < lo) ? lo : ((cpr > hi) ? hi : cpr);
+    return 900u + (((x - lo) * 500u) / (hi - lo));
+}
 
 mc_status_t mc_rsmc_init(mc_rsmc_t *c, const mc_config_t *cfg);
 /* Forget the state (observer, estimates back to J^(0) and the model's
