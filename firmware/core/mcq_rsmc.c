@@ -6,6 +6,7 @@
 #include "mcq_rsmc.h"
 
 #include <stddef.h>
+#include "mc_rsmc.h" /* mc_rsmc_wo_scale_milli: the same bandwidth as the float path */
 #include "mcq_math.h"
 
 /* The constants of mc_rsmc.c in the fixed path's units. */
@@ -68,7 +69,13 @@ mc_status_t mcq_rsmc_init(mcq_rsmc_t *c, const mcq_config_t *cfg)
     }
     mcq_rsmc_t g = {0};
     const uint64_t cpr = cfg->enc_counts_per_rev;
-    const uint64_t wo = cfg->rob_wo_mrad_s;
+    /* Motion bandwidth from the encoder (mc_rsmc.h), at most 500 rad/s;
+     * 0.6 wo at a settled rest. */
+    const uint64_t wo_m =
+        (((uint64_t)cfg->rob_wo_mrad_s * mc_rsmc_wo_scale_milli(cfg->enc_counts_per_rev)) +
+         500u) / 1000u;
+    const uint64_t wo = (wo_m < 500000u) ? wo_m : 500000u;
+    const uint64_t wr = (((uint64_t)cfg->rob_wo_mrad_s * 600u) + 500u) / 1000u;
     const uint64_t jn = (uint64_t)cfg->design_j_nkgm2 * cfg->gear_ratio_milli;
     uint64_t kj;
     uint64_t kv;
@@ -87,6 +94,9 @@ mc_status_t mcq_rsmc_init(mcq_rsmc_t *c, const mcq_config_t *cfg)
     uint64_t l1;
     uint64_t l2;
     uint64_t l3;
+    uint64_t l1r;
+    uint64_t l2r;
+    uint64_t l3r;
     bool ok =
         /* kj_a = J_a n/(k c), kv = v n/(k c). */
         per_count_q48(cfg->design_j_nkgm2, cfg->gear_ratio_milli, cfg->k_unm_per_v, cpr, &kj) &&
@@ -115,7 +125,10 @@ mc_status_t mcq_rsmc_init(mcq_rsmc_t *c, const mcq_config_t *cfg)
         /* Observer gains times T: 3 wo T (Q30), 3 wo^2 T (Q20), wo^3 T (Q12). */
         mcq_muldiv_u64(3u * wo, 1ULL << 30, 1000000u, INT32_MAX, &l1) &&
         mcq_muldiv_u64(3u * wo * wo, 1ULL << 20, 1000000000u, INT32_MAX, &l2) &&
-        mcq_muldiv_u64(wo * wo * wo, 1ULL << 12, 1000000000000ULL, INT32_MAX, &l3);
+        mcq_muldiv_u64(wo * wo * wo, 1ULL << 12, 1000000000000ULL, INT32_MAX, &l3) &&
+        mcq_muldiv_u64(3u * wr, 1ULL << 30, 1000000u, INT32_MAX, &l1r) &&
+        mcq_muldiv_u64(3u * wr * wr, 1ULL << 20, 1000000000u, INT32_MAX, &l2r) &&
+        mcq_muldiv_u64(wr * wr * wr, 1ULL << 12, 1000000000000ULL, INT32_MAX, &l3r);
     if (!ok) {
         return MC_ERR_RANGE;
     }
@@ -124,6 +137,9 @@ mc_status_t mcq_rsmc_init(mcq_rsmc_t *c, const mcq_config_t *cfg)
     g.l1t_q30 = (int32_t)l1;
     g.l2t_q20 = (int32_t)l2;
     g.l3t_q12 = (int32_t)l3;
+    g.l1r_q30 = (int32_t)l1r;
+    g.l2r_q20 = (int32_t)l2r;
+    g.l3r_q12 = (int32_t)l3r;
     g.kj_q48 = (int64_t)kj;
     g.kv_q48 = (int64_t)kv;
     g.kx_q24 = (int32_t)kx;
@@ -168,6 +184,7 @@ void mcq_rsmc_reset(mcq_rsmc_t *c)
     c->u_prev_q24 = 0;
     c->guard_score_q30 = 0;
     c->guard_trips = 0u;
+    c->rest_ticks = 0u;
     c->primed = false;
 }
 
@@ -261,9 +278,16 @@ mcq_ctrl_out_t mcq_rsmc_step(mcq_rsmc_t *c, const mcq_ctrl_in_t *in)
     dc = (dc == INT32_MIN) ? -INT32_MAX : dc; /* keeps -dc 2^32 inside int64 */
     int64_t res = add_sat(c->res_q32, -((int64_t)dc * 4294967296LL));
     const int64_t ez = -res;
-    res = add_sat(res, mcq_mul_s64_s32_rshift(ez, c->l1t_q30, 30));
-    c->omega_q16 = add_sat(c->omega_q16, mcq_mul_s64_s32_rshift(ez, c->l2t_q20, 36));
-    c->d_q16 = add_sat(c->d_q16, mcq_mul_s64_s32_rshift(ez, c->l3t_q12, 28));
+    /* At rest (<= 1 count/s, 1 count/s^2); after 100 ticks of it the
+     * observer runs at 0.6 wo (mc_rsmc.c). */
+    const bool rest = (in->omega_ref_q8 >= -256) && (in->omega_ref_q8 <= 256) &&
+                      (in->alpha_ref_q4 >= -16) && (in->alpha_ref_q4 <= 16);
+    c->rest_ticks = rest ? ((c->rest_ticks < 100u) ? (c->rest_ticks + 1u) : c->rest_ticks) : 0u;
+    const bool slow = c->rest_ticks >= 100u;
+    res = add_sat(res, mcq_mul_s64_s32_rshift(ez, slow ? c->l1r_q30 : c->l1t_q30, 30));
+    c->omega_q16 =
+        add_sat(c->omega_q16, mcq_mul_s64_s32_rshift(ez, slow ? c->l2r_q20 : c->l2t_q20, 36));
+    c->d_q16 = add_sat(c->d_q16, mcq_mul_s64_s32_rshift(ez, slow ? c->l3r_q12 : c->l3t_q12, 28));
 
     /* Tracking surface and equivalent control (counts, Q16). e only enters
      * as lambda e, formed from e in Q32 (the residual's resolution): near
@@ -273,10 +297,7 @@ mcq_ctrl_out_t mcq_rsmc_step(mcq_rsmc_t *c, const mcq_ctrl_in_t *in)
     const int64_t e16 = clamp64(((int64_t)in->theta_meas_counts * 65536) - in->theta_ref_q16,
                                 -MCQ_RSMC_E_MAX_Q16, MCQ_RSMC_E_MAX_Q16);
     const int64_t e_raw = add_sat(e16 * 65536, res); /* counts Q32 */
-    /* At rest (<= 1 count/s, 1 count/s^2) within one count the loop holds,
-     * e taken as 0 (mc_rsmc.c). */
-    const bool rest = (in->omega_ref_q8 >= -256) && (in->omega_ref_q8 <= 256) &&
-                      (in->alpha_ref_q4 >= -16) && (in->alpha_ref_q4 <= 16);
+    /* At rest within one count the loop holds, e taken as 0 (mc_rsmc.c). */
     const bool inside = mag64(e_raw) <= (uint64_t)MCQ_RSMC_COUNT_Q32;
     const int64_t e = (rest && inside) ? 0 : e_raw;
     const int64_t de = c->omega_q16 - (int64_t)in->omega_ref_q8 * 256;
@@ -289,7 +310,9 @@ mcq_ctrl_out_t mcq_rsmc_step(mcq_rsmc_t *c, const mcq_ctrl_in_t *in)
     /* Friction feed-forward toward omega* - lambda e: r = w/(|w| + eps). */
     const int64_t w = add_sat((int64_t)in->omega_ref_q8 * 256, -le);
     const uint64_t wm = mag64(w);
-    const uint32_t rm = mcq_div_q30(wm, wm + (uint64_t)c->eps_q16);
+    /* eps doubled at rest (mc_rsmc.c); eps_q16 < 2^40 (init), no overflow. */
+    const uint64_t eps_t = rest ? (2u * (uint64_t)c->eps_q16) : (uint64_t)c->eps_q16;
+    const uint32_t rm = mcq_div_q30(wm, wm + eps_t);
     const int32_t r_q30 = (w < 0) ? -(int32_t)rm : (int32_t)rm;
     /* Friction and viscous gains of this tick: f^ = fr xi/k (V Q24),
      * c^ per count = cr kv (Q48), a^ = cr a_a (Q32). */

@@ -83,6 +83,9 @@ typedef struct {
     int32_t l1t_q30;
     int32_t l2t_q20;
     int32_t l3t_q12;
+    int32_t l1r_q30;        /* the same at a settled rest (0.6 wo) */
+    int32_t l2r_q20;
+    int32_t l3r_q12;
     int64_t kj_q48;
     int64_t kv_q48;
     int32_t kx_q24;
@@ -118,6 +121,7 @@ typedef struct {
     int32_t u_prev_q24;
     int64_t guard_score_q30;
     uint32_t guard_trips;
+    uint32_t rest_ticks;    /* ticks with the reference at rest, saturating at 100 */
     bool primed;
 } mcq_rsmc_t;
 

@@ -6,10 +6,14 @@
 
 #include <math.h>
 
+#include "mc_rsmc.h"
+
 void rsmc_ref_init(rsmc_ref_t *m, const mcq_config_t *q)
 {
     const double ja = q->design_j_nkgm2 * 1e-9;
-    const double wo = q->rob_wo_mrad_s * 1e-3;
+    const double wo_cfg = q->rob_wo_mrad_s * 1e-3;
+    const double wo = fmin(wo_cfg * mc_rsmc_wo_scale_milli(q->enc_counts_per_rev) / 1000.0, 500.0);
+    const double wr = 0.6 * wo_cfg;
     const double k = q->k_unm_per_v * 1e-6;
     const double n = q->gear_ratio_milli * 1e-3;
     *m = (rsmc_ref_t){0};
@@ -18,6 +22,9 @@ void rsmc_ref_init(rsmc_ref_t *m, const mcq_config_t *q)
     m->l1 = 3.0 * wo;
     m->l2 = 3.0 * wo * wo;
     m->l3 = wo * wo * wo;
+    m->l1r = 3.0 * wr;
+    m->l2r = 3.0 * wr * wr;
+    m->l3r = wr * wr * wr;
     m->ma = ja * n / k;
     m->ca = q->v_nnms * 1e-9 * n / k;
     m->fa = q->xi_unm * 1e-6 / k;
@@ -56,12 +63,14 @@ double rsmc_ref_step(rsmc_ref_t *m, double theta, double th_ref, double w_ref, d
         m->primed = 1;
     }
     const double mh = m->ma * m->jr, ch = m->ca * m->cr, fh = m->fa * m->fr;
+    const int rest = fabs(w_ref) <= m->count && fabs(a_ref) <= m->count;
+    m->rest_ticks = rest ? (m->rest_ticks < 100u ? m->rest_ticks + 1u : m->rest_ticks) : 0u;
+    const int slow = m->rest_ticks >= 100u; /* settled rest: slower observer */
     double res = m->res - (theta - m->prev);
     const double ez = -res;
-    res += t * m->l1 * ez;
-    m->om += t * m->l2 * ez;
-    m->d += t * m->l3 * ez;
-    const int rest = fabs(w_ref) <= m->count && fabs(a_ref) <= m->count;
+    res += t * (slow ? m->l1r : m->l1) * ez;
+    m->om += t * (slow ? m->l2r : m->l2) * ez;
+    m->d += t * (slow ? m->l3r : m->l3) * ez;
     const double e_raw = (theta - th_ref) + res;
     const int inside = fabs(e_raw) <= m->count;
     const double e = (rest && inside) ? 0.0 : e_raw; /* at rest within a count: hold */
@@ -69,7 +78,7 @@ double rsmc_ref_step(rsmc_ref_t *m, double theta, double th_ref, double w_ref, d
     const double s = de + m->lambda * e;
     const double a_cmd = a_ref - m->lambda * de - m->kk * s;
     const double w = w_ref - m->lambda * e;
-    const double sig = w / (fabs(w) + m->eps);
+    const double sig = w / (fabs(w) + (rest ? 2.0 * m->eps : m->eps));
     if (rest) { /* standstill integral, as mc_rsmc.c */
         if (e_raw * m->hold > 0.0) {
             m->hold = 0.0;

@@ -11,11 +11,12 @@
 #include "mcq_config.h"
 
 typedef struct {
-    double lambda, kk, l1, l2, l3, ma, ca, fa, rate, u0, gmax, eps, jref, tpj, tmax, ulim, count;
+    double lambda, kk, l1, l2, l3, l1r, l2r, l3r, ma, ca, fa, rate, u0, gmax, eps, jref, tpj, tmax, ulim, count;
     double res, prev, om, d, jr, cr, fr, af, uf, up, score, hold;
     int primed;
     int phase;          /* which estimate steps this tick */
     unsigned trips;     /* gain-guard trips */
+    unsigned rest_ticks; /* ticks with the reference at rest, saturating at 100 */
 } rsmc_ref_t;
 
 /* Parameters from the scaled-integer configuration (the one both paths

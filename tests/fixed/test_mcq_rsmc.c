@@ -138,7 +138,16 @@ static void test_rsmc_gains(void **state)
             /* eps = max(1e-6 rad/s, lambda x 1.5 counts) in counts/s. */
             const double eps_c = fmax(1e-6 * cc, 60.0);
             assert_true(fabs((double)r.eps_q16 - eps_c * 65536.0) <= 0.5);
-            assert_true(fabs((double)r.l3t_q12 - 250.0 * 250.0 * 250.0 * 1e-3 * 4096.0) <= 0.5);
+            /* Observer: in motion 250 rad/s x 0.9 (<= 20,000 counts/rev) ..
+             * 1.4 (>= 90,000), linear between; at a settled rest 150 rad/s. */
+            const double cl = fmin(fmax((double)cprs[b], 20000.0), 90000.0);
+            const double wm = 250.0 * (0.9 + 0.5 * (cl - 20000.0) / 70000.0);
+            assert_true(fabs((double)r.l3t_q12 - wm * wm * wm * 1e-3 * 4096.0) <=
+                        2e-3 * wm * wm * wm * 1e-3 * 4096.0);
+            assert_true(fabs((double)r.l1t_q30 - 3.0 * wm * 1e-3 * 0x1p30) <=
+                        2e-3 * 3.0 * wm * 1e-3 * 0x1p30);
+            assert_true(fabs((double)r.l3r_q12 - 150.0 * 150.0 * 150.0 * 1e-3 * 4096.0) <= 0.5);
+            assert_true(fabs((double)r.l1r_q30 - 3.0 * 150.0 * 1e-3 * 0x1p30) <= 0.5);
         }
     }
 }
