@@ -280,14 +280,23 @@ mcq_ctrl_out_t mcq_rsmc_step(mcq_rsmc_t *c, const mcq_ctrl_in_t *in)
     const int64_t ez = -res;
     /* At rest (<= 1 count/s, 1 count/s^2); after 100 ticks of it the
      * observer runs at 0.6 wo (mc_rsmc.c). */
-    const bool rest = (in->omega_ref_q8 >= -256) && (in->omega_ref_q8 <= 256) &&
-                      (in->alpha_ref_q4 >= -16) && (in->alpha_ref_q4 <= 16);
-    c->rest_ticks = rest ? ((c->rest_ticks < 100u) ? (c->rest_ticks + 1u) : c->rest_ticks) : 0u;
-    const bool slow = c->rest_ticks >= 100u;
-    res = add_sat(res, mcq_mul_s64_s32_rshift(ez, slow ? c->l1r_q30 : c->l1t_q30, 30));
-    c->omega_q16 =
-        add_sat(c->omega_q16, mcq_mul_s64_s32_rshift(ez, slow ? c->l2r_q20 : c->l2t_q20, 36));
-    c->d_q16 = add_sat(c->d_q16, mcq_mul_s64_s32_rshift(ez, slow ? c->l3r_q12 : c->l3t_q12, 28));
+    /* (rest is read back from rest_ticks > 0 below: a flag kept live
+     * across the step cost the Cortex-M0 tick stack 8 B of its 512.) */
+    if ((in->omega_ref_q8 >= -256) && (in->omega_ref_q8 <= 256) && (in->alpha_ref_q4 >= -16) &&
+        (in->alpha_ref_q4 <= 16)) {
+        c->rest_ticks = (c->rest_ticks < 100u) ? (c->rest_ticks + 1u) : c->rest_ticks;
+    } else {
+        c->rest_ticks = 0u;
+    }
+    if (c->rest_ticks >= 100u) {
+        res = add_sat(res, mcq_mul_s64_s32_rshift(ez, c->l1r_q30, 30));
+        c->omega_q16 = add_sat(c->omega_q16, mcq_mul_s64_s32_rshift(ez, c->l2r_q20, 36));
+        c->d_q16 = add_sat(c->d_q16, mcq_mul_s64_s32_rshift(ez, c->l3r_q12, 28));
+    } else {
+        res = add_sat(res, mcq_mul_s64_s32_rshift(ez, c->l1t_q30, 30));
+        c->omega_q16 = add_sat(c->omega_q16, mcq_mul_s64_s32_rshift(ez, c->l2t_q20, 36));
+        c->d_q16 = add_sat(c->d_q16, mcq_mul_s64_s32_rshift(ez, c->l3t_q12, 28));
+    }
 
     /* Tracking surface and equivalent control (counts, Q16). e only enters
      * as lambda e, formed from e in Q32 (the residual's resolution): near
@@ -298,6 +307,7 @@ mcq_ctrl_out_t mcq_rsmc_step(mcq_rsmc_t *c, const mcq_ctrl_in_t *in)
                                 -MCQ_RSMC_E_MAX_Q16, MCQ_RSMC_E_MAX_Q16);
     const int64_t e_raw = add_sat(e16 * 65536, res); /* counts Q32 */
     /* At rest within one count the loop holds, e taken as 0 (mc_rsmc.c). */
+    const bool rest = c->rest_ticks > 0u;
     const bool inside = mag64(e_raw) <= (uint64_t)MCQ_RSMC_COUNT_Q32;
     const int64_t e = (rest && inside) ? 0 : e_raw;
     const int64_t de = c->omega_q16 - (int64_t)in->omega_ref_q8 * 256;

@@ -7,9 +7,10 @@ add_test(NAME montecarlo.contract
 set_tests_properties(montecarlo.contract PROPERTIES LABELS "cli;montecarlo")
 
 # The robust mode's ideal-plant goals of issue 11 on 2,000 runs of a fixed
-# seed. OFF until the redesigned robust controller (branch `robust`) lands:
-# the current robust mode does not meet them (its E% p50 is ~3 %).
-option(MC_ROBUST_GOALS "register montecarlo.robust_goals (issue 11 goals of the robust mode)" OFF)
+# seed. ON since the observer bandwidth scheduling (branch rob3): on seed
+# 20261215 E% p50/p90/p99 0.147/0.561/1.41, final p99 1.68 counts, chatter
+# p90 0.181 V, every band at or below PID (goals 0.25/0.6/1.5, 3, 0.2).
+option(MC_ROBUST_GOALS "register montecarlo.robust_goals (issue 11 goals of the robust mode)" ON)
 if(MC_ROBUST_GOALS)
     add_test(NAME montecarlo.robust_goals
              COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_montecarlo_goals.py

@@ -67,18 +67,24 @@ typedef struct {
     double max_chatter_v;
 } bound_t;
 
-/* Measured at commit time (float and fixed alike at 90,000): 129, 115 and
- * 112 of 146 feasible runs meet the goal (128, 108, 97 before the
- * standstill integral). The misses are J/20 with low
+/* Measured at commit time (float and fixed alike at 90,000): 123, 116 and
+ * 115 of 146 feasible runs meet the goal (129, 115, 112 before the
+ * observer bandwidth was scheduled on the encoder and on rest; 128, 108,
+ * 97 before the standstill integral). The misses are J/20 with low
  * friction and high gain (the loop starts 24x over-gained with little
  * Coulomb damping: a breakaway burst before the guard and the estimator
  * pull J^ down), 20 J on 0.05-0.2 rad moves (too little excitation to lift
- * J^ quickly) and, fewer now, light loads stopping a few counts short
- * (final 3.2 counts at 90,000, 7.9 at 360,000 at worst). Worst figures carry ~5-10 % margin for the fixed path. */
+ * J^ quickly), at 16,384 counts/rev the short multi-segment move (0.2 rad
+ * in 0.5 s: 10.2-12.4 counts against the 10-count goal; the slower
+ * coarse-encoder observer that buys the chatter goal costs these six) and
+ * light or heavy loads stopping a few counts short (final 5.7 counts at
+ * 90,000, 9.0 at 360,000 at worst: the wider friction smoothing at rest
+ * pushes a stuck shaft less hard). Worst figures carry ~5-10 % margin for
+ * the fixed path. */
 static const bound_t bounds[] = {
-    {16384u, 129u, 16.5, 1.6, 0.65},
-    {90000u, 115u, 13.5, 3.5, 0.65},
-    {360000u, 112u, 16.5, 8.5, 0.72},
+    {16384u, 123u, 16.5, 1.8, 0.66},
+    {90000u, 116u, 12.0, 6.2, 0.62},
+    {360000u, 115u, 12.0, 9.9, 0.58},
 };
 
 /* Peak of |J n a + v n w + xi sgn w| / k over a quintic of amp in t. */
