@@ -44,10 +44,9 @@
 /* Observer bandwidth scheduling (see mc_rsmc.h, docs/robust_control.md
  * §2): after REST_TICKS with the reference at rest the observer runs at
  * WO_REST of the configured bandwidth and the friction direction's
- * smoothing at EPS_REST times its floor. */
+ * smoothing at mc_rsmc_eps_rest_milli/1000 times its floor. */
 #define MC_RSMC_WO_REST 0.6f
 #define MC_RSMC_REST_TICKS 100u
-#define MC_RSMC_EPS_REST 2.0f
 
 mc_status_t mc_rsmc_init(mc_rsmc_t *c, const mc_config_t *cfg)
 {
@@ -87,6 +86,8 @@ mc_status_t mc_rsmc_init(mc_rsmc_t *c, const mc_config_t *cfg)
                                      (float)cfg->enc_counts_per_rev;
     c->fric_eps_rad_s = (cfg->rob_fric_eps_rad_s > lambda_count_rad_s) ? cfg->rob_fric_eps_rad_s
                                                                         : lambda_count_rad_s;
+    c->fric_eps_rest_rad_s =
+        (c->fric_eps_rad_s * (float)mc_rsmc_eps_rest_milli(cfg->enc_counts_per_rev)) / 1000.0f;
     c->ja_over_jref = cfg->design_j_kg_m2 / cfg->rob_j_ref_kg_m2;
     c->tau_per_j_s = cfg->rob_tau_per_j_s;
     c->tau_max_s = cfg->rob_tau_max_s;
@@ -180,7 +181,7 @@ mc_ctrl_out_t mc_rsmc_step(mc_rsmc_t *c, const mc_ctrl_in_t *in)
     /* At rest a wider smoothing: noise of a count or two then flips less
      * of f^ (it was a third of the rest chatter at 16,384 counts/rev). */
     const float sig =
-        w / (fabsf(w) + (rest ? (MC_RSMC_EPS_REST * c->fric_eps_rad_s) : c->fric_eps_rad_s));
+        w / (fabsf(w) + (rest ? c->fric_eps_rest_rad_s : c->fric_eps_rad_s));
     /* Standstill integral (see MC_RSMC_HOLD_RATE). */
     if (rest) {
         if ((e_raw * c->u_hold_v) > 0.0f) {

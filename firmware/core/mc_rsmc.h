@@ -83,6 +83,7 @@ typedef struct {
     float adapt_max_1_s;
     float j0_ratio;
     float fric_eps_rad_s;
+    float fric_eps_rest_rad_s; /* the same at rest, see mc_rsmc_eps_rest_milli */
     float ja_over_jref;     /* J_a/J_ref: J^/J_ref = jr J_a/J_ref */
     float tau_per_j_s;
     float tau_max_s;
@@ -120,6 +121,16 @@ static inline uint32_t mc_rsmc_wo_scale_milli(uint32_t cpr)
     const uint32_t hi = 90000u;
     const uint32_t x = (cpr < lo) ? lo : ((cpr > hi) ? hi : cpr);
     return 900u + (((x - lo) * 500u) / (hi - lo));
+}
+
+/* Friction-direction smoothing at rest, per mille of eps: 2000 (twice as
+ * wide) up to 20,000 counts/rev, 1000 from 90,000, linear between. On a
+ * coarse encoder a count of noise flipping f^ is a large share of the
+ * chatter; on a fine one the chatter is small anyway and the narrower
+ * smoothing pushes a shaft stuck a few counts off harder. */
+static inline uint32_t mc_rsmc_eps_rest_milli(uint32_t cpr)
+{
+    return 2000u - ((mc_rsmc_wo_scale_milli(cpr) - 900u) * 2u);
 }
 
 mc_status_t mc_rsmc_init(mc_rsmc_t *c, const mc_config_t *cfg);

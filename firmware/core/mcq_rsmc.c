@@ -148,6 +148,10 @@ mc_status_t mcq_rsmc_init(mcq_rsmc_t *c, const mcq_config_t *cfg)
     /* eps >= lambda x 1.5 counts (mc_rsmc.c): lambda_m 1.5 2^16/1000 counts/s Q16. */
     const uint64_t eps_count = (((uint64_t)cfg->rob_lambda_mrad_s * 98304u) + 500u) / 1000u;
     g.eps_q16 = (int64_t)((eps > eps_count) ? eps : eps_count);
+    /* At rest (mc_rsmc_eps_rest_milli): eps_q16 < 2^41, x <= 2000 fits. */
+    g.eps_rest_q16 =
+        (int64_t)((((uint64_t)g.eps_q16 * mc_rsmc_eps_rest_milli(cfg->enc_counts_per_rev)) +
+                   500u) / 1000u);
     g.adapt_min_q16 = (int64_t)amin;
     g.g_q40 = (int64_t)gt;
     const uint64_t gf = ((gt * 3u) + 5u) / 10u; /* friction at 0.3 of the rate */
@@ -320,9 +324,9 @@ mcq_ctrl_out_t mcq_rsmc_step(mcq_rsmc_t *c, const mcq_ctrl_in_t *in)
     /* Friction feed-forward toward omega* - lambda e: r = w/(|w| + eps). */
     const int64_t w = add_sat((int64_t)in->omega_ref_q8 * 256, -le);
     const uint64_t wm = mag64(w);
-    /* eps doubled at rest (mc_rsmc.c); eps_q16 < 2^40 (init), no overflow. */
-    const uint64_t eps_t = rest ? (2u * (uint64_t)c->eps_q16) : (uint64_t)c->eps_q16;
-    const uint32_t rm = mcq_div_q30(wm, wm + eps_t);
+    /* A wider eps at rest on coarse encoders (mc_rsmc.c). */
+    const uint32_t rm =
+        mcq_div_q30(wm, wm + (uint64_t)(rest ? c->eps_rest_q16 : c->eps_q16));
     const int32_t r_q30 = (w < 0) ? -(int32_t)rm : (int32_t)rm;
     /* Friction and viscous gains of this tick: f^ = fr xi/k (V Q24),
      * c^ per count = cr kv (Q48), a^ = cr a_a (Q32). */

@@ -92,6 +92,7 @@ typedef struct {
     int64_t b_q32;
     int64_t a_q32;
     int64_t eps_q16;
+    int64_t eps_rest_q16;   /* eps at rest (mc_rsmc_eps_rest_milli) */
     int64_t adapt_min_q16;
     int64_t g_q40;          /* rate T/(2 u0), per V */
     int64_t gf_q40;         /* 0.3 g: the friction ratios' gain */

@@ -36,6 +36,7 @@ void rsmc_ref_init(rsmc_ref_t *m, const mcq_config_t *q)
     m->fr = 1.0;
     m->eps = fmax(q->rob_fric_eps_urad_s * 1e-6, 1.5 * m->lambda * 2.0 * 3.14159265358979 /
                                                        q->enc_counts_per_rev);
+    m->eps_rest = m->eps * mc_rsmc_eps_rest_milli(q->enc_counts_per_rev) / 1000.0;
     m->jref = q->rob_j_ref_nkgm2 * 1e-9 / ja;
     m->tpj = q->rob_tau_per_j_us * 1e-6;
     m->tmax = q->rob_tau_max_us * 1e-6;
@@ -78,7 +79,7 @@ double rsmc_ref_step(rsmc_ref_t *m, double theta, double th_ref, double w_ref, d
     const double s = de + m->lambda * e;
     const double a_cmd = a_ref - m->lambda * de - m->kk * s;
     const double w = w_ref - m->lambda * e;
-    const double sig = w / (fabs(w) + (rest ? 2.0 * m->eps : m->eps));
+    const double sig = w / (fabs(w) + (rest ? m->eps_rest : m->eps));
     if (rest) { /* standstill integral, as mc_rsmc.c */
         if (e_raw * m->hold > 0.0) {
             m->hold = 0.0;

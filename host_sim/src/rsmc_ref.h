@@ -11,7 +11,7 @@
 #include "mcq_config.h"
 
 typedef struct {
-    double lambda, kk, l1, l2, l3, l1r, l2r, l3r, ma, ca, fa, rate, u0, gmax, eps, jref, tpj, tmax, ulim, count;
+    double lambda, kk, l1, l2, l3, l1r, l2r, l3r, ma, ca, fa, rate, u0, gmax, eps, jref, tpj, tmax, ulim, count, eps_rest;
     double res, prev, om, d, jr, cr, fr, af, uf, up, score, hold;
     int primed;
     int phase;          /* which estimate steps this tick */

@@ -67,8 +67,8 @@ typedef struct {
     double max_chatter_v;
 } bound_t;
 
-/* Measured at commit time (float and fixed alike at 90,000): 123, 116 and
- * 115 of 146 feasible runs meet the goal (129, 115, 112 before the
+/* Measured at commit time (float and fixed alike at 90,000): 123, 117 and
+ * 117 of 146 feasible runs meet the goal (129, 115, 112 before the
  * observer bandwidth was scheduled on the encoder and on rest; 128, 108,
  * 97 before the standstill integral). The misses are J/20 with low
  * friction and high gain (the loop starts 24x over-gained with little
@@ -77,14 +77,13 @@ typedef struct {
  * J^ quickly), at 16,384 counts/rev the short multi-segment move (0.2 rad
  * in 0.5 s: 10.2-12.4 counts against the 10-count goal; the slower
  * coarse-encoder observer that buys the chatter goal costs these six) and
- * light or heavy loads stopping a few counts short (final 5.7 counts at
- * 90,000, 9.0 at 360,000 at worst: the wider friction smoothing at rest
- * pushes a stuck shaft less hard). Worst figures carry ~5-10 % margin for
+ * light or heavy loads stopping a few counts short (final 2.8 counts at
+ * 90,000, 10.0 at 360,000 at worst, a 20 J multi move; 7.9 before). Worst figures carry ~5-10 % margin for
  * the fixed path. */
 static const bound_t bounds[] = {
     {16384u, 123u, 16.5, 1.8, 0.66},
-    {90000u, 116u, 12.0, 6.2, 0.62},
-    {360000u, 115u, 12.0, 9.9, 0.58},
+    {90000u, 117u, 12.0, 3.2, 0.64},
+    {360000u, 117u, 12.0, 10.9, 0.58},
 };
 
 /* Peak of |J n a + v n w + xi sgn w| / k over a quintic of amp in t. */
