@@ -149,9 +149,9 @@ mc_status_t mcq_rsmc_init(mcq_rsmc_t *c, const mcq_config_t *cfg)
     const uint64_t eps_count = (((uint64_t)cfg->rob_lambda_mrad_s * 98304u) + 500u) / 1000u;
     g.eps_q16 = (int64_t)((eps > eps_count) ? eps : eps_count);
     /* At rest (mc_rsmc_eps_rest_milli): eps_q16 < 2^41, x <= 2000 fits. */
-    g.eps_rest_q16 =
-        (int64_t)((((uint64_t)g.eps_q16 * mc_rsmc_eps_rest_milli(cfg->enc_counts_per_rev)) +
-                   500u) / 1000u);
+    const uint64_t eps_rest =
+        (((uint64_t)g.eps_q16 * mc_rsmc_eps_rest_milli(cfg->enc_counts_per_rev)) + 500u) / 1000u;
+    g.eps_rest_q16 = (int64_t)eps_rest;
     g.adapt_min_q16 = (int64_t)amin;
     g.g_q40 = (int64_t)gt;
     const uint64_t gf = ((gt * 3u) + 5u) / 10u; /* friction at 0.3 of the rate */
