@@ -83,12 +83,16 @@ typedef struct {
     int32_t l1t_q30;
     int32_t l2t_q20;
     int32_t l3t_q12;
+    int32_t l1r_q30;        /* the same at a settled rest (0.6 wo) */
+    int32_t l2r_q20;
+    int32_t l3r_q12;
     int64_t kj_q48;
     int64_t kv_q48;
     int32_t kx_q24;
     int64_t b_q32;
     int64_t a_q32;
     int64_t eps_q16;
+    int64_t eps_rest_q16;   /* eps at rest (mc_rsmc_eps_rest_milli) */
     int64_t adapt_min_q16;
     int64_t g_q40;          /* rate T/(2 u0), per V */
     int64_t gf_q40;         /* 0.3 g: the friction ratios' gain */
@@ -118,6 +122,7 @@ typedef struct {
     int32_t u_prev_q24;
     int64_t guard_score_q30;
     uint32_t guard_trips;
+    uint32_t rest_ticks;    /* ticks with the reference at rest, saturating at 100 */
     bool primed;
 } mcq_rsmc_t;
 
