@@ -74,11 +74,17 @@ static bool is_running(const mc_app_can_t *ac)
     return (ac->app->sup.sm.state == MC_SUP_RUNNING) || ac->app->ramping;
 }
 
-/* The parameters the supervisor takes from the CAN set. */
+/* The parameters the supervisor takes from the CAN set. The position
+ * fault sits the following-error limit beyond pos_limit: a command within
+ * pos_limit may be overshot by at most that before the following check
+ * trips first. */
 static void apply_sup_params(mc_app_can_t *ac, const mc_params_t *p)
 {
     mc_sup_limits_t lim = ac->app->sup.lim;
     lim.cmd_timeout_ticks = (uint32_t)p->v[MC_CAN_P_CMD_TIMEOUT] * (1000u / MC_TICK_US);
+    const float pos_rad = p->v[MC_CAN_P_POS_LIMIT] + lim.following_limit_rad;
+    lim.pos_min_rad = -pos_rad;
+    lim.pos_max_rad = pos_rad;
     (void)mc_app_set_sup_limits(ac->app, &lim);
     ac->app->ramp_v_per_tick = MC_APP_CAN_RAMP_V_PER_TICK;
 }
@@ -109,6 +115,9 @@ mc_status_t mc_app_can_init(mc_app_can_t *ac, mc_app_t *app, const mc_config_t *
     ac->cand_cfg = *cfg;
     mc_params_to_config(&ac->params, &ac->cand_cfg);
     mc_status_t st = mc_app_build(&ac->scratch, &ac->cand_cfg);
+    if (st == MC_OK) {
+        st = mc_config_check_combination(&ac->cand_cfg, ac->scratch.sup.lim.stale_u_v);
+    }
     if ((st != MC_OK) && (ac->param_src == MC_CAN_PSRC_STORED)) {
         /* A stored set the core refuses (cannot happen with in-range values,
          * but the core's rules may tighten): fall back, and say so. */
@@ -126,7 +135,8 @@ mc_status_t mc_app_can_init(mc_app_can_t *ac, mc_app_t *app, const mc_config_t *
     ac->tel_div = tel_div_for(ac->params.v[MC_CAN_P_TEL_RATE]);
     ac->hb_count = MC_APP_CAN_HB_PERIOD_TICKS; /* first heartbeat at once */
     apply_sup_params(ac, &ac->params);
-    if (ac->param_src == MC_CAN_PSRC_CORRUPT) {
+    (void)hal_can_set_node_filter(ac->node);
+    if ((ac->param_src == MC_CAN_PSRC_CORRUPT) || (ac->param_src == MC_CAN_PSRC_UNREADABLE)) {
         mc_sup_raise(&app->sup, MC_FAULT_PARAM);
     }
     sync_state(ac);
@@ -207,6 +217,13 @@ static void do_move(mc_app_can_t *ac, const hal_can_frame_t *f, uint32_t msg)
         return;
     }
     const float from_rad = current_ref_rad(ac->app);
+    /* Refused up front when the tuning cannot follow it (it would lag and
+     * stall or trip the following error). */
+    if (mc_config_check_move(&ac->app->cfg, target_rad - from_rad, dur_s,
+                             ac->app->sup.lim.following_limit_rad) != MC_OK) {
+        reject(ac, MC_CAN_ERR_RANGE, msg, 0u);
+        return;
+    }
     if (mc_traj_start(&ac->app->traj, MC_TRAJ_MOVE, from_rad, target_rad - from_rad, dur_s) !=
         MC_OK) {
         reject(ac, MC_CAN_ERR_RANGE, msg, 0u);
@@ -285,7 +302,14 @@ static void do_param_set(mc_app_can_t *ac, const hal_can_frame_t *f, uint32_t ms
     *cfg = ac->app->cfg;
     mc_params_to_config(np, cfg);
     mc_smc_t *smc = &ac->scratch.smc;
-    if ((mc_config_validate(cfg) != MC_OK) || (mc_smc_init(smc, cfg) != MC_OK)) {
+    if ((mc_config_validate(cfg) != MC_OK) ||
+        (mc_config_check_combination(cfg, ac->app->sup.lim.stale_u_v) != MC_OK) ||
+        (mc_smc_init(smc, cfg) != MC_OK)) {
+        reject(ac, MC_CAN_ERR_RANGE, msg, p.id);
+        return;
+    }
+    /* A position limit the shaft is already beyond would fault at once. */
+    if ((p.id == (uint8_t)MC_CAN_P_POS_LIMIT) && (fabsf(ac->app->tel.theta_meas_rad) > p.value)) {
         reject(ac, MC_CAN_ERR_RANGE, msg, p.id);
         return;
     }
@@ -304,7 +328,10 @@ static void do_param_set(mc_app_can_t *ac, const hal_can_frame_t *f, uint32_t ms
     }
     ac->params = *np;
     apply_sup_params(ac, np);
-    ac->node = (uint32_t)np->v[MC_CAN_P_NODE_ID];
+    if (ac->node != (uint32_t)np->v[MC_CAN_P_NODE_ID]) {
+        ac->node = (uint32_t)np->v[MC_CAN_P_NODE_ID];
+        (void)hal_can_set_node_filter(ac->node);
+    }
     ac->tel_div = tel_div_for(np->v[MC_CAN_P_TEL_RATE]);
     accept(ac, msg, false);
     reply_param(ac, p.id);
@@ -332,10 +359,19 @@ static void do_dac_test(mc_app_can_t *ac, const hal_can_frame_t *f, uint32_t msg
     accept(ac, msg, true);
 }
 
+void mc_app_can_allow_overwrite(mc_app_can_t *ac)
+{
+    ac->overwrite_ok = true;
+}
+
 static void do_save(mc_app_can_t *ac, uint32_t msg)
 {
     if (is_running(ac) || ac->save_pending) {
         reject(ac, MC_CAN_ERR_STATE, msg, 0u);
+        return;
+    }
+    if ((ac->param_src == MC_CAN_PSRC_UNREADABLE) && !ac->overwrite_ok) {
+        reject(ac, MC_CAN_ERR_STORAGE, msg, 0u);
         return;
     }
     ac->save_pending = true;
@@ -344,7 +380,8 @@ static void do_save(mc_app_can_t *ac, uint32_t msg)
 
 void mc_app_can_handle_frame(mc_app_can_t *ac, const hal_can_frame_t *f)
 {
-    if ((mc_can_id_node(f->id) != ac->node) || (f->id > 0x7FFu)) {
+    if (!mc_can_rx_for_node(ac->node, f->id)) {
+        ac->rx_foreign++;
         return;
     }
     const uint32_t msg = mc_can_id_msg(f->id);
@@ -404,6 +441,7 @@ void mc_app_can_handle_frame(mc_app_can_t *ac, const hal_can_frame_t *f)
     case MC_CAN_MSG_TEL_MEAS:
     case MC_CAN_MSG_TEL_EST:
     case MC_CAN_MSG_BOOT:
+    case MC_CAN_MSG_BUS_STATUS:
         break; /* sent by drives and plants, not commands: never answered */
     default:
         reject(ac, MC_CAN_ERR_UNKNOWN_MSG, msg, 0u);
@@ -462,6 +500,11 @@ void mc_app_can_publish(mc_app_can_t *ac)
         hal_can_frame_t f;
         mc_can_enc_heartbeat(&f, ac->node, &h);
         send(ac, &f);
+        const mc_can_bus_status_t b = {(uint16_t)(hal_can_rx_dropped() & 0xFFFFu), ac->rx_foreign,
+                                       (uint16_t)(ac->tx_dropped & 0xFFFFu), ac->rx_peak,
+                                       ac->rx_backlog};
+        mc_can_enc_bus_status(&f, ac->node, &b);
+        send(ac, &f);
     }
 }
 
@@ -492,8 +535,16 @@ void mc_app_can_tick(void *ctx)
 {
     mc_app_can_t *ac = (mc_app_can_t *)ctx;
     hal_can_frame_t f;
-    for (uint32_t i = 0; (i < MC_APP_CAN_RX_PER_TICK) && hal_can_recv(&f); ++i) {
+    uint32_t n = 0u;
+    while ((n < MC_APP_CAN_RX_PER_TICK) && hal_can_recv(&f)) {
         mc_app_can_handle_frame(ac, &f);
+        n++;
+    }
+    if (n > (uint32_t)ac->rx_peak) {
+        ac->rx_peak = (n > 255u) ? 255u : (uint8_t)n;
+    }
+    if ((n == MC_APP_CAN_RX_PER_TICK) && (ac->rx_backlog < 255u)) {
+        ac->rx_backlog++; /* the bound was hit: frames may be waiting */
     }
     host_watch(ac);
     mc_app_tick(ac->app);

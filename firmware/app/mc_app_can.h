@@ -3,7 +3,10 @@
  *
  * Wraps an mc_app_t (it does not change mc_app_tick): each 1 ms tick
  *     1. takes at most MC_APP_CAN_RX_PER_TICK frames from hal_can_recv and
- *        dispatches them (mc_app_can_handle_frame),
+ *        dispatches them (mc_app_can_handle_frame); the bound is above what
+ *        a 1 Mbit/s bus can carry in 1 ms, so the queue never grows while
+ *        the tick runs, and the port's filter (hal_can_set_node_filter)
+ *        keeps other nodes' traffic out of the queue altogether,
  *     2. runs mc_app_tick, whose supervisor (mc_sup) checks every fault,
  *        the command timeout included (cmd_timeout_ms; any accepted
  *        frame counts as the host being alive; armed only once the host
@@ -19,8 +22,16 @@
  * Every frame addressed to this node is either accepted (ACK, PARAM_VALUE,
  * or silently for the streaming SETPOINT and HOST_HB) or rejected with an
  * ERROR frame and counted; a rejected frame changes nothing else.
- * Frames for other nodes and frames a drive or plant sends (heartbeat,
- * telemetry, HIL) are ignored, so two drives never answer each other.
+ * Frames for other nodes (counted in rx_foreign) and frames a drive or
+ * plant sends (heartbeat, telemetry, HIL) are ignored, so two drives never
+ * answer each other. `disable` to the broadcast node 0 is taken by every
+ * drive. After each heartbeat a BUS_STATUS frame reports the receive-path
+ * counters (frames the port dropped, foreign frames, send failures).
+ *
+ * An unreadable store (param_src UNREADABLE) latches the parameter fault,
+ * and SAVE is refused (STORAGE) so the record that may still be there is
+ * not overwritten, unless mc_app_can_allow_overwrite() was called (the
+ * host's virtual drive: --force-overwrite).
  *
  * Saving parameters writes flash, which is too slow for the tick: SAVE
  * only sets a flag, mc_app_can_background() (main loop) does the write and
@@ -40,7 +51,9 @@
 #include "mc_can.h"
 #include "mc_params.h"
 
-#define MC_APP_CAN_RX_PER_TICK 8u
+/* A classic frame is at least 47 bits (44 + 3 intermission, dlc 0), so a
+ * 1 Mbit/s bus carries at most 21.3 frames per 1 ms tick: 32 drains it. */
+#define MC_APP_CAN_RX_PER_TICK 32u
 #define MC_APP_CAN_HB_PERIOD_TICKS 100u
 #define MC_APP_CAN_SAVE_NONE 0u
 #define MC_APP_CAN_SAVE_OK 1u
@@ -59,6 +72,10 @@ typedef struct {
     uint8_t last_error;
     uint16_t rx_errors;
     uint16_t rx_ok;
+    uint16_t rx_foreign;        /* frames seen that were not for this node */
+    uint8_t rx_peak;            /* most frames taken in one tick */
+    uint8_t rx_backlog;         /* ticks that hit MC_APP_CAN_RX_PER_TICK */
+    bool overwrite_ok;          /* SAVE may replace an unreadable store */
     uint32_t tick;
     uint32_t tel_div;           /* ticks per telemetry set, 0 = off */
     uint32_t tel_count;
@@ -87,6 +104,10 @@ typedef struct {
  * Returns the mc_app_init status. */
 mc_status_t mc_app_can_init(mc_app_can_t *ac, mc_app_t *app, const mc_config_t *cfg,
                             const mc_store_t *store);
+
+/* Let SAVE replace a store that could not be read at boot (the operator
+ * said so: virtual_drive --force-overwrite). */
+void mc_app_can_allow_overwrite(mc_app_can_t *ac);
 
 /* Dispatch one received frame (normally called from mc_app_can_tick). */
 void mc_app_can_handle_frame(mc_app_can_t *ac, const hal_can_frame_t *f);

@@ -6,14 +6,22 @@
 
 const mc_can_param_info_t *mc_can_param_info(uint32_t id)
 {
-    /* Ranges checked by the application on PARAM_SET; chosen so that every
-     * value in range gives a configuration mc_config_validate accepts. */
+    /* Ranges checked by the application on PARAM_SET: what the drive can
+     * use (docs/can.md "Parameter ranges" gives each reason); on top,
+     * mc_config_check_combination refuses sets that break the loop together.
+     * j_a: J/10 .. 10 J of the RH-8D. lambda: 1/lambda <= 0.1 s (a 1 s
+     * move converges; slower poles hunt at standstill) .. (lambda - v/J) T
+     * <= 0.5, the velocity loop of the equivalent control at 1 ms. rho: 1.6 x the
+     * breakaway voltage xi/k = 0.567 V .. the amplifier range. gamma: the
+     * boundary-layer slope rho/gamma <= 130 at the smallest rho, a hold
+     * band <= 1 mrad at the largest. u_limit: >= the stale-encoder
+     * threshold (mc_sup_limits_default, 1.5 V). */
     static const mc_can_param_info_t param_info[MC_CAN_P_COUNT] = {
-        [MC_CAN_P_J_A] = {"j_a", 1.0e-7f, 1.0e-2f, false, false},
-        [MC_CAN_P_LAMBDA] = {"lambda", 0.1f, 2000.0f, true, false},
-        [MC_CAN_P_RHO] = {"rho", 0.01f, 10.0f, true, false},
-        [MC_CAN_P_GAMMA] = {"gamma", 1.0e-4f, 1000.0f, true, false},
-        [MC_CAN_P_U_LIMIT] = {"u_limit", 0.1f, 10.0f, true, false},
+        [MC_CAN_P_J_A] = {"j_a", 6.5e-6f, 7.0e-4f, false, false},
+        [MC_CAN_P_LAMBDA] = {"lambda", 10.0f, 500.0f, true, false},
+        [MC_CAN_P_RHO] = {"rho", 0.9f, 10.0f, true, false},
+        [MC_CAN_P_GAMMA] = {"gamma", 0.006f, 8.0f, true, false},
+        [MC_CAN_P_U_LIMIT] = {"u_limit", 1.5f, 10.0f, true, false},
         [MC_CAN_P_VEL_TAU] = {"vel_tau", 0.0f, 0.1f, false, false},
         [MC_CAN_P_TEL_RATE] = {"tel_rate", 0.0f, 1000.0f, true, true},
         [MC_CAN_P_NODE_ID] = {"node_id", 1.0f, 15.0f, false, true},
@@ -46,6 +54,13 @@ static const mc_can_signal_t sig_heartbeat[] = {
     {"last_error", 24, 8, false, false, 1.0f, ""},
     {"rx_errors", 32, 16, false, false, 1.0f, ""},
     {"rx_ok", 48, 16, false, false, 1.0f, ""},
+};
+static const mc_can_signal_t sig_bus_status[] = {
+    {"rx_dropped", 0, 16, false, false, 1.0f, ""},
+    {"rx_foreign", 16, 16, false, false, 1.0f, ""},
+    {"tx_dropped", 32, 16, false, false, 1.0f, ""},
+    {"rx_peak", 48, 8, false, false, 1.0f, ""},
+    {"rx_backlog", 56, 8, false, false, 1.0f, ""},
 };
 static const mc_can_signal_t sig_move[] = {
     {"target", 0, 32, true, false, 1.0e-6f, "rad"},
@@ -118,6 +133,7 @@ const mc_can_msg_desc_t mc_can_msg_table[] = {
     {MC_CAN_MSG_TEL_EST, "tel_est", 8, SIGS(sig_tel_est)},
     {MC_CAN_MSG_BOOT, "boot", 8, SIGS(sig_boot)},
     {MC_CAN_MSG_DAC_TEST, "dac_test", 2, SIGS(sig_dac_test)},
+    {MC_CAN_MSG_BUS_STATUS, "bus_status", 8, SIGS(sig_bus_status)},
 };
 const uint32_t mc_can_msg_table_len =
     (uint32_t)(sizeof(mc_can_msg_table) / sizeof(mc_can_msg_table[0]));
@@ -130,6 +146,33 @@ static const mc_can_msg_desc_t *find_msg(uint32_t msg)
         }
     }
     return NULL;
+}
+
+bool mc_can_rx_for_node(uint32_t node, uint32_t id)
+{
+    if (id > 0x7FFu) {
+        return false;
+    }
+    if (id == mc_can_id(MC_CAN_MSG_DISABLE, MC_CAN_NODE_BROADCAST)) {
+        return true;
+    }
+    return (node >= 1u) && (node <= MC_CAN_NODE_MASK) && (mc_can_id_node(id) == node);
+}
+
+bool mc_can_is_urgent(uint32_t msg)
+{
+    switch (msg) {
+    case MC_CAN_MSG_DISABLE:
+    case MC_CAN_MSG_ENABLE:
+    case MC_CAN_MSG_CLEAR_FAULT:
+    case MC_CAN_MSG_MOVE:
+    case MC_CAN_MSG_PARAM_SET:
+    case MC_CAN_MSG_SAVE:
+    case MC_CAN_MSG_DAC_TEST: /* in order with DISABLE / ENABLE, which end it */
+        return true;
+    default:
+        return false;
+    }
 }
 
 const char *mc_can_state_name(uint32_t state)
@@ -272,7 +315,8 @@ int32_t mc_can_rad_to_urad(float rad)
     uint64_t q = 0u;
     if (sh < 45) {
         const uint32_t shu = (uint32_t)sh; /* 12 .. 44 here */
-        const uint64_t half = 1ULL << (shu - 1u);
+        const uint32_t shu_half = shu - 1u; /* not composite in the shift (rule 10.7) */
+        const uint64_t half = 1ULL << shu_half;
         q = (p + half) >> shu;
     }
     if (rad < 0.0f) {
@@ -366,6 +410,16 @@ void mc_can_enc_dac_test(hal_can_frame_t *f, uint32_t node, int16_t out_mv)
 {
     frame_init(f, MC_CAN_MSG_DAC_TEST, node, 2u);
     put_u16(&f->data[0], (uint16_t)out_mv);
+}
+
+void mc_can_enc_bus_status(hal_can_frame_t *f, uint32_t node, const mc_can_bus_status_t *b)
+{
+    frame_init(f, MC_CAN_MSG_BUS_STATUS, node, 8u);
+    put_u16(&f->data[0], b->rx_dropped);
+    put_u16(&f->data[2], b->rx_foreign);
+    put_u16(&f->data[4], b->tx_dropped);
+    f->data[6] = b->rx_peak;
+    f->data[7] = b->rx_backlog;
 }
 
 void mc_can_enc_tel(hal_can_frame_t out[3], uint32_t node, const mc_can_tel_t *t)
@@ -487,6 +541,19 @@ mc_can_err_t mc_can_dec_dac_test(const hal_can_frame_t *f, int16_t *out_mv)
         return MC_CAN_ERR_DLC;
     }
     *out_mv = (int16_t)get_u16(&f->data[0]);
+    return MC_CAN_ERR_NONE;
+}
+
+mc_can_err_t mc_can_dec_bus_status(const hal_can_frame_t *f, mc_can_bus_status_t *b)
+{
+    if (f->dlc != 8u) {
+        return MC_CAN_ERR_DLC;
+    }
+    b->rx_dropped = get_u16(&f->data[0]);
+    b->rx_foreign = get_u16(&f->data[2]);
+    b->tx_dropped = get_u16(&f->data[4]);
+    b->rx_peak = f->data[6];
+    b->rx_backlog = f->data[7];
     return MC_CAN_ERR_NONE;
 }
 

@@ -31,6 +31,9 @@
 #define MC_CAN_NODE_MASK 0x00Fu
 #define MC_CAN_MSG_MAX 0x7Fu
 #define MC_CAN_NODE_DEFAULT 1u
+/* Node 0 addresses every drive; only `disable` is defined for it (an
+ * emergency stop of the whole bus). Each drive answers with its own ack. */
+#define MC_CAN_NODE_BROADCAST 0u
 
 /* Message codes (the 7 high bits of the identifier). Direction in the
  * comment: H = host tool, D = drive, P = HIL plant. */
@@ -54,7 +57,8 @@ typedef enum {
     MC_CAN_MSG_TEL_MEAS = 0x11,     /* D->H dlc 8: seq u16, theta i32 urad, overruns u16 */
     MC_CAN_MSG_TEL_EST = 0x12,      /* D->H dlc 8: seq u16, omega i24, s i24 (1e-4) */
     MC_CAN_MSG_BOOT = 0x13,         /* D->H dlc 8: version, reset cause, clock, init, DAC (MCU ports) */
-    MC_CAN_MSG_DAC_TEST = 0x14      /* H->D dlc 2: out i16 mV, DAC output with the amplifier disabled */
+    MC_CAN_MSG_DAC_TEST = 0x14,     /* H->D dlc 2: out i16 mV, DAC output with the amplifier disabled */
+    MC_CAN_MSG_BUS_STATUS = 0x15    /* D->H dlc 8: receive-path counters, with the heartbeat */
 } mc_can_msg_t;
 
 /* Error codes sent in MC_CAN_MSG_ERROR (the tool prints them by name). */
@@ -95,7 +99,9 @@ typedef enum {
     MC_CAN_PSRC_STORED = 0,     /* valid record loaded */
     MC_CAN_PSRC_EMPTY = 1,      /* no record: defaults */
     MC_CAN_PSRC_CORRUPT = 2,    /* bad magic/length/CRC: defaults */
-    MC_CAN_PSRC_OLD = 3         /* other record version: defaults */
+    MC_CAN_PSRC_OLD = 3,        /* other record version: defaults */
+    MC_CAN_PSRC_UNREADABLE = 4  /* the store could not be read: defaults,
+                                 * fault, and SAVE refused (docs/can.md) */
 } mc_can_psrc_t;
 
 /* Parameter ids. Every value travels as float32.
@@ -141,6 +147,16 @@ static inline uint32_t mc_can_id_node(uint32_t id)
     return id & MC_CAN_NODE_MASK;
 }
 
+/* --- receive path ---------------------------------------------------------- */
+/* True when drive `node` must take frame id: its own node id (any message
+ * code: an unknown code is answered with an error), or the broadcast
+ * `disable`. Everything else (other nodes, remote/extended ids) is foreign. */
+bool mc_can_rx_for_node(uint32_t node, uint32_t id);
+/* Commands that change the drive's state: disable, enable, clear_fault,
+ * move, param_set, save, dac_test. Ports queue them apart from the streaming ones
+ * (setpoint, host_heartbeat, param_get) so a stream never crowds them out. */
+bool mc_can_is_urgent(uint32_t msg);
+
 /* Fixed data length of a message code; -1 for a code we do not define. */
 int mc_can_msg_dlc(uint32_t msg);
 const char *mc_can_msg_name(uint32_t msg);
@@ -161,6 +177,15 @@ typedef struct {
     uint16_t rx_errors;     /* rejected frames, wraps */
     uint16_t rx_ok;         /* accepted commands, wraps */
 } mc_can_heartbeat_t;
+/* Receive-path counters (sent after every heartbeat; all wrap or saturate
+ * as noted, so a host compares successive values). */
+typedef struct {
+    uint16_t rx_dropped;    /* frames the HAL queue dropped (hal_can_rx_dropped), wraps */
+    uint16_t rx_foreign;    /* frames the service saw that were not for it, wraps */
+    uint16_t tx_dropped;    /* frames the drive could not send, wraps */
+    uint8_t rx_peak;        /* most frames taken in one tick, saturates at 255 */
+    uint8_t rx_backlog;     /* ticks that left frames waiting, saturates at 255 */
+} mc_can_bus_status_t;
 typedef struct {
     uint16_t seq;           /* drive tick counter, low 16 bits */
     int32_t theta_ref_urad;
@@ -208,6 +233,7 @@ void mc_can_enc_param(hal_can_frame_t *f, mc_can_msg_t msg, uint32_t node,
 void mc_can_enc_ack(hal_can_frame_t *f, uint32_t node, uint8_t msg);
 void mc_can_enc_error(hal_can_frame_t *f, uint32_t node, const mc_can_error_t *e);
 void mc_can_enc_heartbeat(hal_can_frame_t *f, uint32_t node, const mc_can_heartbeat_t *h);
+void mc_can_enc_bus_status(hal_can_frame_t *f, uint32_t node, const mc_can_bus_status_t *b);
 /* Telemetry takes three frames: out[0] TEL_REF, out[1] TEL_MEAS, out[2] TEL_EST. */
 void mc_can_enc_tel(hal_can_frame_t out[3], uint32_t node, const mc_can_tel_t *t);
 void mc_can_enc_boot(hal_can_frame_t *f, uint32_t node, const mc_can_boot_t *b);
@@ -226,6 +252,7 @@ mc_can_err_t mc_can_dec_error(const hal_can_frame_t *f, mc_can_error_t *e);
 mc_can_err_t mc_can_dec_heartbeat(const hal_can_frame_t *f, mc_can_heartbeat_t *h);
 mc_can_err_t mc_can_dec_boot(const hal_can_frame_t *f, mc_can_boot_t *b);
 mc_can_err_t mc_can_dec_dac_test(const hal_can_frame_t *f, int16_t *out_mv);
+mc_can_err_t mc_can_dec_bus_status(const hal_can_frame_t *f, mc_can_bus_status_t *b);
 mc_can_err_t mc_can_dec_hil_enc(const hal_can_frame_t *f, mc_can_hil_enc_t *e);
 mc_can_err_t mc_can_dec_hil_dac(const hal_can_frame_t *f, mc_can_hil_dac_t *d);
 /* One telemetry frame (any of the three) into the matching fields of t. */

@@ -140,7 +140,7 @@ mc_can_psrc_t mc_params_load(const mc_store_t *st, mc_params_t *p)
     uint8_t buf[MC_PARAMS_RECORD_BYTES + 1u];
     const int32_t n = st->read(st->ctx, buf, (uint32_t)sizeof buf);
     if (n < 0) {
-        return MC_CAN_PSRC_CORRUPT;
+        return MC_CAN_PSRC_UNREADABLE; /* a record may be there: never overwrite it unasked */
     }
     return mc_params_unpack(buf, (uint32_t)n, p);
 }

@@ -57,7 +57,8 @@ void mc_params_pack(const mc_params_t *p, uint8_t buf[MC_PARAMS_RECORD_BYTES]);
  * including any value that fails mc_params_check). */
 mc_can_psrc_t mc_params_unpack(const uint8_t *buf, uint32_t len, mc_params_t *p);
 
-/* Load from storage, falling back to defaults; returns the source. */
+/* Load from storage, falling back to defaults; returns the source
+ * (UNREADABLE when the store's read failed). */
 mc_can_psrc_t mc_params_load(const mc_store_t *st, mc_params_t *p);
 /* 0 on success, -1 if there is no storage or the write failed. */
 int32_t mc_params_save(const mc_store_t *st, const mc_params_t *p);

@@ -143,3 +143,87 @@ mc_status_t mc_config_validate(const mc_config_t *cfg)
     }
     return MC_OK;
 }
+
+/* --- combinations the paper controller can run with (mc_config.h) -------- */
+mc_cfg_combo_t mc_config_combination_rule(const mc_config_t *cfg, float stale_u_v)
+{
+    const float u_b_v = cfg->xi_nm / cfg->k_nm_per_v;
+    const float q_rad = MC_TWO_PI_F / (float)cfg->enc_counts_per_rev;
+    if (cfg->rho_v < (MC_CFG_RHO_MIN_BREAKAWAY * u_b_v)) {
+        return MC_CFG_COMBO_RHO_WEAK;
+    }
+    /* rho > u_b here, so the band is finite and positive. */
+    const float band_rad = (cfg->gamma_rad_s * u_b_v) / ((cfg->rho_v - u_b_v) * cfg->lambda_rad_s);
+    /* The largest one-tick kick of the switching term on the lightest plant
+     * moves the shaft 0.5 b_min T^2 (rho - u_b): the band must hold 1.5 of it. */
+    const float b_min = cfg->k_nm_per_v / (MC_RH8D_J_KG_M2 * cfg->gear_ratio);
+    const float kick_rad = 0.5f * b_min * MC_TICK_S * MC_TICK_S * (cfg->rho_v - u_b_v);
+    if ((band_rad < (MC_CFG_HOLD_BAND_MIN_COUNTS * q_rad)) ||
+        (band_rad < (MC_CFG_HOLD_KICK_RATIO * kick_rad))) {
+        return MC_CFG_COMBO_HOLD_HUNTS;
+    }
+    if (band_rad > MC_CFG_HOLD_BAND_MAX_RAD) {
+        return MC_CFG_COMBO_HOLD_LOOSE;
+    }
+    if (cfg->rho_v > (MC_CFG_LAYER_SLOPE_MAX * cfg->gamma_rad_s)) {
+        return MC_CFG_COMBO_LAYER_STEEP;
+    }
+    const float k_v_s = ((cfg->lambda_rad_s * cfg->design_j_kg_m2) - cfg->v_nm_s) *
+                        cfg->gear_ratio / cfg->k_nm_per_v;
+    if ((fabsf(k_v_s) * b_min * MC_TICK_S) > MC_CFG_VEL_LOOP_GAIN_MAX) {
+        return MC_CFG_COMBO_VEL_LOOP;
+    }
+    if ((cfg->u_limit_v < stale_u_v) || (cfg->u_limit_v < cfg->rho_v)) {
+        return MC_CFG_COMBO_U_LIMIT;
+    }
+    return MC_CFG_COMBO_OK;
+}
+
+mc_status_t mc_config_check_combination(const mc_config_t *cfg, float stale_u_v)
+{
+    if (cfg == NULL) {
+        return MC_ERR_NULL;
+    }
+    return (mc_config_combination_rule(cfg, stale_u_v) == MC_CFG_COMBO_OK) ? MC_OK : MC_ERR_RANGE;
+}
+
+mc_status_t mc_config_check_move(const mc_config_t *cfg, float delta_rad, float duration_s,
+                                 float following_limit_rad)
+{
+    if ((cfg == NULL) || !(duration_s > 0.0f)) {
+        return MC_ERR_RANGE;
+    }
+    const float d = fabsf(delta_rad);
+    if (!(d > 0.0f)) {
+        return MC_OK;
+    }
+    const float a_rad_s2 = (5.774f * d) / (duration_s * duration_s);
+    const float u_b_v = cfg->xi_nm / cfg->k_nm_per_v;
+    const float acc_v = (cfg->design_j_kg_m2 * cfg->gear_ratio * a_rad_s2) / cfg->k_nm_per_v;
+    const float visc_v_s = (cfg->v_nm_s * cfg->gear_ratio) / cfg->k_nm_per_v;
+    /* K + v n / k = lambda J_a n / k > 0: what u_eq and viscosity take per rad/s. */
+    const float drag_v_s = (cfg->lambda_rad_s * cfg->design_j_kg_m2 * cfg->gear_ratio) /
+                           cfg->k_nm_per_v;
+    /* Cruise authority; the acceleration's share counts only against u_limit
+     * (peak speed and peak acceleration of a quintic do not coincide). */
+    const float w_max_rad_s = ((0.9f * cfg->rho_v) - u_b_v) / drag_v_s;
+    const float w_pk_rad_s = (1.875f * d) / duration_s;
+    if (!(w_max_rad_s > 0.0f) ||
+        ((u_b_v + (visc_v_s * w_pk_rad_s) + acc_v) > cfg->u_limit_v) ||
+        ((d / w_max_rad_s) > (MC_CFG_MOVE_TIME_RATIO * duration_s))) {
+        return MC_ERR_RANGE;
+    }
+    /* The reference's lead over a shaft limited to w_max, at 16 points of
+     * the quintic 10x^3 - 15x^4 + 6x^5 (bounded loop). */
+    if ((following_limit_rad > 0.0f) && (w_max_rad_s < w_pk_rad_s)) {
+        for (uint32_t i = 1u; i <= 16u; ++i) {
+            const float x = (float)i / 16.0f;
+            const float x3 = x * x * x;
+            const float ref = d * x3 * (10.0f + (x * (-15.0f + (6.0f * x))));
+            if ((ref - (w_max_rad_s * x * duration_s)) > (0.5f * following_limit_rad)) {
+                return MC_ERR_RANGE;
+            }
+        }
+    }
+    return MC_OK;
+}

@@ -102,4 +102,65 @@ void mc_config_default(mc_config_t *cfg);
  * counts per rev >= 4; 0 < u_limit <= 10 V; known enum values). */
 mc_status_t mc_config_validate(const mc_config_t *cfg);
 
+
+/* --- combinations the paper controller can run with (issue 16) ------------
+ * One block on purpose: the lead ports it into the config schema as is.
+ * Checked on top of mc_config_validate by the CAN service (PARAM_SET and the
+ * stored record at boot), so no parameter write can leave a drive that
+ * stalls silently or chatters; docs/can.md "Parameter ranges" derives each
+ * rule. With u_b = xi/k (breakaway voltage), q = one encoder count,
+ * K = (lambda J_a - v) n / k (the equivalent control's velocity gain):
+ *   hold band  e_b = gamma u_b / ((rho - u_b) lambda): the error below which
+ *              the standing shaft stays stuck. e_b >= 0.75 q and e_b >= 1.5 x
+ *              the shaft's travel in one tick under the full switching
+ *              voltage, 0.5 b_min T^2 (rho - u_b) (the clamp u_limit does
+ *              not help: measured, it chatters at +/-u_limit): a smaller
+ *              band is overshot by each breakaway and the hold turns into
+ *              a +/-rho limit cycle; e_b <= MC_CFG_HOLD_BAND_MAX_RAD, the
+ *              precision a finished move promises;
+ *   rho >= 1.5 u_b: the switching term beats stiction with margin;
+ *   rho / gamma <= MC_CFG_LAYER_SLOPE_MAX: the boundary layer's slope; a
+ *              steeper one turns the hold into a +/-rho limit cycle at 1 ms;
+ *   K b_min T <= 0.5 with b_min = k / (J n) of the motor alone (the
+ *              lightest plant): the velocity loop of u_eq stays stable;
+ *   u_limit >= stale_u_v: the stale-encoder check (mc_sup) fires at
+ *              |u| >= stale_u_v, so a clamp below it would hide a dead
+ *              encoder, and a clamp below breakaway would look like one;
+ *   u_limit >= rho: a clamp that cuts the switching term breaks the
+ *              reaching condition (measured: it chatters at +/-u_limit).
+ * MC_ERR_RANGE names no rule; mc_config_combination_rule() says which. */
+#define MC_CFG_HOLD_BAND_MIN_COUNTS 0.75f
+#define MC_CFG_HOLD_KICK_RATIO 1.5f
+#define MC_CFG_HOLD_BAND_MAX_RAD 7.0e-4f
+#define MC_CFG_RHO_MIN_BREAKAWAY 1.5f
+#define MC_CFG_LAYER_SLOPE_MAX 130.0f
+#define MC_CFG_VEL_LOOP_GAIN_MAX 0.5f
+
+typedef enum {
+    MC_CFG_COMBO_OK = 0,
+    MC_CFG_COMBO_HOLD_HUNTS = 1,    /* e_b below 0.75 count or 2 one-tick kicks */
+    MC_CFG_COMBO_HOLD_LOOSE = 2,    /* e_b above MC_CFG_HOLD_BAND_MAX_RAD */
+    MC_CFG_COMBO_RHO_WEAK = 3,      /* rho below 1.5 u_b */
+    MC_CFG_COMBO_LAYER_STEEP = 4,   /* rho / gamma too large */
+    MC_CFG_COMBO_VEL_LOOP = 5,      /* K b_min T too large */
+    MC_CFG_COMBO_U_LIMIT = 6        /* u_limit below the stale threshold or rho */
+} mc_cfg_combo_t;
+
+/* Which rule cfg (already valid for mc_config_validate) breaks, if any. */
+mc_cfg_combo_t mc_config_combination_rule(const mc_config_t *cfg, float stale_u_v);
+/* MC_OK, or MC_ERR_RANGE when a rule above is broken. */
+mc_status_t mc_config_check_combination(const mc_config_t *cfg, float stale_u_v);
+/* Can the paper controller finish a quintic move of delta_rad in
+ * duration_s? While sliding, the switching term (at most 0.9 rho, minus
+ * breakaway u_b and the peak acceleration's share) must cover what the
+ * equivalent control and viscosity take, lambda J_a n / k per rad/s: that
+ * gives the speed w_max the tuning allows. Refused (MC_ERR_RANGE) when the
+ * distance at w_max takes more than MC_CFG_MOVE_TIME_RATIO x duration, when
+ * the reference would lead such a shaft by more than half the following
+ * limit (0: not checked), or when the plant's peak voltage exceeds u_limit.
+ * A slower shaft finishes late, never silently short. */
+#define MC_CFG_MOVE_TIME_RATIO 2.0f
+mc_status_t mc_config_check_move(const mc_config_t *cfg, float delta_rad, float duration_s,
+                                 float following_limit_rad);
+
 #endif /* MC_CONFIG_H */

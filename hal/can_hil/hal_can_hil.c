@@ -166,6 +166,17 @@ static bool is_future(uint32_t ahead)
     return ahead > (elapsed_ticks + HAL_CAN_HIL_GAP_SLACK);
 }
 
+hal_status_t hal_can_set_node_filter(uint32_t node)
+{
+    /* The transport filters (host_sim/can/mc_tp.c); the service checks too. */
+    return ((node >= 1u) && (node <= 15u)) ? HAL_OK : HAL_ERR_PARAM;
+}
+
+uint32_t hal_can_rx_dropped(void)
+{
+    return hw.st.rx_dropped;
+}
+
 hal_can_hil_rx_t hal_can_hil_on_frame(const hal_can_frame_t *f)
 {
     if (mc_can_id(MC_CAN_MSG_HIL_ENC, hw.node) == f->id) {

@@ -22,12 +22,14 @@ static struct {
     void *tick_ctx;
     uint32_t tick_period_us;
     uint32_t now_us;
+    uint32_t can_rx_dropped;    /* injected frames the full rx queue refused */
 } hw;
 
 static void reset_state(void)
 {
     hw.can_rx.head = 0u;
     hw.can_rx.count = 0u;
+    hw.can_rx_dropped = 0u;
     hw.can_tx.head = 0u;
     hw.can_tx.count = 0u;
     hw.overruns = 0u;
@@ -199,7 +201,25 @@ bool hal_can_recv(hal_can_frame_t *frame)
 
 bool hal_host_can_inject(const hal_can_frame_t *frame)
 {
-    return (frame != NULL) && queue_push(&hw.can_rx, frame);
+    if (frame == NULL) {
+        return false;
+    }
+    if (!queue_push(&hw.can_rx, frame)) {
+        hw.can_rx_dropped++;
+        return false;
+    }
+    return true;
+}
+
+hal_status_t hal_can_set_node_filter(uint32_t node)
+{
+    /* No acceptance filter in the host port: the service checks every id. */
+    return ((node >= 1u) && (node <= 15u)) ? HAL_OK : HAL_ERR_PARAM;
+}
+
+uint32_t hal_can_rx_dropped(void)
+{
+    return hw.can_rx_dropped;
 }
 
 bool hal_host_can_take(hal_can_frame_t *frame)

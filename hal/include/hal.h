@@ -73,7 +73,20 @@ typedef struct {
  * full, HAL_ERR_PARAM for an id above 0x7FF or a dlc above 8. */
 hal_status_t hal_can_send(const hal_can_frame_t *frame);
 
-/* Pop the oldest received frame into *frame; false when none is waiting. */
+/* Pop the oldest received frame into *frame; false when none is waiting.
+ * A port may hand out the drive's urgent commands (mc_can_is_urgent) ahead
+ * of frames that came earlier (bxCAN: a separate ring). */
 bool hal_can_recv(hal_can_frame_t *frame);
+
+/* Receive only what drive `node` must see: ids (id & 0x00F) == node and the
+ * broadcast id of `disable` (docs/can.md "Receive path"). Ports with
+ * acceptance filters program them (bxCAN: one bank); the others return
+ * HAL_OK and leave the check to the CAN service. HAL_ERR_PARAM for a node
+ * outside 1..15. */
+hal_status_t hal_can_set_node_filter(uint32_t node);
+
+/* Received frames the port had to drop (receive queue full, hardware
+ * overrun, unsupported frame), running count since hal_init. */
+uint32_t hal_can_rx_dropped(void);
 
 #endif /* HAL_H */

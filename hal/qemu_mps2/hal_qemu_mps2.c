@@ -147,6 +147,16 @@ bool hal_can_recv(hal_can_frame_t *frame)
     return false;
 }
 
+hal_status_t hal_can_set_node_filter(uint32_t node)
+{
+    return ((node >= 1u) && (node <= 15u)) ? HAL_OK : HAL_ERR_PARAM;
+}
+
+uint32_t hal_can_rx_dropped(void)
+{
+    return 0u;
+}
+
 void hal_idle(void)
 {
     __asm volatile("wfi");

@@ -14,30 +14,43 @@
  * the usual recommendation is 75-80 %, not the 87.5 % of slower rates.
  * On the HSI without PLL (16 MHz, init failed: boot report only): BRP + 1
  * = 1, 16 tq = 1 + 12 + 3, 81 %.
- * Receive: filter bank 0, 32-bit mask mode with mask 0 (accept all) into
- * FIFO 0; the FIFO 0 interrupt (priority 4, below the tick) moves frames
- * into a 16-frame ring that hal_can_recv pops. One producer (the ISR) and
- * one consumer (whoever calls hal_can_recv: tick or main loop, not both),
- * so head/tail need no lock. Extended-id and remote frames are dropped: the
- * HAL speaks classic 11-bit data frames only.
+ * Receive: filter bank 0 in dual 16-bit mask mode (hal_can_set_node_filter;
+ * inactive, i.e. nothing received, until the service sets its node) into
+ * FIFO 0: filter 1 passes (id & 0x00F) == node, filter 2 exactly the
+ * broadcast disable 0x010; both require RTR = 0 and IDE = 0, so remote and
+ * extended frames never reach the FIFO. Other nodes' traffic costs no CPU.
+ * The FIFO 0 interrupt (priority 4, below the tick) moves frames into two
+ * rings that hal_can_recv pops, urgent first: the drive's state commands
+ * (mc_can_is_urgent: disable, enable, clear_fault, move, param_set, save,
+ * dac_test)
+ * into an 8-frame ring, the streams (setpoint, host heartbeat, param_get)
+ * into a 32-frame one, so a setpoint stream can never push out a disable.
+ * One producer (the ISR) and one consumer (whoever calls hal_can_recv: tick
+ * or main loop, not both), so head/tail need no lock. A full ring or a
+ * hardware overrun is counted (hal_can_rx_dropped).
  * Transmit: straight into a free hardware mailbox (3, sent in request order
  * with TXFP = 1); HAL_ERR_BUSY when all three are pending.
  */
 #include <stddef.h>
 
 #include "hal.h"
+#include "mc_can.h"
 #include "hal_stm32f4.h"
 #include "nucleo_f446re.h"
 #include "stm32f4_gpio.h"
 
-#define CAN_RX_RING 16u           /* power of two */
+#define CAN_RX_RING 32u           /* power of two; > 21 frames per 1 ms tick at 1 Mbit/s */
+#define CAN_RX_URGENT 8u          /* power of two */
 #define CAN_SPIN_LIMIT 1000000u   /* polls of INAK before giving up */
 
 typedef struct {
     hal_can_frame_t ring[CAN_RX_RING];
+    hal_can_frame_t urgent[CAN_RX_URGENT];
     volatile uint8_t head;       /* written by the ISR only */
     volatile uint8_t tail;       /* written by the consumer only */
-    volatile uint32_t dropped;   /* ring full or unsupported frame */
+    volatile uint8_t u_head;     /* urgent ring, same roles */
+    volatile uint8_t u_tail;
+    volatile uint32_t dropped;   /* ring full, unsupported frame or FIFO overrun */
 } bxcan_state_t;
 
 static bxcan_state_t bxcan;
@@ -81,19 +94,50 @@ bool bxcan_init(uint32_t pclk1_hz)
     CAN_MCR = CAN_MCR_INRQ | CAN_MCR_ABOM | CAN_MCR_TXFP;
     CAN_BTR = bxcan_btr(pclk1_hz);
 
+    /* Bank 0 stays inactive until hal_can_set_node_filter: no frame is
+     * taken before the drive knows its node id. */
     CAN_FMR |= CAN_FMR_FINIT;
     CAN_FA1R &= ~1u;
-    CAN_FS1R |= 1u;   /* bank 0: one 32-bit filter */
-    CAN_FM1R &= ~1u;  /* mask mode */
-    CAN_FFA1R &= ~1u; /* to FIFO 0 */
-    CAN_F0R1 = 0u;    /* id */
-    CAN_F0R2 = 0u;    /* mask: no bit must match */
-    CAN_FA1R |= 1u;
     CAN_FMR &= ~CAN_FMR_FINIT;
 
     CAN_IER = CAN_IER_FMPIE0;
     CAN_MCR &= ~CAN_MCR_INRQ; /* leaves init after 11 recessive bits */
     return wait_inak(false);
+}
+
+/* 16-bit filter word (RM0390 bxCAN "Identifier filtering", 16-bit scale):
+ * STID[10:0] in bits 15:5, RTR bit 4, IDE bit 3, EXID[17:15] bits 2:0. */
+#define FILT16_STID_POS 5u
+#define FILT16_RTR ((uint32_t)1u << 4)
+#define FILT16_IDE ((uint32_t)1u << 3)
+#define FILT16_HI_POS 16u   /* mask mode: FxRy = mask[31:16] | id[15:0] */
+
+hal_status_t hal_can_set_node_filter(uint32_t node)
+{
+    if ((node < 1u) || (node > MC_CAN_NODE_MASK)) {
+        return HAL_ERR_PARAM;
+    }
+    const uint32_t own_id = node << FILT16_STID_POS;
+    const uint32_t own_mask = (MC_CAN_NODE_MASK << FILT16_STID_POS) | FILT16_RTR | FILT16_IDE;
+    const uint32_t bc_id = mc_can_id(MC_CAN_MSG_DISABLE, MC_CAN_NODE_BROADCAST) << FILT16_STID_POS;
+    const uint32_t bc_mask = (0x7FFu << FILT16_STID_POS) | FILT16_RTR | FILT16_IDE;
+    /* Bank registers may change only with FINIT set and the bank inactive
+     * (RM0390 bxCAN "Filter bank scale and mode configuration"). */
+    CAN_FMR |= CAN_FMR_FINIT;
+    CAN_FA1R &= ~1u;
+    CAN_FS1R &= ~1u;  /* bank 0: dual 16-bit scale (FSC0 = 0) */
+    CAN_FM1R &= ~1u;  /* identifier mask mode (FBM0 = 0) */
+    CAN_FFA1R &= ~1u; /* to FIFO 0 (FFA0 = 0) */
+    CAN_F0R1 = (own_mask << FILT16_HI_POS) | own_id;
+    CAN_F0R2 = (bc_mask << FILT16_HI_POS) | bc_id;
+    CAN_FA1R |= 1u;   /* FACT0 */
+    CAN_FMR &= ~CAN_FMR_FINIT;
+    return HAL_OK;
+}
+
+uint32_t hal_can_rx_dropped(void)
+{
+    return bxcan.dropped;
 }
 
 hal_status_t hal_can_send(const hal_can_frame_t *frame)
@@ -121,6 +165,13 @@ bool hal_can_recv(hal_can_frame_t *frame)
     if (frame == NULL) {
         return false;
     }
+    const uint8_t ut = bxcan.u_tail;
+    if (ut != bxcan.u_head) {
+        *frame = bxcan.urgent[ut];
+        CM_DMB(); /* copy done before the slot is freed */
+        bxcan.u_tail = (uint8_t)((ut + 1u) & (CAN_RX_URGENT - 1u));
+        return true;
+    }
     const uint8_t t = bxcan.tail;
     if (t == bxcan.head) {
         return false;
@@ -140,14 +191,18 @@ void CAN1_RX0_IRQHandler(void)
         const uint32_t lo = CAN_RDL0R;
         const uint32_t hi = CAN_RDH0R;
         CAN_RF0R = CAN_RF0R_RFOM0; /* release the FIFO slot */
-        const uint8_t h = bxcan.head;
-        const uint8_t next = (uint8_t)((h + 1u) & (CAN_RX_RING - 1u));
-        if (((rir & (CAN_RIR_IDE | CAN_RIR_RTR)) != 0u) || (next == bxcan.tail)) {
+        const uint32_t id = rir >> CAN_RIR_STID_POS;
+        const bool urgent = mc_can_is_urgent(mc_can_id_msg(id));
+        const uint8_t h = urgent ? bxcan.u_head : bxcan.head;
+        const uint8_t next = urgent ? (uint8_t)((h + 1u) & (CAN_RX_URGENT - 1u))
+                                    : (uint8_t)((h + 1u) & (CAN_RX_RING - 1u));
+        const uint8_t tail = urgent ? bxcan.u_tail : bxcan.tail;
+        if (((rir & (CAN_RIR_IDE | CAN_RIR_RTR)) != 0u) || (next == tail)) {
             bxcan.dropped++;
             continue;
         }
-        hal_can_frame_t *f = &bxcan.ring[h];
-        f->id = rir >> CAN_RIR_STID_POS;
+        hal_can_frame_t *f = urgent ? &bxcan.urgent[h] : &bxcan.ring[h];
+        f->id = id;
         const uint32_t dlc = rdtr & 0xFu;
         f->dlc = (uint8_t)((dlc > 8u) ? 8u : dlc);
         for (uint32_t i = 0; i < 4u; ++i) {
@@ -155,7 +210,11 @@ void CAN1_RX0_IRQHandler(void)
             f->data[4u + i] = (uint8_t)(hi >> (8u * i));
         }
         CM_DMB(); /* frame visible before head */
-        bxcan.head = next;
+        if (urgent) {
+            bxcan.u_head = next;
+        } else {
+            bxcan.head = next;
+        }
     }
     if ((CAN_RF0R & CAN_RF0R_FOVR0) != 0u) {
         CAN_RF0R = CAN_RF0R_FOVR0; /* hardware overrun: frames already lost */

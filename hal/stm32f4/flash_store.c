@@ -125,9 +125,23 @@ static int32_t fs_read(void *ctx, uint8_t *buf, uint32_t len)
     const int32_t k = fs_newest(hw, &seq);
     int32_t n;
     if (k < 0) {
-        const bool blank = (fs_get_u32(&hw->map[0][0]) == FS_ERASED_WORD) &&
-                           (fs_get_u32(&hw->map[1][0]) == FS_ERASED_WORD);
-        n = blank ? (int32_t)0 : (int32_t)-1;
+        const bool blank0 = fs_get_u32(&hw->map[0][0]) == FS_ERASED_WORD;
+        const bool blank1 = fs_get_u32(&hw->map[1][0]) == FS_ERASED_WORD;
+        if (blank0 && blank1) {
+            n = 0;
+        } else {
+            /* Neither header is a committed record but one sector is not
+             * blank: a damaged record (or foreign bytes), not a read error
+             * (the mapped sector always reads). Hand over len bytes, which
+             * the record check rejects as corrupt (wrong length, CRC). -1
+             * would mean "unreadable", and SAVE would then refuse forever
+             * to replace the record. */
+            const uint8_t *m = hw->map[blank0 ? 1u : 0u];
+            const uint32_t room = hw->sector_bytes - FLASH_STORE_HEADER_BYTES;
+            const uint32_t take = (len < room) ? len : room;
+            (void)memcpy(buf, &m[FLASH_STORE_HEADER_BYTES], (size_t)take);
+            n = (int32_t)take;
+        }
     } else {
         const uint8_t *m = hw->map[(uint32_t)k];
         const uint32_t stored = fs_get_u32(&m[0]);

@@ -143,6 +143,19 @@ bool hal_can_recv(hal_can_frame_t *frame)
     return false;
 }
 
+hal_status_t hal_can_set_node_filter(uint32_t node)
+{
+    /* Program the acceptance filters: (id & 0x00F) == node, and the
+     * broadcast disable id (hal.h). */
+    return ((node >= 1u) && (node <= 15u)) ? HAL_OK : HAL_ERR_PARAM;
+}
+
+uint32_t hal_can_rx_dropped(void)
+{
+    /* Frames lost to a full receive queue or a hardware overrun. */
+    return 0u;
+}
+
 /* The tick interrupt handler: clear the timer flag, run the tick, feed the
  * watchdog, and count an overrun when the next period began meanwhile
  * (timer flag set again on exit). Placed in the vector table below. */

@@ -156,6 +156,19 @@ int mc_tp_add_filter(mc_tp_t *tp, uint32_t id, uint32_t mask)
     return 0;
 }
 
+int mc_tp_filter_node(mc_tp_t *tp, uint32_t node)
+{
+    if (node < 1u || node > 15u) {
+        return -1;
+    }
+    tp->n_filters = 0u;
+    /* disable to the broadcast node 0: (0x01 << 4) | 0 */
+    if (mc_tp_add_filter(tp, 0x010u, 0x7FFu) != 0) {
+        return -1;
+    }
+    return mc_tp_add_filter(tp, node, 0x00Fu);
+}
+
 static int passes(const mc_tp_t *tp, uint32_t id)
 {
     if (tp->n_filters == 0u) {
@@ -263,8 +276,11 @@ int mc_tp_recv(mc_tp_t *tp, hal_can_frame_t *f, uint64_t *ts_us)
             }
             return -1;
         }
-        if (r < 16) {
-            continue; /* not a frame */
+        /* Exactly one frame: a longer datagram is truncated to buf (MSG_TRUNC),
+         * a shorter one is not a frame; a CAN FD frame is longer too. */
+        if (r != 16 || (mh.msg_flags & MSG_TRUNC) != 0) {
+            tp->rx_bad++;
+            continue;
         }
         uint32_t id;
         uint8_t dlc;
@@ -283,7 +299,12 @@ int mc_tp_recv(mc_tp_t *tp, hal_can_frame_t *f, uint64_t *ts_us)
             dlc = buf[4];
             memcpy(f->data, &buf[8], 8);
         }
-        if (id > 0x7FFu || dlc > 8u || !passes(tp, id)) {
+        if (id > 0x7FFu || dlc > 8u) {
+            tp->rx_bad++;
+            continue;
+        }
+        if (!passes(tp, id)) {
+            tp->rx_filtered++;
             continue;
         }
         f->id = id;

@@ -12,6 +12,9 @@
  *                         CAN_RAW_RECV_OWN_MSGS). The datagram is the 16-byte
  *                         struct can_frame layout: u32 id LE, u8 dlc,
  *                         3 pad bytes, 8 data bytes. Same SO_TIMESTAMP path.
+ *                         A datagram of any other length (even one that
+ *                         starts with a valid frame) is dropped and counted
+ *                         in rx_bad, as is a dlc above 8 or an id above 0x7FF.
  * Only 127.0.0.1 is ever addressed.
  */
 #ifndef MC_TP_H
@@ -45,6 +48,8 @@ typedef struct {
     uint64_t tx_frames;
     uint64_t tx_fail;       /* send refused (buffer full, no peer socket) */
     uint64_t rx_frames;
+    uint64_t rx_bad;        /* datagrams/frames that are not one classic frame */
+    uint64_t rx_filtered;   /* frames the software filter dropped (UDP bus) */
 } mc_tp_t;
 
 /* 0 on success; -1 (message in err) on failure; MC_TP_UNSUPPORTED when a
@@ -55,6 +60,11 @@ void mc_tp_close(mc_tp_t *tp);
 /* Accept only frames with (id & mask) == (f.id & mask) for one of the
  * filters added (none added: all frames). Returns -1 when full. */
 int mc_tp_add_filter(mc_tp_t *tp, uint32_t id, uint32_t mask);
+
+/* Replace the filters by what drive `node` must receive (hal.h
+ * hal_can_set_node_filter): (id & 0x00F) == node, and the broadcast
+ * disable 0x010. 0, or -1 for a node outside 1..15 or a kernel error. */
+int mc_tp_filter_node(mc_tp_t *tp, uint32_t node);
 
 /* Non-blocking send: 0 sent, -1 dropped (counted in tx_fail). */
 int mc_tp_send(mc_tp_t *tp, const hal_can_frame_t *f);

@@ -6,7 +6,13 @@
  * tools arrive on the same bus.
  *
  * usage: virtual_drive --can IFACE [--node N] [--store FILE]
- *                      [--idle-exit S] [--max-s S]
+ *                      [--force-overwrite] [--idle-exit S] [--max-s S]
+ * The transport passes only this node's ids and the broadcast disable
+ * (mc_tp_filter_node, re-set when node_id changes), and the plant's encoder
+ * frames on the starting node. A store that exists but
+ * cannot be read starts the drive in fault (param_src unreadable) and SAVE
+ * is refused, so the record is not lost, unless --force-overwrite is given.
+ * A --store path that is too long or not a regular file is refused (exit 2).
  * Exits 0 after --idle-exit seconds (default 10) without any frame, or
  * after --max-s seconds (default 600) in any case; 1 on a transport error,
  * 2 on bad usage, 77 when the interface needs AF_CAN and the kernel has none.
@@ -67,6 +73,20 @@ static int parse_pos(const char *opt, const char *v, double lo, double hi, doubl
     return 0;
 }
 
+/* This node's ids and the broadcast disable (mc_tp_filter_node), plus the
+ * plant's encoder frames: the HIL bus stays on the node the drive started
+ * with (hal_can_hil_setup) when node_id changes, so the tick keeps coming. */
+static int filter_drive(mc_tp_t *tp, uint32_t node, uint32_t plant_node)
+{
+    if (mc_tp_filter_node(tp, node) != 0) {
+        return -1;
+    }
+    if (plant_node == node) {
+        return 0;
+    }
+    return mc_tp_add_filter(tp, mc_can_id(MC_CAN_MSG_HIL_ENC, plant_node), 0x7FFu);
+}
+
 int main(int argc, char **argv)
 {
     const char *iface = NULL;
@@ -74,10 +94,15 @@ int main(int argc, char **argv)
     double node_d = 1.0;
     double idle_s = 10.0;
     double max_s = 600.0;
+    int force_overwrite = 0;
     for (int i = 1; i < argc; ++i) {
         const char *a = argv[i];
         const char *v = (i + 1 < argc) ? argv[i + 1] : NULL;
         int rc = 0;
+        if (strcmp(a, "--force-overwrite") == 0) {
+            force_overwrite = 1;
+            continue;
+        }
         if (strcmp(a, "--can") == 0 && v != NULL) {
             iface = v;
         } else if (strcmp(a, "--store") == 0 && v != NULL) {
@@ -90,7 +115,7 @@ int main(int argc, char **argv)
             rc = parse_pos(a, v, 0.1, 86400.0, &max_s);
         } else {
             fprintf(stderr, "usage: virtual_drive --can IFACE [--node N] [--store FILE] "
-                            "[--idle-exit S] [--max-s S]\n");
+                            "[--force-overwrite] [--idle-exit S] [--max-s S]\n");
             return 2;
         }
         if (rc != 0) {
@@ -102,8 +127,18 @@ int main(int argc, char **argv)
         fprintf(stderr, "virtual_drive: --can IFACE is required (e.g. vcan0, udp:47000)\n");
         return 2;
     }
+    store_file_t sf;
+    mc_store_t store;
+    const mc_store_t *stp = NULL;
+    char err[640];
+    if (store_path != NULL) {
+        if (store_file_init(&sf, &store, store_path, err, sizeof err) != 0) {
+            fprintf(stderr, "virtual_drive: --store: %s\n", err);
+            return 2;
+        }
+        stp = &store;
+    }
     mc_tp_t tp;
-    char err[256];
     const int orc = mc_tp_open(&tp, iface, err, sizeof err);
     if (orc != 0) {
         fprintf(stderr, "virtual_drive: %s\n", err);
@@ -111,13 +146,6 @@ int main(int argc, char **argv)
     }
     const hal_can_hil_bus_t bus = {bus_send, bus_time_us, &tp};
 
-    store_file_t sf;
-    mc_store_t store;
-    const mc_store_t *stp = NULL;
-    if (store_path != NULL) {
-        store_file_init(&sf, &store, store_path);
-        stp = &store;
-    }
     static mc_app_t app;
     static mc_app_can_t ac;
     mc_config_t cfg;
@@ -133,13 +161,30 @@ int main(int argc, char **argv)
         ac.node = (uint32_t)node_d;
         ac.params.v[MC_CAN_P_NODE_ID] = (float)node_d;
     }
+    if (force_overwrite) {
+        mc_app_can_allow_overwrite(&ac);
+    }
     hal_can_hil_setup(&bus, ac.node);
     (void)hal_init();
     (void)hal_tick_start(MC_TICK_US, mc_app_can_tick, &ac);
+    uint32_t filtered_node = ac.node;
+    const uint32_t plant_node = ac.node; /* the HIL bus keeps the node of hal_can_hil_setup */
+    if (filter_drive(&tp, filtered_node, plant_node) != 0) {
+        fprintf(stderr, "virtual_drive: cannot set the receive filter for node %u\n",
+                (unsigned)filtered_node);
+        mc_tp_close(&tp);
+        return 1;
+    }
     static const char *const psrc[] = {"stored record", "no record, defaults",
-                                       "corrupt record, defaults", "old record version, defaults"};
+                                       "corrupt record, defaults", "old record version, defaults",
+                                       "store unreadable, defaults"};
     fprintf(stderr, "virtual_drive: node %u on %s, parameters: %s\n", (unsigned)ac.node, iface,
-            psrc[ac.param_src]);
+            ac.param_src <= MC_CAN_PSRC_UNREADABLE ? psrc[ac.param_src] : "unknown");
+    if (ac.param_src == MC_CAN_PSRC_UNREADABLE) {
+        fprintf(stderr, "virtual_drive: cannot read store '%s': drive in fault, SAVE refused %s\n",
+                store_path, force_overwrite ? "(no: --force-overwrite given)"
+                                            : "(start with --force-overwrite to replace it)");
+    }
 
     signal(SIGINT, on_signal);
     signal(SIGTERM, on_signal);
@@ -167,6 +212,14 @@ int main(int argc, char **argv)
             if (hal_can_hil_on_frame(&f) == HAL_CAN_HIL_ENCODER) {
                 (void)hal_can_hil_fire_tick();
             }
+            if (ac.node != filtered_node) { /* node_id changed: follow it */
+                filtered_node = ac.node;
+                if (filter_drive(&tp, filtered_node, plant_node) != 0) {
+                    fprintf(stderr, "virtual_drive: cannot set the receive filter\n");
+                    mc_tp_close(&tp);
+                    return 1;
+                }
+            }
         }
         mc_app_can_background(&ac);
     }
@@ -174,10 +227,12 @@ int main(int argc, char **argv)
     hal_can_hil_stats(&st);
     fprintf(stderr,
             "virtual_drive: %u ticks, %u encoder re-sends, %u future encoder frames dropped, "
-            "%u resyncs, %u rx dropped, %u tx dropped, %u frames rejected\n",
+            "%u resyncs, %u rx dropped, %u tx dropped, %u frames rejected, "
+            "%llu foreign frames filtered, %llu bad datagrams\n",
             (unsigned)st.enc_frames, (unsigned)st.enc_resends, (unsigned)st.enc_future,
             (unsigned)st.enc_resync, (unsigned)st.rx_dropped,
-            (unsigned)(st.tx_dropped + (uint32_t)tp.tx_fail), (unsigned)ac.rx_errors);
+            (unsigned)(st.tx_dropped + (uint32_t)tp.tx_fail), (unsigned)ac.rx_errors,
+            (unsigned long long)tp.rx_filtered, (unsigned long long)tp.rx_bad);
     mc_tp_close(&tp);
     return 0;
 }

@@ -28,6 +28,7 @@ def main():
     try:
         proto = mcdrive_can.Protocol(1)
         bus = mcdrive_can.open_bus(chain.iface, 1)
+        bus.set_filters(None)  # host_filters() leave out hil_dac: this test reads it
         seen = []
         r = subprocess.Popen(chain.tool_cmd("dac-test", "--hold", "0.3"), stdout=subprocess.PIPE,
                              stderr=subprocess.PIPE, text=True)
@@ -58,10 +59,11 @@ def main():
         chain.tool("disable")
         # Bad input: exit 2 with a clear message.
         r3 = chain.tool("dac-test", "--volts", "12", check=False)
-        assert r3.returncode == 2 and "-10 .. +10 V" in r3.stderr, (r3.returncode, r3.stderr)
+        assert r3.returncode == 2 and "[-10, 10]" in r3.stderr, (r3.returncode, r3.stderr)
         # status --boot decodes an MCU boot frame (the virtual drive sends
         # none: this test plays the MCU's part on the bus).
         bus = mcdrive_can.open_bus(chain.iface, 1)
+        bus.set_filters(None)  # host_filters() leave out hil_dac: this test reads it
         st = subprocess.Popen(chain.tool_cmd("status", "--boot"), stdout=subprocess.PIPE,
                               stderr=subprocess.PIPE, text=True)
         boot = proto.encode("boot", fw_major=0, fw_minor=1, fw_patch=0, reset_cause=5, clk_src=1,

@@ -76,6 +76,9 @@ int main(void)
     frame("boot", &f, 0);
     mc_can_enc_dac_test(&f, 3u, -2500);
     frame("dac_test", &f, 0);
+    const mc_can_bus_status_t bs = {7u, 65535u, 300u, 21u, 255u};
+    mc_can_enc_bus_status(&f, 3u, &bs);
+    frame("bus_status", &f, 0);
     const mc_can_hil_enc_t he = {70000u, -45000};
     mc_can_enc_hil_enc(&f, 3u, &he);
     frame("hil_enc", &f, 0);

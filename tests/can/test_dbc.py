@@ -79,6 +79,8 @@ EXPECTED = {
     "boot": {"fw_major": 0, "fw_minor": 1, "fw_patch": 2, "reset_cause": 5, "clk_src": 1,
              "dac_ok": 1, "init_fail": 2, "param_src": 15, "dac_ctrl": 0x268},
     "dac_test": {"out": -2.5},
+    "bus_status": {"rx_dropped": 7, "rx_foreign": 65535, "tx_dropped": 300, "rx_peak": 21,
+                   "rx_backlog": 255},
     "hil_enc": {"tick": 70000, "counts": -45000},
     "hil_dac": {"tick": 70000, "dac_code": 0x7000, "amp_on": 1},
     "tel_ref": {"seq": 4321, "theta_ref": -1.0, "u": -2.5},

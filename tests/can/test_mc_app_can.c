@@ -241,13 +241,13 @@ static void test_malformed_frames_change_nothing(void **s)
     assert_int_equal(run_ticks(1, MC_CAN_MSG_ACK, NULL), 0);
     assert_int_equal(ac.state, MC_CAN_STATE_ENABLED);
     /* A live parameter changes while enabled and is echoed. */
-    set_param(MC_CAN_P_RHO, 3.0f);
+    set_param(MC_CAN_P_RHO, 2.4f);
     hal_can_frame_t pv;
     assert_int_equal(run_ticks(1, MC_CAN_MSG_PARAM_VALUE, &pv), 1);
     mc_can_param_val_t p;
     assert_int_equal(mc_can_dec_param(&pv, &p), MC_CAN_ERR_NONE);
-    assert_true(p.value == 3.0f);
-    assert_true(app.smc.rho_v == 3.0f);
+    assert_true(p.value == 2.4f);
+    assert_true(app.smc.rho_v == 2.4f);
 }
 
 static void test_command_timeout_ramps_and_faults(void **s)
@@ -454,7 +454,7 @@ static void test_rx_bounded_per_tick(void **s)
 {
     (void)s;
     boot(NULL);
-    for (int i = 0; i < 20; ++i) {
+    for (int i = 0; i < 40; ++i) {
         inject_empty(MC_CAN_MSG_HOST_HB);
     }
     mc_app_can_tick(&ac);

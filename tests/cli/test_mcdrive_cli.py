@@ -202,7 +202,7 @@ def test_shell_typed_on_a_terminal(chain, tmp_path):
         sh.type("move 0.2 --duration 0.5 --wait\r")
         assert "accepted" in sh.expect("mcdrive[1]> ")
         sh.type("set lambda 1e40\r")  # errors print and the shell goes on
-        assert "error: set lambda: 1e+40 is out of range: lambda is 0.1 .. 2000" in \
+        assert "error: set lambda: 1e+40 is out of range: lambda is 10 .. 500" in \
             sh.expect("mcdrive[1]> ")
         sh.type("fly\r")
         assert "unknown command 'fly'" in sh.expect("mcdrive[1]> ")
@@ -238,10 +238,10 @@ def test_shell_killed_stops_the_motor(chain, tmp_path):
 
 
 BAD = [
-    (["set", "lambda", "1e40"], 2, "set lambda: 1e+40 is out of range: lambda is 0.1 .. 2000"),
+    (["set", "lambda", "1e40"], 2, "set lambda: 1e+40 is out of range: lambda is 10 .. 500"),
     (["set", "lambda", "nan"], 2, "VALUE must be finite, not 'nan'"),
     (["set", "tel_rate", "2.5"], 2, "tel_rate takes whole numbers"),
-    (["set", "j_a", "-1"], 2, "j_a is 1e-07 .. 0.01"),
+    (["set", "j_a", "-1"], 2, "j_a is 6.5e-06 .. 0.0007"),
     (["set", "bogus", "1"], 2, "unknown parameter 'bogus'"),
     (["get", "bogus"], 2, "unknown parameter 'bogus'"),
     (["log", "--csv", "/nonexistent/x.csv"], 2, "cannot write CSV '/nonexistent/x.csv'"),

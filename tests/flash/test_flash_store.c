@@ -309,7 +309,7 @@ static void test_saves_alternate_sectors(void **state)
     mc_params_t p;
     some_params(&p);
     for (uint32_t n = 1u; n <= 4u; ++n) {
-        p.v[MC_CAN_P_LAMBDA] = (float)n;
+        p.v[MC_CAN_P_LAMBDA] = 10.0f * (float)n; /* in range (10 .. 500 rad/s) */
         const uint32_t log0 = fk.n_log;
         assert_int_equal(mc_params_save(&st, &p), 0);
         /* A, B, A, B: never the sector holding the newest record. */
@@ -319,7 +319,7 @@ static void test_saves_alternate_sectors(void **state)
         assert_int_equal(fk.words[base + 1u], n);
         mc_params_t q;
         assert_int_equal(mc_params_load(&st, &q), MC_CAN_PSRC_STORED);
-        assert_true(q.v[MC_CAN_P_LAMBDA] == (float)n);
+        assert_true(q.v[MC_CAN_P_LAMBDA] == 10.0f * (float)n);
     }
     assert_int_equal(count_ops(OP_ERASE), 4u);
     assert_int_equal(fk.over_programmed, 0u);
@@ -388,14 +388,15 @@ static void test_foreign_bytes_read_corrupt(void **state)
     assert_int_equal(mc_params_load(&st, &q), MC_CAN_PSRC_CORRUPT);
 }
 
-static void test_length_beyond_sector_is_io_error(void **state)
+static void test_length_beyond_sector_reads_corrupt(void **state)
 {
     (void)state;
     fk.words[0] = F_BYTES; /* more than the sector holds after the header */
     fk.words[1] = 1u;
     fk.words[2] = ~1u;
     uint8_t buf[8];
-    assert_int_equal(st.read(st.ctx, buf, sizeof buf), -1);
+    /* Damaged, not unreadable: the bytes are handed over and fail the check. */
+    assert_int_equal(st.read(st.ctx, buf, sizeof buf), (int)sizeof buf);
     mc_params_t q;
     assert_int_equal(mc_params_load(&st, &q), MC_CAN_PSRC_CORRUPT);
 }
@@ -511,7 +512,7 @@ int main(void)
         cmocka_unit_test_setup(test_corrupt_record_gives_defaults, setup),
         cmocka_unit_test_setup(test_uncommitted_save_keeps_the_old_record, setup),
         cmocka_unit_test_setup(test_foreign_bytes_read_corrupt, setup),
-        cmocka_unit_test_setup(test_length_beyond_sector_is_io_error, setup),
+        cmocka_unit_test_setup(test_length_beyond_sector_reads_corrupt, setup),
         cmocka_unit_test_setup(test_erase_error, setup),
         cmocka_unit_test_setup(test_program_error_stops_and_locks, setup),
         cmocka_unit_test_setup(test_busy_timeout, setup),

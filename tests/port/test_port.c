@@ -80,7 +80,7 @@ static void params_b(mc_params_t *p)
 {
     mc_params_default(p);
     p->v[MC_CAN_P_LAMBDA] = 40.0f;
-    p->v[MC_CAN_P_RHO] = 0.75f;
+    p->v[MC_CAN_P_RHO] = 1.25f; /* every record in range: an out-of-range value reads corrupt */
     p->v[MC_CAN_P_TEL_RATE] = 100.0f;
 }
 
@@ -525,7 +525,7 @@ typedef struct {
 static void params_c(mc_params_t *p)
 {
     mc_params_default(p);
-    p->v[MC_CAN_P_LAMBDA] = 5.0f;
+    p->v[MC_CAN_P_LAMBDA] = 15.0f;
 }
 
 static void sc_save(void *arg)

@@ -57,7 +57,7 @@ def main():
             print("move --log: %d rows, the reference did not end at 0" % len(rows))
             fails.append("move --log content")
         step(["status"], "node 1: enabled, faults: none")
-        step(["set", "lambda", "1e40"], "lambda is 0.1 .. 2000", rc=2)
+        step(["set", "lambda", "1e40"], "lambda is 10 .. 500", rc=2)
         step(["disable"], "disable: ok")
     finally:
         err = c.close()
