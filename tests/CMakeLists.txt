@@ -44,3 +44,4 @@ add_subdirectory(bringup)
 add_test(NAME license.spdx
          COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tools/spdx_check.py ${PROJECT_SOURCE_DIR})
 set_tests_properties(license.spdx PROPERTIES LABELS "license")
+add_subdirectory(abuse)

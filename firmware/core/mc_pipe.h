@@ -65,7 +65,8 @@ uint16_t mc_pipe_step(mc_pipe_t *p, int32_t counts, bool running, bool *driven_h
  * Returns the DAC code. */
 uint16_t mc_pipe_output(mc_pipe_t *p, mc_sup_state_t st, bool ramp_begin, bool *ramp_done);
 /* The parameters that may change while running (mc_config_schema.h live
- * rows: the paper law's gains and the clamp), taken from src. */
+ * rows: the paper law's gains and the clamp, and the position window
+ * of the checks), taken from src. */
 void mc_pipe_take_live(mc_pipe_t *p, const mc_pipe_t *src);
 /* Commands: a move to target from where the reference stands; hold at
  * theta; hold where the trajectory started. */

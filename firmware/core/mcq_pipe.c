@@ -153,6 +153,9 @@ void mcq_pipe_take_live(mcq_pipe_t *p, const mcq_pipe_t *src)
 {
     p->smc = src->smc;
     p->u_limit_q24 = src->u_limit_q24;
+    /* pos_limit is live (CAN service): the supervisor's window follows it. */
+    p->chk.pos_min_counts = src->chk.pos_min_counts;
+    p->chk.pos_max_counts = src->chk.pos_max_counts;
 }
 
 mc_status_t mcq_pipe_move(mcq_pipe_t *p, int32_t target_urad, uint32_t duration_ms)
