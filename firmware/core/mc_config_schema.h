@@ -28,7 +28,8 @@
  * live  1: may change over CAN while the drive is enabled (docs/can.md).
  *
  * Ranges are what the drive can use at 1 ms on the RH-8D (docs/can.md
- * "Parameter ranges" gives each reason: j_a J/10 .. 10 J, lambda 10 .. 500,
+ * "Parameter ranges" gives each reason: j_a J/20 .. 20 J (the paper's
+ * design rows), lambda 10 .. 500,
  * rho >= 1.6 x the breakaway voltage xi/k, gamma for a hold band <= 1 mrad,
  * u_limit >= the stale-encoder threshold 1.5 V, v <= 20 x nominal, xi below
  * what 10 V can beat with margin); what is checked together is
@@ -48,7 +49,7 @@
 /* clang-format off */
 #define MC_CONFIG_TABLE(X, XC) \
     /* Design model of eq. (2) (paper Sec. 5, RH-8D-6006). */ \
-    XC(REAL, design_j_kg_m2, design_j_nkgm2, 1000000000u, 68700u, 6500u, 700000u, 0, \
+    XC(REAL, design_j_kg_m2, design_j_nkgm2, 1000000000u, 68700u, 3000u, 1500000u, 0, \
        "kg·m²", "J_a, the inertia the controller assumes", 0, J_A, "j_a") \
     X(REAL, k_nm_per_v, k_unm_per_v, 1000000u, 210000u, 1u, 100000000u, 0, \
       "N·m/V", "k, electromechanical constant") \

@@ -11,6 +11,9 @@
 #include "rh8d_plant.h"
 
 #define LINE_MAX_LEN 256
+/* The longest run host_sim accepts (run --duration): a time beyond it is a
+ * typo, and a step of 1e308 s would integrate to inf. */
+#define PLANT_CSV_T_MAX_S 1.0e6
 
 static void strip_eol(char *s)
 {
@@ -20,12 +23,17 @@ static void strip_eol(char *s)
     }
 }
 
+/* 0, or -1: not a number, -2: a number beyond double (1e400) or not finite.
+ * An underflow (1e-320) is the tiny number it is, not an error. */
 static int parse_field(const char *s, char **end, double *out)
 {
     errno = 0;
     const double v = strtod(s, end);
-    if (*end == s || errno != 0 || !isfinite(v)) {
+    if (*end == s) {
         return -1;
+    }
+    if (!isfinite(v) || (errno == ERANGE && fabs(v) > 1.0)) {
+        return -2;
     }
     *out = v;
     return 0;
@@ -68,9 +76,16 @@ long plant_csv_parse(FILE *f, double **t_out, double **u_out, char *err, size_t 
         char *end = NULL;
         double tv = 0.0;
         double uv = 0.0;
-        if (parse_field(line, &end, &tv) != 0 || *end != ',') {
+        const int rt = parse_field(line, &end, &tv);
+        if (rt == -1 || *end != ',') {
             (void)snprintf(err, errlen, "line %ld: '%.40s' does not start with a finite time",
                            lineno, line);
+            goto fail;
+        }
+        if (rt == -2 || !(fabs(tv) <= PLANT_CSV_T_MAX_S)) {
+            tv = (rt == -2) ? HUGE_VAL : tv;
+            (void)snprintf(err, errlen, "line %ld: time %.9g s is outside [-%g, %g] s", lineno, tv,
+                           PLANT_CSV_T_MAX_S, PLANT_CSV_T_MAX_S);
             goto fail;
         }
         const char *p = end + 1;
@@ -154,6 +169,18 @@ int plant_csv_run(const char *in_path, const char *out_path, double payload_rati
     for (long i = 0; i < n; ++i) {
         if (i > 0) {
             plant_step(&pl, u[i - 1], t[i] - t[i - 1]);
+        }
+        if (!isfinite(pl.theta_rad) || !isfinite(pl.omega_rad_s)) {
+            /* Never a file of inf: the step was beyond what the model integrates. */
+            (void)snprintf(err, errlen,
+                           "%s: data row %ld: the plant state is not finite after a step of "
+                           "%.3g s; use shorter steps",
+                           in_path, i + 1, (i > 0) ? (t[i] - t[i - 1]) : 0.0);
+            free(t);
+            free(u);
+            (void)fclose(out);
+            (void)remove(out_path);
+            return 2;
         }
         fprintf(out, "%.9g,%.17g,%.17g\n", t[i], pl.theta_rad, pl.omega_rad_s);
     }

@@ -196,8 +196,16 @@ static void test_pos_limit_sets_supervisor(void **s)
     k = &MC_DRIVE_KERNEL(&L.drive)->f;
     assert_true(fabsf(k->chk.pos_max_rad - 2002.0f) < 1e-3f);
     assert_true(fabsf(k->chk.pos_min_rad + 2002.0f) < 1e-3f);
-    /* The shaft at 100.7 rad (the setpoint): no position fault. */
+    /* The shaft at 100.7 rad (the issue's setpoint): no position fault. The
+     * jump there is an encoder_jump (the checks run while disabled): clear it. */
     L.plant.theta_rad = 100.7;
+    L.plant.theta_motor_rad = 100.7;
+    for (uint32_t k = 0; k < 50u; ++k) { /* the velocity estimate settles */
+        abuse_loop_tick(&L);
+    }
+    abuse_loop_cmd(&L, MC_CAN_MSG_CLEAR_FAULT);
+    abuse_loop_tick(&L);
+    assert_int_equal(mc_drive_latched(&L.drive), 0u);
     abuse_loop_cmd(&L, MC_CAN_MSG_ENABLE);
     for (uint32_t k = 0; k < 200u; ++k) {
         abuse_loop_tick(&L);

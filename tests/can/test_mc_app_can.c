@@ -422,9 +422,10 @@ static void test_param_set_changes_output(void **s)
         mc_can_param_t id;
         float value;
     } cases[] = {
-        /* Each in range and valid with the defaults (mc_config_check_combination). */
-        {MC_CAN_P_J_A, 10.0f * 6.87e-5f}, {MC_CAN_P_LAMBDA, 10.0f}, {MC_CAN_P_RHO, 1.5f},
-        {MC_CAN_P_GAMMA, 0.06f},          {MC_CAN_P_U_LIMIT, 2.6f}, {MC_CAN_P_VEL_TAU, 0.02f},
+        /* Each in range, valid with the defaults (mc_config_check_combination)
+         * and able to follow the move (mc_config_check_move). */
+        {MC_CAN_P_J_A, 2.0f * 6.87e-5f}, {MC_CAN_P_LAMBDA, 10.0f}, {MC_CAN_P_RHO, 1.5f},
+        {MC_CAN_P_GAMMA, 0.06f},         {MC_CAN_P_VEL_TAU, 0.02f},
     };
     uint16_t ref[150];
     uint16_t got[150];
@@ -441,15 +442,28 @@ static void test_param_set_changes_output(void **s)
         int differ = 0;
         for (int k = 0; k < 150; ++k) {
             differ += got[k] != ref[k];
-            if (cases[c].id == MC_CAN_P_U_LIMIT) {
-                /* 2.6 V = 8519.68 LSB: the clamp holds on the DAC. */
-                assert_true(abs((int)got[k] - (int)MC_DAC_CODE_ZERO) <= 8520);
-            }
         }
         if (differ < 50) {
             fail_msg("parameter %u = %g: only %d of 150 DAC codes differ from the default",
                      (unsigned)cases[c].id, (double)cases[c].value, differ);
         }
+    }
+    /* u_limit: a move is accepted only if the plant's peak voltage fits
+     * under it (mc_config_check_move), so the clamp is set live, at its
+     * lowest (u_limit >= rho = 2.5 V), once the move runs: it reaches the
+     * kernel and holds on the DAC (2.5 V = 8192 LSB). */
+    boot(NULL);
+    enable_and_move();
+    set_param(MC_CAN_P_U_LIMIT, 2.5f);
+    assert_int_equal(run_ticks(1, MC_CAN_MSG_PARAM_VALUE, NULL), 1);
+    lagging_move(150, got);
+    if (arith == MC_ARITH_FIXED) {
+        assert_int_equal(MC_DRIVE_KERNEL(&app)->q.u_limit_q24, mcq_mv_to_q24(2500u));
+    } else {
+        assert_true(MC_DRIVE_KERNEL(&app)->f.u_limit_v == 2.5f);
+    }
+    for (int k = 0; k < 150; ++k) {
+        assert_true(abs((int)got[k] - (int)MC_DAC_CODE_ZERO) <= 8192);
     }
 }
 

@@ -175,7 +175,7 @@ static void test_record(void **s)
     /* Another version, valid CRC: reported as old. */
     uint8_t b3[MC_PARAMS_RECORD_BYTES];
     memcpy(b3, buf, sizeof b3);
-    b3[4] = 2u;
+    b3[4] = (uint8_t)(MC_PARAMS_VERSION + 1u);
     const uint32_t n = MC_PARAMS_RECORD_BYTES - 4u;
     const uint32_t c = mc_crc32(b3, n);
     b3[n] = (uint8_t)c;

@@ -77,7 +77,7 @@ Design design_general(double a, double b, double lambda)
 int part_surface()
 {
     const double deltas[] = {1.0 / 20, 1.0 / 3, 1.0, 3.0, 20.0};
-    const double lambdas[] = {5.0, 30.0, 200.0};
+    const double lambdas[] = {10.0, 30.0, 200.0}; // within the schema's 10 .. 500 rad/s
     double worst_rel = 0.0, worst_pole = 0.0, worst_q = 0.0;
     for (double d : deltas) {
         for (double lam : lambdas) {

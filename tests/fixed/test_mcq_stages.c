@@ -49,8 +49,8 @@ static void test_config_ranges(void **state)
 static void test_smc_gains(void **state)
 {
     (void)state;
-    const uint32_t js[] = {3435u, 68700u, 1374000u, 10000000u}; /* to the schema maximum, 1e-2 */
-    const uint32_t lambdas[] = {1000u, 30000u, 500000u};
+    const uint32_t js[] = {3435u, 68700u, 1374000u, 1500000u}; /* to the schema maximum, 1.5e-3 */
+    const uint32_t lambdas[] = {10000u, 30000u, 500000u};      /* the schema's 10 .. 500 rad/s */
     const uint32_t cprs[] = {4096u, 90000u, 524288u};
     for (size_t a = 0; a < 4; ++a) {
         for (size_t b = 0; b < 3; ++b) {
@@ -85,22 +85,25 @@ static void test_smc_rejects_overflow(void **state)
     (void)state;
     mcq_config_t c;
     mcq_config_default(&c);
-    /* Valid fields whose k_eq = n (v - lambda J) / k exceeds 2^60 nV s/rad. */
+    /* The schema's extremes (n 1000, k 1 uN m/V, lambda 500 rad/s, J_a
+     * 1.5e-3 kg m^2) keep k_eq = n (v - lambda J) / k = 7.5e17 nV s/rad below
+     * 2^60: it fits. */
     c.gear_ratio_milli = 1000000u;
     c.k_unm_per_v = 1u;
-    c.lambda_mrad_s = 2000000u;
-    c.design_j_nkgm2 = 10000000u; /* the schema maximum, 1e-2 kg m^2 */
+    c.lambda_mrad_s = 500000u;
+    c.design_j_nkgm2 = 1500000u;
     assert_int_equal(mcq_config_validate(&c), MC_OK);
     mcq_smc_t g = {0};
     g.rho_q24 = 12345;
-    assert_int_equal(mcq_smc_init(&g, &c), MC_ERR_RANGE);
+    assert_int_equal(mcq_smc_init(&g, &c), MC_ERR_RANGE); /* kc, below, does not fit */
     assert_int_equal(g.rho_q24, 12345); /* untouched */
     /* k_eq fits but kc = k_eq 2 pi / cpr in Q48 does not, at 4 counts/rev. */
     mcq_config_default(&c);
     c.k_unm_per_v = 1u;
     c.enc_counts_per_rev = 4u;
-    c.design_j_nkgm2 = 100000000u;
-    c.lambda_mrad_s = 1000000u;
+    c.design_j_nkgm2 = 1500000u;
+    c.lambda_mrad_s = 500000u;
+    assert_int_equal(mcq_config_validate(&c), MC_OK);
     assert_int_equal(mcq_smc_init(&g, &c), MC_ERR_RANGE);
 }
 

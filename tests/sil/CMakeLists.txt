@@ -97,7 +97,7 @@ add_test(NAME cli.param.unknown COMMAND ${MC_EXPECT_RUN} --status 2 --stdout-emp
          --stderr "${MC_E}--param: unknown parameter 'kp' \\(j_a, lambda, rho, gamma, u_limit, vel_tau\\)"
          -- ${MC_HS} run --param kp=3)
 add_test(NAME cli.param.range COMMAND ${MC_EXPECT_RUN} --status 2 --stdout-empty
-         --stderr "${MC_E}--param gamma=0: outside 0.0001 .. 10"
+         --stderr "${MC_E}--param gamma=0: outside 0.006 .. 8"
          -- ${MC_HS} run --param gamma=0)
 add_test(NAME cli.param.service COMMAND ${MC_EXPECT_RUN} --status 2 --stdout-empty
          --stderr "${MC_E}--param cmd_timeout: a CAN-service parameter; host_sim run sets only j_a, lambda, rho, gamma, u_limit, vel_tau"

@@ -46,9 +46,10 @@ CASES = {
         ("final error at least 2x the default's",
          lambda c, n: c["final_error_counts"] > 2 * n["final_error_counts"]),
     ]),
-    # A switching gain of 0.5 V cannot overcome the friction (0.57 V breakaway).
-    "rho": ("rho=0.5", [
-        ("|u| max <= rho + k_eq w (0.51 V)", lambda c, n: c["u_max_abs_v"] <= 0.51),
+    # A switching gain of 0.9 V (the range's minimum, 1.6 x the 0.57 V
+    # breakaway) barely overcomes the friction: the move lags far behind.
+    "rho": ("rho=0.9", [
+        ("|u| max <= rho (0.91 V)", lambda c, n: c["u_max_abs_v"] <= 0.91),
         ("E% at least 10x the default's", lambda c, n: c["max_error_pct"] > 10 * n["max_error_pct"]),
     ]),
     # A 10x boundary layer: a smoother, weaker law near s = 0.
@@ -58,11 +59,12 @@ CASES = {
         ("chatter below 0.2x the default's",
          lambda c, n: c["chatter_rms_v"] < 0.2 * n["chatter_rms_v"]),
     ]),
-    # The output clamp: the default run needs more than 0.9 V.
-    "u_limit": ("u_limit=0.8", [
-        ("the default run needs > 0.9 V", lambda c, n: n["u_max_abs_v"] > 0.9),
-        ("|u| max <= 0.8 V + 1 DAC LSB", lambda c, n: c["u_max_abs_v"] <= 0.8 + 20.0 / 65536),
-        ("E% at least 10x the default's", lambda c, n: c["max_error_pct"] > 10 * n["max_error_pct"]),
+    # The output clamp at the range's minimum (the stale-encoder voltage,
+    # 1.5 V): the default run needs more than 1.6 V.
+    "u_limit": ("u_limit=1.5", [
+        ("the default run needs > 1.6 V", lambda c, n: n["u_max_abs_v"] > 1.6),
+        ("|u| max <= 1.5 V + 1 DAC LSB", lambda c, n: c["u_max_abs_v"] <= 1.5 + 20.0 / 65536),
+        ("E% above the default's", lambda c, n: c["max_error_pct"] > n["max_error_pct"]),
     ]),
     # A 10x slower velocity filter: the phase lag costs tracking.
     "vel_tau": ("vel_tau=0.02", [

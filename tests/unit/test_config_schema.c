@@ -91,17 +91,18 @@ static void test_every_range_enforced(void **s)
     assert_int_equal(mc_config_to_fixed(&f, &q), MC_ERR_NONFINITE);
 }
 
-/* The CAN table is the schema's XC rows: ids 0..COUNT-1 once each, the
- * record layout of version 1 unchanged. */
+/* The CAN table is the schema's XC rows: ids 0..COUNT-1 once each; the
+ * record of version 2 (v and xi appended as ids 10 and 11). */
 static void test_can_table(void **s)
 {
     (void)s;
-    assert_int_equal(MC_CAN_P_COUNT, 10);
-    assert_int_equal(MC_PARAMS_RECORD_BYTES, 52u);
-    static const char *const names[10] = {"j_a",     "lambda",   "rho",         "gamma",
+    assert_int_equal(MC_CAN_P_COUNT, 12);
+    assert_int_equal(MC_PARAMS_RECORD_BYTES, 60u);
+    assert_int_equal(MC_PARAMS_VERSION, 2u);
+    static const char *const names[12] = {"j_a",     "lambda",   "rho",         "gamma",
                                           "u_limit", "vel_tau",  "tel_rate",    "node_id",
-                                          "cmd_timeout", "pos_limit"};
-    for (uint32_t id = 0; id < 10u; ++id) {
+                                          "cmd_timeout", "pos_limit", "v", "xi"};
+    for (uint32_t id = 0; id < 12u; ++id) {
         const mc_can_param_info_t *p = mc_can_param_info(id);
         assert_non_null(p);
         assert_string_equal(p->name, names[id]);
@@ -112,7 +113,7 @@ static void test_can_table(void **s)
         assert_int_equal(mc_params_check(id, INFINITY), MC_CAN_ERR_NONFINITE);
         assert_int_equal(mc_params_check(id, NAN), MC_CAN_ERR_NONFINITE);
     }
-    assert_null(mc_can_param_info(10u));
+    assert_null(mc_can_param_info(12u));
     assert_int_equal(mc_params_check(7u, 2.5f), MC_CAN_ERR_RANGE); /* node: whole */
     assert_int_equal(mc_params_check(1u, -30.0f), MC_CAN_ERR_RANGE);
     mc_params_t p;

@@ -34,6 +34,11 @@ static void test_accepts_valid(void **state)
     assert_float_equal(u[1], -2.0, 0.0);
     free(t);
     free(u);
+    /* An underflowing time (1e-320, subnormal) is a number, not "not finite". */
+    assert_int_equal(parse("t_s,u_v\n0,1\n1e-320,1\n", err, sizeof err, &t, &u), 2);
+    assert_true(t[1] > 0.0);
+    free(t);
+    free(u);
 }
 
 static void expect_reject(const char *text, const char *needle)
@@ -59,6 +64,10 @@ static void test_rejects_malformed(void **state)
     expect_reject("t_s,u_v\n0,nan\n", "voltage");
     expect_reject("t_s,u_v\n0,1,2\n", "voltage");
     expect_reject("t_s,u_v\n0\n", "finite time");
+    /* Issue 16.6: a time far beyond any run names the limit (it used to
+     * integrate to inf and exit 0); 1e400 is beyond double itself. */
+    expect_reject("t_s,u_v\n0,1\n1e308,1\n", "time 1e+308 s is outside [-1e+06, 1e+06] s");
+    expect_reject("t_s,u_v\n0,1\n1e400,1\n", "is outside [-1e+06, 1e+06] s");
 }
 
 int main(void)
