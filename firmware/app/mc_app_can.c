@@ -301,7 +301,7 @@ static void do_move(mc_app_can_t *ac, const hal_can_frame_t *f, uint32_t msg)
      * stall or trip the following error). */
     mc_tel_wire_t w;
     wire_tel(ac->drive, &w);
-    const float delta_rad = (float)(t - (int64_t)w.theta_ref_urad) / 1.0e6f;
+    const float delta_rad = ((float)m.target_urad - (float)w.theta_ref_urad) / 1.0e6f;
     if (mc_config_check_move(float_view(ac, &ac->params), delta_rad,
                              (float)m.duration_ms / 1000.0f,
                              (float)ac->drive->lim.following_urad / 1.0e6f) != MC_OK) {

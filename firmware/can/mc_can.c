@@ -286,7 +286,9 @@ int32_t mc_can_rad_to_urad(float rad)
     }
     int e = 0;
     const float fr = frexpf(a, &e); /* a = fr * 2^e, fr in [0.5, 1) or 0 */
-    const uint64_t p = (uint64_t)(fr * 16777216.0f) * 1000000u;
+    /* fr 2^24 < 2^24 is a whole number: through uint32_t, one VFP convert
+     * (a float-to-uint64 cast links the soft double helpers, ~2.5 KiB). */
+    const uint64_t p = (uint64_t)(uint32_t)(fr * 16777216.0f) * 1000000u;
     const int sh = 24 - e;
     uint64_t q = 0u;
     if (sh < 45) {

@@ -138,8 +138,10 @@ void mc_params_to_fixed(const mc_params_t *p, mcq_config_t *cfg)
     MC_CONFIG_TABLE(MC_CFG_NO_ROW, MC_PARAM_TOQ)
 }
 
-#define MC_PF_REAL(x, s) ((float)(x) / (float)(s))
-#define MC_PF_SREAL(x, s) ((float)(x) / (float)(s))
+/* Through int32_t: every schema value fits (|fixed| <= 2e9 < 2^31), and an
+ * int32 converts in one VFP instruction where an int64 links soft-float helpers. */
+#define MC_PF_REAL(x, s) ((float)(int32_t)(x) / (float)(s))
+#define MC_PF_SREAL(x, s) ((float)(int32_t)(x) / (float)(s))
 #define MC_PF_UINT(x, s) (uint32_t)(x)
 #define MC_PARAM_TOF(k, f, q, s, d, lo, hi, live, unit, doc, id, sym, name) \
     cfg->f = MC_PF_##k(fixed_of(p, (id)), s);

@@ -58,8 +58,10 @@ def expect(r, rc, text):
         assert len(err) == 1, r.stderr  # one line
 
 
-def wait_status(c, text, limit_s=20.0):
-    """Poll status until text shows (an upper bound, not a measurement)."""
+def wait_status(c, text, limit_s=120.0):
+    """Poll status until text shows. What is judged is the drive's state; the
+    bound only stops a hung run (generous: the drive's ticks come from the
+    HIL plant, which a loaded machine slows down)."""
     end = time.monotonic() + limit_s
     out = ""
     while time.monotonic() < end:
@@ -68,6 +70,26 @@ def wait_status(c, text, limit_s=20.0):
             return out
         time.sleep(0.2)
     raise AssertionError("status never showed %r; last: %s" % (text, out))
+
+
+def accepted(c):
+    """The drive's count of accepted commands (heartbeat rx_ok, via status)."""
+    out = c.tool("status").stdout
+    return int(out.split("accepted commands ")[1].split()[0])
+
+
+def wait_streaming(c, limit_s=120.0):
+    """Until the drive has taken 3 more frames than before: a host is
+    streaming heartbeats, so the command timeout is armed (judged by the
+    drive's own counter, never by how long a loaded machine took to start
+    the streaming process). status itself sends nothing the drive accepts."""
+    base = accepted(c)
+    end = time.monotonic() + limit_s
+    while time.monotonic() < end:
+        if accepted(c) >= base + 3:
+            return
+        time.sleep(0.2)
+    raise AssertionError("the drive never saw the host stream heartbeats")
 
 
 def test_readme_commands_one_at_a_time(chain, tmp_path):
@@ -106,7 +128,7 @@ def test_streaming_host_that_dies_stops_the_motor(chain):
     ka = subprocess.Popen(c.tool_cmd("keepalive", "60"), stdout=subprocess.DEVNULL,
                           stderr=subprocess.DEVNULL)
     try:
-        time.sleep(1.5)  # heartbeats flow: the timeout is armed
+        wait_streaming(c)  # heartbeats flow: the timeout is armed
         expect(c.tool("status", check=False), 0, "node 1: enabled, faults: none")
         ka.send_signal(signal.SIGKILL)
         ka.wait(timeout=10)
@@ -229,6 +251,7 @@ def test_shell_killed_stops_the_motor(chain, tmp_path):
         sh.expect("mcdrive[1]> ")
         sh.type("enable\r")
         sh.expect("enable: ok")
+        wait_streaming(c)  # the shell's background keepalive has armed the timeout
         os.kill(sh.pid, signal.SIGKILL)
         os.waitpid(sh.pid, 0)
         sh.pid = -1
