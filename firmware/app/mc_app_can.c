@@ -280,6 +280,54 @@ static void do_clear(mc_app_can_t *ac, uint32_t msg)
     accept(ac, msg, true);
 }
 
+/* The checks below are out of line: their locals are never on the stack
+ * while a move starts (tools/fw_budget.py: the deepest tick path). */
+
+/* Can the tuning follow a move to target_urad in duration_ms (float
+ * images: mc_config_check_move; it would lag and stall or trip the
+ * following error otherwise)? */
+__attribute__((noinline)) static bool move_feasible(mc_app_can_t *ac, int32_t target_urad,
+                                                    uint32_t duration_ms)
+{
+#if MC_HAVE_FLOAT
+    mc_tel_wire_t w;
+    wire_tel(ac->drive, &w);
+    const float delta_rad = ((float)target_urad - (float)w.theta_ref_urad) / 1.0e6f;
+    return mc_config_check_move(float_view(ac, &ac->params), delta_rad,
+                                (float)duration_ms / 1000.0f,
+                                (float)ac->drive->lim.following_urad / 1.0e6f) == MC_OK;
+#else
+    (void)ac;
+    (void)target_urad;
+    (void)duration_ms;
+    return true;
+#endif
+}
+
+/* PARAM_SET of an in-range value: a pos_limit the shaft is already beyond
+ * would fault at once; and (float images) the set as a whole must pass
+ * mc_config_check_combination. */
+__attribute__((noinline)) static bool set_acceptable(mc_app_can_t *ac, uint32_t id, float value)
+{
+    if (id == (uint32_t)MC_CAN_P_POS_LIMIT) {
+        int64_t lim_urad = 0;
+        (void)mc_params_check_fixed(id, value, &lim_urad);
+        mc_tel_wire_t w;
+        wire_tel(ac->drive, &w);
+        const int64_t th = w.theta_urad;
+        if ((th > lim_urad) || (th < -lim_urad)) {
+            return false;
+        }
+    }
+#if MC_HAVE_FLOAT
+    ac->cand_params = ac->params;
+    ac->cand_params.v[id] = value;
+    return mc_config_check_combination(float_view(ac, &ac->cand_params), stale_v(ac)) == MC_OK;
+#else
+    return true;
+#endif
+}
+
 static void do_move(mc_app_can_t *ac, const hal_can_frame_t *f, uint32_t msg)
 {
     mc_can_move_t m;
@@ -296,19 +344,10 @@ static void do_move(mc_app_can_t *ac, const hal_can_frame_t *f, uint32_t msg)
         reject(ac, MC_CAN_ERR_STATE, msg, 0u);
         return;
     }
-#if MC_HAVE_FLOAT
-    /* Refused up front when the tuning cannot follow it (it would lag and
-     * stall or trip the following error). */
-    mc_tel_wire_t w;
-    wire_tel(ac->drive, &w);
-    const float delta_rad = ((float)m.target_urad - (float)w.theta_ref_urad) / 1.0e6f;
-    if (mc_config_check_move(float_view(ac, &ac->params), delta_rad,
-                             (float)m.duration_ms / 1000.0f,
-                             (float)ac->drive->lim.following_urad / 1.0e6f) != MC_OK) {
+    if (!move_feasible(ac, m.target_urad, m.duration_ms)) {
         reject(ac, MC_CAN_ERR_RANGE, msg, 0u);
         return;
     }
-#endif
     if (mc_drive_move(ac->drive, m.target_urad, m.duration_ms) != MC_OK) {
         reject(ac, MC_CAN_ERR_RANGE, msg, 0u);
         return;
@@ -382,27 +421,10 @@ static void do_param_set(mc_app_can_t *ac, const hal_can_frame_t *f, uint32_t ms
         reject(ac, MC_CAN_ERR_NOT_LIVE, msg, p.id);
         return;
     }
-    if (p.id == (uint32_t)MC_CAN_P_POS_LIMIT) {
-        /* A position limit the shaft is already beyond would fault at once. */
-        int64_t lim_urad = 0;
-        (void)mc_params_check_fixed(p.id, p.value, &lim_urad);
-        mc_tel_wire_t w;
-        wire_tel(ac->drive, &w);
-        const int64_t th = w.theta_urad;
-        if ((th > lim_urad) || (th < -lim_urad)) {
-            reject(ac, MC_CAN_ERR_RANGE, msg, p.id);
-            return;
-        }
-    }
-#if MC_HAVE_FLOAT
-    /* The set as a whole (mc_config_check_combination). */
-    ac->cand_params = ac->params;
-    ac->cand_params.v[p.id] = p.value;
-    if (mc_config_check_combination(float_view(ac, &ac->cand_params), stale_v(ac)) != MC_OK) {
+    if (!set_acceptable(ac, p.id, p.value)) {
         reject(ac, MC_CAN_ERR_RANGE, msg, p.id);
         return;
     }
-#endif
     /* In range is enough: every in-range set builds (mc_config_schema.h);
      * the background rebuilds the drive, the next tick takes it. */
     ac->params.v[p.id] = p.value;

@@ -3,8 +3,8 @@
 """On-drive identification over a bus: for each plant inertia scale, the
 virtual drive + host_sim hil (payload J_plant = scale * J), `mcdrive enable`,
 `mcdrive identify --json`; J, v and xi must each be within 5 % of the
-plant's. The first scale also runs with --apply: j_a is written and saved
-(the store file holds it, `get j_a` reads it back).
+plant's. The first scale also runs with --apply: j_a, v and xi are written
+and saved (the store file holds them, `get` reads each back).
 
 usage: identify_case.py --bin BIN [--scales 0.1,1,10] [--iface IFACE]
 IFACE defaults to $MC_HIL_IFACE, else a private udp:PORT bus. Exit 0 all
@@ -51,10 +51,12 @@ def one(bindir, scale, iface, tmp, apply, cycles):
                 print("  %s off by %.2f %% > %.0f %%" % (k, 100 * e, 100 * TOL))
                 ok = False
         if apply:
-            got = float(c.tool("get", "j_a").stdout.split("=")[1])
-            if abs(got / fit["j_kg_m2"] - 1.0) > 1e-6:
-                print("  j_a after --apply is %g, not the fit" % got)
-                ok = False
+            # j_a, v and xi are written (issue 13.3), each read back from the drive.
+            for pname, key in (("j_a", "j_kg_m2"), ("v", "v_nm_s"), ("xi", "xi_nm")):
+                got = float(c.tool("get", pname).stdout.split("=")[1])
+                if abs(got / fit[key] - 1.0) > 1e-6:
+                    print("  %s after --apply is %g, not the fit %g" % (pname, got, fit[key]))
+                    ok = False
             st = c.tool("status").stdout
             if "node 1: disabled" not in st or not os.path.getsize(store) > 0:
                 print("  --apply: drive not disabled or nothing saved: %s" % st)
