@@ -93,6 +93,14 @@ target_include_directories(mc_can PUBLIC can)
 target_link_libraries(mc_can PUBLIC mc_schema mc_supsm hal_api)
 target_compile_options(mc_can PRIVATE ${MC_FW_WARNINGS})
 
+# Cold code on the MCU images: the configuration checks, the parameter
+# record and its store run at boot, on a PARAM_SET or a SAVE, never per
+# tick: -Os buys flash (stm32f4: 32 KiB budget, docs/mcu.md) at no cost
+# to the tick.
+if(CMAKE_CROSSCOMPILING)
+    set_source_files_properties(core/mc_config.c core/mcq_config.c can/mc_params.c
+                                PROPERTIES COMPILE_OPTIONS "-Os")
+endif()
 add_library(mc_app_can STATIC app/mc_app_can.c)
 target_link_libraries(mc_app_can PUBLIC mc_drive mc_can)
 target_compile_options(mc_app_can PRIVATE ${MC_FW_WARNINGS})

@@ -8,6 +8,8 @@ set(STM32F4_PORT_SOURCES hal_stm32f4.c ad5761r.c bxcan.c uart_stm32f4.c
 list(TRANSFORM STM32F4_PORT_SOURCES PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/)
 set(STM32F4_PORT_SOURCES ${STM32F4_PORT_SOURCES} PARENT_SCOPE)
 add_library(hal_port STATIC ${STM32F4_PORT_SOURCES} vectors_stm32f446.c)
+# Cold: the parameter store runs on SAVE and at boot only (firmware/CMakeLists.txt).
+set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/flash_store.c PROPERTIES COMPILE_OPTIONS "-Os")
 target_include_directories(hal_port PUBLIC . PRIVATE ${PROJECT_SOURCE_DIR}/hal/cortex_m)
 # mc_can: the boot frame (mc_can_enc_boot) of the boot report.
 target_link_libraries(hal_port PUBLIC hal_api mc_can)
