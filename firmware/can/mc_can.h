@@ -111,6 +111,8 @@ typedef enum {
  * MISRA-DEV-10: the constants are used (as uint32_t ids on the wire), the
  * type name documents them (rule 2.4 as cppcheck reports an unused type). */
 #define MC_CAN_P_ENUM(k, f, q, s, d, lo, hi, live, unit, doc, id, sym, name) MC_CAN_P_##sym = (id),
+/* A term of the count below: "+1" per row, not an expression to parenthesise. */
+/* NOLINTNEXTLINE(bugprone-macro-parentheses) */
 #define MC_CAN_P_ONE(k, f, q, s, d, lo, hi, live, unit, doc, id, sym, name) +1
 // cppcheck-suppress misra-c2012-2.4
 typedef enum {

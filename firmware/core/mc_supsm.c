@@ -75,6 +75,8 @@ void mc_supsm_update(mc_supsm_t *sm, uint16_t found, bool ramp_ok)
     }
     const mc_sup_state_t was = sm->state;
     mc_supsm_raise(sm, found);
+    /* Two cases that end alike, kept apart to read as the contract says them. */
+    /* NOLINTNEXTLINE(bugprone-branch-clone) */
     if ((was == MC_SUP_RUNNING) && ramp_ok && ((sm->latched & hard) == 0u)) {
         sm->state = MC_SUP_RAMPING;
     } else if ((was == MC_SUP_RAMPING) && ((found & hard) == 0u)) {

@@ -344,6 +344,18 @@ int hil_main(int argc, char **argv)
             f_reorder = f_reorder || (ft->kind == FAULT_CAN_REORDER && k > 0u);
         }
         if (k > 0u) {
+            if (h.sync == HIL_LOCKSTEP) {
+                /* Behind by more than a tick (this process or the drive was
+                 * descheduled): go on from now, never catch up in a burst.
+                 * A burst runs the drive's clock faster than the wall clock,
+                 * so a host streaming heartbeats in wall time would miss the
+                 * command timeout in drive time (mcdrive.cli under load). */
+                const uint64_t due = t0 + (uint64_t)k * HIL_TICK_US;
+                const uint64_t now_us = mono_us();
+                if (now_us > due + HIL_TICK_US) {
+                    t0 += now_us - due;
+                }
+            }
             /* late: the frame leaves one tick period after it was due */
             sleep_until_mono_us(t0 + (uint64_t)k * HIL_TICK_US + (f_late ? HIL_TICK_US : 0u));
         }

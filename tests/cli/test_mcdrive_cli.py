@@ -170,7 +170,7 @@ class Pty:
                 except OSError:
                     chunk = b""
                 if not chunk:
-                    raise AssertionError("shell ended; got:\n%s" % self.buf.decode("replace"))
+                    raise AssertionError("shell ended; got:\n%s" % self.buf.decode(errors="replace"))
                 self.buf += chunk
         i = self.buf.index(text.encode()) + len(text)
         seen, self.buf = self.buf[:i], self.buf[i:]
@@ -265,7 +265,7 @@ BAD = [
     (["set", "lambda", "1e40"], 2, "set lambda: 1e+40 is out of range: lambda is 10 .. 500"),
     (["set", "lambda", "nan"], 2, "VALUE must be finite, not 'nan'"),
     (["set", "tel_rate", "2.5"], 2, "tel_rate takes whole numbers"),
-    (["set", "j_a", "-1"], 2, "j_a is 6.5e-06 .. 0.0007"),
+    (["set", "j_a", "-1"], 2, "j_a is 3e-06 .. 0.0015"),
     (["set", "bogus", "1"], 2, "unknown parameter 'bogus'"),
     (["get", "bogus"], 2, "unknown parameter 'bogus'"),
     (["log", "--csv", "/nonexistent/x.csv"], 2, "cannot write CSV '/nonexistent/x.csv'"),
