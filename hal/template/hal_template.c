@@ -164,6 +164,8 @@ bool hal_can_recv(hal_can_frame_t *frame)
  * in a sector (hal/stm32f4/flash_store.h shows how). The template stores
  * nothing: reads find no record (the drive boots on the schema defaults),
  * writes fail (SAVE is answered ERROR storage). */
+/* buf is the hal_store_t read callback's output, unused by a store that holds nothing. */
+/* NOLINTNEXTLINE(readability-non-const-parameter) */
 static int32_t tpl_store_read(void *ctx, uint8_t *buf, uint32_t len)
 {
     (void)ctx;
