@@ -49,7 +49,7 @@ def test_drive_errors_printed_by_name(chain):
     assert r.returncode == 1 and "error: wrong_state (move)" in r.stderr
     # Ranges the drive applies (its own table) are checked before sending.
     r = c.tool("set", "rho", "50", check=False)
-    assert r.returncode == 2 and "rho is 0.01 .. 10" in r.stderr
+    assert r.returncode == 2 and "rho is 0.9 .. 10" in r.stderr
     r = c.tool("set", "node_id", "2.5", check=False)
     assert r.returncode == 2 and "node_id takes whole numbers" in r.stderr
     c.tool("set", "cmd_timeout", 20000)
@@ -80,7 +80,7 @@ def test_parameters_persist_and_fall_back(chain, tmp_path):
     assert "j_a = 0.0001374" in c.tool("set", "j_a", "%.9g" % (2 * J)).stdout
     assert "save: parameters stored" in c.tool("save").stdout
     c.close()
-    assert os.path.getsize(store) == 52
+    assert os.path.getsize(store) == 60  # version 2: 12 parameters (v, xi added)
 
     c = chain(store=store)
     assert "parameters: stored" in c.tool("status").stdout
