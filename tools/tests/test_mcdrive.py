@@ -61,10 +61,13 @@ def test_drive_errors_printed_by_name(chain):
     r = c.tool("move", "1000", "--duration", "1", check=False)
     assert r.returncode == 1 and "error: out_of_range (move)" in r.stderr
     # Live-tunable gains do change while enabled.
-    assert "rho = 3" in c.tool("set", "rho", "3").stdout
-    assert "rho = 3" in c.tool("get", "rho").stdout
+    # In range but not with gamma 0.02 (boundary-layer slope rho/gamma <= 130).
+    r = c.tool("set", "rho", "3", check=False)
+    assert r.returncode == 1 and "but not with the drive's other parameters" in r.stderr, r.stderr
+    assert "rho = 2.4" in c.tool("set", "rho", "2.4").stdout
+    assert "rho = 2.4" in c.tool("get", "rho").stdout
     # Rejections are counted in the heartbeat.
-    assert "rejected frames 4, last error out_of_range" in c.tool("status").stdout
+    assert "rejected frames 5, last error out_of_range" in c.tool("status").stdout
     # Values the frame cannot carry are caught by the tool itself...
     r = c.tool("move", "1e9", "--duration", "1", check=False)
     assert r.returncode == 2 and "TARGET (rad) must be in [-2147, 2147]" in r.stderr
