@@ -73,6 +73,25 @@ static void sync_state(mc_app_can_t *ac)
     ac->faults = mc_drive_latched(ac->drive);
 }
 
+#if MC_HAVE_FLOAT
+static void wire_tel_f(const mc_pipe_t *p, mc_tel_wire_t *w)
+{
+    const mc_pipe_tel_t *t = &p->tel;
+    w->theta_ref_urad = mc_can_rad_to_urad(t->theta_ref_rad);
+    w->theta_urad = mc_can_rad_to_urad(t->theta_meas_rad);
+    w->u_mv = mc_can_v_to_mv(t->u_v);
+    w->omega_e4 = mc_can_to_i24_e4(t->omega_est_rad_s);
+    w->s_e4 = mc_can_to_i24_e4(t->s_rad_s);
+}
+#endif
+
+/* The last tick in the telemetry frames' units. */
+static void wire_tel(const mc_drive_t *d, mc_tel_wire_t *w)
+{
+    const mc_kernel_t *k = MC_DRIVE_KERNEL(d);
+    MC_ARITH_CALL(d, wire_tel_f(&k->f, w), mcq_pipe_wire_tel(&k->q, w));
+}
+
 static bool is_running(const mc_app_can_t *ac)
 {
     const mc_sup_state_t st = mc_drive_state(ac->drive);
@@ -104,15 +123,54 @@ static uint32_t fixed_param(const mc_app_can_t *ac, uint32_t id)
     return (uint32_t)q;
 }
 
-/* What the service itself takes from the set. */
+/* What the service itself takes from the set. The supervisor's position
+ * window sits the following-error limit beyond pos_limit: a command within
+ * pos_limit may be overshot by at most that before the following check
+ * trips first. The window goes into the drive's limits here; the kernels
+ * take it with the rebuild (mc_drive_prepare, then the live hand-over). */
 static void apply_service(mc_app_can_t *ac)
 {
-    ac->node = fixed_param(ac, MC_CAN_P_NODE_ID);
+    const uint32_t node = fixed_param(ac, MC_CAN_P_NODE_ID);
+    if (node != ac->node) {
+        ac->node = node;
+        (void)hal_can_set_node_filter(node); /* 1..15 by the schema range */
+    }
     ac->tel_div = tel_div_for(fixed_param(ac, MC_CAN_P_TEL_RATE));
     ac->pos_limit_urad = (int32_t)fixed_param(ac, MC_CAN_P_POS_LIMIT);
+    const int64_t w = (int64_t)ac->pos_limit_urad + (int64_t)ac->drive->lim.following_urad;
+    const int32_t win = (w > (int64_t)INT32_MAX) ? INT32_MAX : (int32_t)w;
+    ac->drive->lim.pos_min_urad = -win;
+    ac->drive->lim.pos_max_urad = win;
     mc_drive_set_cmd_timeout(ac->drive,
                              fixed_param(ac, MC_CAN_P_CMD_TIMEOUT) * (1000u / MC_TICK_US));
 }
+
+#if MC_HAVE_FLOAT
+/* The float view of the configuration with parameter set p (the drive's
+ * own record for a float drive, the fixed one converted otherwise), in
+ * ac->cand_cfg: the input of the combination checks. */
+static const mc_config_t *float_view(mc_app_can_t *ac, const mc_params_t *p)
+{
+    mc_config_t *c = &ac->cand_cfg;
+#if MC_HAVE_FIXED
+    if (ac->cfg.arith == MC_ARITH_FIXED) {
+        mc_config_from_fixed(&ac->cfg.q, c);
+    } else {
+        *c = ac->cfg.f;
+    }
+#else
+    *c = ac->cfg.f;
+#endif
+    mc_params_to_config(p, c);
+    return c;
+}
+
+/* The stale-encoder voltage of the drive's supervisor. */
+static float stale_v(const mc_app_can_t *ac)
+{
+    return (float)ac->drive->lim.stale_mv / 1000.0f;
+}
+#endif
 
 mc_status_t mc_app_can_init(mc_app_can_t *ac, mc_drive_t *drive, const mc_drive_cfg_t *cfg,
                             const mc_store_t *store)
@@ -128,6 +186,12 @@ mc_status_t mc_app_can_init(mc_app_can_t *ac, mc_drive_t *drive, const mc_drive_
     ac->cfg = *cfg;
     apply_params(ac);
     mc_status_t st = mc_drive_init(drive, &ac->cfg);
+#if MC_HAVE_FLOAT
+    if ((st == MC_OK) && (ac->param_src == MC_CAN_PSRC_STORED) &&
+        (mc_config_check_combination(float_view(ac, &ac->params), stale_v(ac)) != MC_OK)) {
+        st = MC_ERR_RANGE; /* a record from before a rule tightened */
+    }
+#endif
     if ((st != MC_OK) && (ac->param_src == MC_CAN_PSRC_STORED)) {
         /* A stored set the core refuses (cannot happen with in-range values,
          * but the core's rules may tighten): fall back, and say so. */
@@ -141,8 +205,14 @@ mc_status_t mc_app_can_init(mc_app_can_t *ac, mc_drive_t *drive, const mc_drive_
         return st;
     }
     ac->hb_count = MC_APP_CAN_HB_PERIOD_TICKS; /* first heartbeat at once */
-    apply_service(ac);
-    if (ac->param_src == MC_CAN_PSRC_CORRUPT) {
+    apply_service(ac); /* node, receive filter, timeout, position window */
+    /* The position window into the running kernel (not the tick: set-up). */
+    const mc_sup_limits_t lim = drive->lim;
+    st = mc_drive_set_limits(drive, &lim);
+    if (st != MC_OK) {
+        return st;
+    }
+    if ((ac->param_src == MC_CAN_PSRC_CORRUPT) || (ac->param_src == MC_CAN_PSRC_UNREADABLE)) {
         mc_drive_raise(drive, MC_FAULT_PARAM);
     }
     sync_state(ac);
@@ -210,6 +280,54 @@ static void do_clear(mc_app_can_t *ac, uint32_t msg)
     accept(ac, msg, true);
 }
 
+/* The checks below are out of line: their locals are never on the stack
+ * while a move starts (tools/fw_budget.py: the deepest tick path). */
+
+/* Can the tuning follow a move to target_urad in duration_ms (float
+ * images: mc_config_check_move; it would lag and stall or trip the
+ * following error otherwise)? */
+__attribute__((noinline)) static bool move_feasible(mc_app_can_t *ac, int32_t target_urad,
+                                                    uint32_t duration_ms)
+{
+#if MC_HAVE_FLOAT
+    mc_tel_wire_t w;
+    wire_tel(ac->drive, &w);
+    const float delta_rad = ((float)target_urad - (float)w.theta_ref_urad) / 1.0e6f;
+    return mc_config_check_move(float_view(ac, &ac->params), delta_rad,
+                                (float)duration_ms / 1000.0f,
+                                (float)ac->drive->lim.following_urad / 1.0e6f) == MC_OK;
+#else
+    (void)ac;
+    (void)target_urad;
+    (void)duration_ms;
+    return true;
+#endif
+}
+
+/* PARAM_SET of an in-range value: a pos_limit the shaft is already beyond
+ * would fault at once; and (float images) the set as a whole must pass
+ * mc_config_check_combination. */
+__attribute__((noinline)) static bool set_acceptable(mc_app_can_t *ac, uint32_t id, float value)
+{
+    if (id == (uint32_t)MC_CAN_P_POS_LIMIT) {
+        int64_t lim_urad = 0;
+        (void)mc_params_check_fixed(id, value, &lim_urad);
+        mc_tel_wire_t w;
+        wire_tel(ac->drive, &w);
+        const int64_t th = w.theta_urad;
+        if ((th > lim_urad) || (th < -lim_urad)) {
+            return false;
+        }
+    }
+#if MC_HAVE_FLOAT
+    ac->cand_params = ac->params;
+    ac->cand_params.v[id] = value;
+    return mc_config_check_combination(float_view(ac, &ac->cand_params), stale_v(ac)) == MC_OK;
+#else
+    return true;
+#endif
+}
+
 static void do_move(mc_app_can_t *ac, const hal_can_frame_t *f, uint32_t msg)
 {
     mc_can_move_t m;
@@ -224,6 +342,10 @@ static void do_move(mc_app_can_t *ac, const hal_can_frame_t *f, uint32_t msg)
     }
     if (ac->state != MC_CAN_STATE_ENABLED) {
         reject(ac, MC_CAN_ERR_STATE, msg, 0u);
+        return;
+    }
+    if (!move_feasible(ac, m.target_urad, m.duration_ms)) {
+        reject(ac, MC_CAN_ERR_RANGE, msg, 0u);
         return;
     }
     if (mc_drive_move(ac->drive, m.target_urad, m.duration_ms) != MC_OK) {
@@ -299,6 +421,10 @@ static void do_param_set(mc_app_can_t *ac, const hal_can_frame_t *f, uint32_t ms
         reject(ac, MC_CAN_ERR_NOT_LIVE, msg, p.id);
         return;
     }
+    if (!set_acceptable(ac, p.id, p.value)) {
+        reject(ac, MC_CAN_ERR_RANGE, msg, p.id);
+        return;
+    }
     /* In range is enough: every in-range set builds (mc_config_schema.h);
      * the background rebuilds the drive, the next tick takes it. */
     ac->params.v[p.id] = p.value;
@@ -344,10 +470,19 @@ static void do_dac_test(mc_app_can_t *ac, const hal_can_frame_t *f, uint32_t msg
     accept(ac, msg, true);
 }
 
+void mc_app_can_allow_overwrite(mc_app_can_t *ac)
+{
+    ac->overwrite_ok = true;
+}
+
 static void do_save(mc_app_can_t *ac, uint32_t msg)
 {
     if (is_running(ac) || ac->save_pending) {
         reject(ac, MC_CAN_ERR_STATE, msg, 0u);
+        return;
+    }
+    if ((ac->param_src == MC_CAN_PSRC_UNREADABLE) && !ac->overwrite_ok) {
+        reject(ac, MC_CAN_ERR_STORAGE, msg, 0u);
         return;
     }
     ac->save_pending = true;
@@ -356,7 +491,8 @@ static void do_save(mc_app_can_t *ac, uint32_t msg)
 
 void mc_app_can_handle_frame(mc_app_can_t *ac, const hal_can_frame_t *f)
 {
-    if ((mc_can_id_node(f->id) != ac->node) || (f->id > 0x7FFu)) {
+    if (!mc_can_rx_for_node(ac->node, f->id)) {
+        ac->rx_foreign++;
         return;
     }
     const uint32_t msg = mc_can_id_msg(f->id);
@@ -416,30 +552,12 @@ void mc_app_can_handle_frame(mc_app_can_t *ac, const hal_can_frame_t *f)
     case MC_CAN_MSG_TEL_MEAS:
     case MC_CAN_MSG_TEL_EST:
     case MC_CAN_MSG_BOOT:
+    case MC_CAN_MSG_BUS_STATUS:
         break; /* sent by drives and plants, not commands: never answered */
     default:
         reject(ac, MC_CAN_ERR_UNKNOWN_MSG, msg, 0u);
         break;
     }
-}
-
-#if MC_HAVE_FLOAT
-static void wire_tel_f(const mc_pipe_t *p, mc_tel_wire_t *w)
-{
-    const mc_pipe_tel_t *t = &p->tel;
-    w->theta_ref_urad = mc_can_rad_to_urad(t->theta_ref_rad);
-    w->theta_urad = mc_can_rad_to_urad(t->theta_meas_rad);
-    w->u_mv = mc_can_v_to_mv(t->u_v);
-    w->omega_e4 = mc_can_to_i24_e4(t->omega_est_rad_s);
-    w->s_e4 = mc_can_to_i24_e4(t->s_rad_s);
-}
-#endif
-
-/* The last tick in the telemetry frames' units. */
-static void wire_tel(const mc_drive_t *d, mc_tel_wire_t *w)
-{
-    const mc_kernel_t *k = MC_DRIVE_KERNEL(d);
-    MC_ARITH_CALL(d, wire_tel_f(&k->f, w), mcq_pipe_wire_tel(&k->q, w));
 }
 
 /* The answer to a save the background has finished. */
@@ -494,6 +612,11 @@ void mc_app_can_publish(mc_app_can_t *ac)
         hal_can_frame_t f;
         mc_can_enc_heartbeat(&f, ac->node, &h);
         send(ac, &f);
+        const mc_can_bus_status_t b = {(uint16_t)(hal_can_rx_dropped() & 0xFFFFu), ac->rx_foreign,
+                                       (uint16_t)(ac->tx_dropped & 0xFFFFu), ac->rx_peak,
+                                       ac->rx_backlog};
+        mc_can_enc_bus_status(&f, ac->node, &b);
+        send(ac, &f);
     }
 }
 
@@ -525,8 +648,16 @@ static void host_watch(mc_app_can_t *ac)
 __attribute__((noinline)) static void receive_frames(mc_app_can_t *ac)
 {
     hal_can_frame_t f;
-    for (uint32_t i = 0; (i < MC_APP_CAN_RX_PER_TICK) && hal_can_recv(&f); ++i) {
+    uint32_t n = 0u;
+    while ((n < MC_APP_CAN_RX_PER_TICK) && hal_can_recv(&f)) {
         mc_app_can_handle_frame(ac, &f);
+        n++;
+    }
+    if (n > (uint32_t)ac->rx_peak) {
+        ac->rx_peak = (n > 255u) ? 255u : (uint8_t)n;
+    }
+    if ((n == MC_APP_CAN_RX_PER_TICK) && (ac->rx_backlog < 255u)) {
+        ac->rx_backlog++; /* the bound was hit: frames may be waiting */
     }
 }
 

@@ -22,7 +22,7 @@
 #include "mcq_config.h"
 
 #define MC_PARAMS_MAGIC 0x5250434Du
-#define MC_PARAMS_VERSION 1u
+#define MC_PARAMS_VERSION 2u /* 2: v and xi added (ids 10, 11) */
 #define MC_PARAMS_RECORD_BYTES ((8u + (4u * (uint32_t)MC_CAN_P_COUNT)) + 4u)
 
 typedef struct {
@@ -62,7 +62,8 @@ void mc_params_pack(const mc_params_t *p, uint8_t buf[MC_PARAMS_RECORD_BYTES]);
  * including any value that fails mc_params_check). */
 mc_can_psrc_t mc_params_unpack(const uint8_t *buf, uint32_t len, mc_params_t *p);
 
-/* Load from storage, falling back to defaults; returns the source. */
+/* Load from storage, falling back to defaults; returns the source
+ * (UNREADABLE when the store's read failed). */
 mc_can_psrc_t mc_params_load(const mc_store_t *st, mc_params_t *p);
 /* 0 on success, -1 if there is no storage or the write failed. */
 int32_t mc_params_save(const mc_store_t *st, const mc_params_t *p);

@@ -27,6 +27,16 @@
  *       CTRL, TRAJ  the enums mc_ctrl_mode_t / mc_traj_kind_t (scale 1)
  * live  1: may change over CAN while the drive is enabled (docs/can.md).
  *
+ * Ranges are what the drive can use at 1 ms on the RH-8D (docs/can.md
+ * "Parameter ranges" gives each reason: j_a J/20 .. 20 J (the paper's
+ * design rows), lambda 10 .. 500,
+ * rho >= 1.6 x the breakaway voltage xi/k, gamma for a hold band <= 1 mrad,
+ * u_limit >= the stale-encoder threshold 1.5 V, v <= 20 x nominal, xi below
+ * what 10 V can beat with margin); what is checked together is
+ * mc_config_check_combination (mc_config.h). CAN ids 10 (v) and 11 (xi)
+ * were added for tools/identify.py --apply (issue 13); their rows stay in
+ * the design-model block, their ids at the end.
+ *
  * Robust-mode rows (rob_*) belong to the robust controller (mc_rsmc.h);
  * renaming or adding one is a one-line change here.
  */
@@ -39,22 +49,22 @@
 /* clang-format off */
 #define MC_CONFIG_TABLE(X, XC) \
     /* Design model of eq. (2) (paper Sec. 5, RH-8D-6006). */ \
-    XC(REAL, design_j_kg_m2, design_j_nkgm2, 1000000000u, 68700u, 100u, 10000000u, 0, \
+    XC(REAL, design_j_kg_m2, design_j_nkgm2, 1000000000u, 68700u, 3000u, 1500000u, 0, \
        "kg·m²", "J_a, the inertia the controller assumes", 0, J_A, "j_a") \
     X(REAL, k_nm_per_v, k_unm_per_v, 1000000u, 210000u, 1u, 100000000u, 0, \
       "N·m/V", "k, electromechanical constant") \
-    X(REAL, v_nm_s, v_nnms, 1000000000u, 1041000u, 1u, 1000000000u, 0, \
-      "N·m·s", "v, viscous friction") \
+    XC(REAL, v_nm_s, v_nnms, 1000000000u, 1041000u, 1u, 20000000u, 0, \
+       "N·m·s", "v, viscous friction of the design model", 10, V, "v") \
     X(REAL, gear_ratio, gear_ratio_milli, 1000u, 50000u, 1000u, 1000000u, 0, \
       "–", "n, gear ratio") \
-    X(REAL, xi_nm, xi_unm, 1000000u, 119000u, 0u, 100000000u, 0, \
-      "N·m", "xi, Coulomb friction of the design model") \
+    XC(REAL, xi_nm, xi_unm, 1000000u, 119000u, 0u, 1400000u, 0, \
+       "N·m", "xi, Coulomb friction of the design model", 11, XI, "xi") \
     /* Sliding-mode tuning, paper mode (eqs. 6-11; README "Parameters and why"). */ \
-    XC(REAL, lambda_rad_s, lambda_mrad_s, 1000u, 30000u, 100u, 2000000u, 1, \
+    XC(REAL, lambda_rad_s, lambda_mrad_s, 1000u, 30000u, 10000u, 500000u, 1, \
        "rad/s", "sliding pole: s = 0 gives e' = -lambda e", 1, LAMBDA, "lambda") \
-    XC(REAL, rho_v, rho_mv, 1000u, 2500u, 10u, 10000u, 1, \
+    XC(REAL, rho_v, rho_mv, 1000u, 2500u, 900u, 10000u, 1, \
        "V", "switching gain of eq. (11)", 2, RHO, "rho") \
-    XC(REAL, gamma_rad_s, gamma_urad_s, 1000000u, 20000u, 100u, 10000000u, 1, \
+    XC(REAL, gamma_rad_s, gamma_urad_s, 1000000u, 20000u, 6000u, 8000000u, 1, \
        "rad/s", "boundary term of eq. (11)", 3, GAMMA, "gamma") \
     /* Velocity estimator: backward difference + first-order low-pass. */ \
     XC(REAL, vel_tau_s, vel_tau_us, 1000000u, 2000u, 0u, 100000u, 0, \
@@ -69,7 +79,7 @@
     /* Encoder and output stage. */ \
     X(UINT, enc_counts_per_rev, enc_counts_per_rev, 1u, 90000u, 4u, 524288u, 0, \
       "counts", "encoder counts per output revolution") \
-    XC(REAL, u_limit_v, u_limit_mv, 1000u, 10000u, 100u, 10000u, 1, \
+    XC(REAL, u_limit_v, u_limit_mv, 1000u, 10000u, 1500u, 10000u, 1, \
        "V", "clamp of the output magnitude before the DAC", 4, U_LIMIT, "u_limit") \
     X(REAL, fault_ramp_v_per_tick, fault_ramp_mv_per_tick, 1000u, 100u, 0u, 10000u, 0, \
       "V", "command-timeout ramp to 0 V, per tick (0: cut at once)") \

@@ -146,6 +146,9 @@ void mc_pipe_take_live(mc_pipe_t *p, const mc_pipe_t *src)
      * tick; the stages with memory keep theirs until the next start. */
     p->smc = src->smc;
     p->u_limit_v = src->u_limit_v;
+    /* pos_limit is live (CAN service): the supervisor's window follows it. */
+    p->chk.pos_min_rad = src->chk.pos_min_rad;
+    p->chk.pos_max_rad = src->chk.pos_max_rad;
 }
 
 mc_status_t mc_pipe_move(mc_pipe_t *p, int32_t target_urad, uint32_t duration_ms)

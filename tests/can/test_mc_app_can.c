@@ -301,18 +301,18 @@ static void test_malformed_frames_change_nothing(void **s)
     assert_int_equal(run_ticks(1, MC_CAN_MSG_ACK, NULL), 0);
     assert_int_equal(ac.state, MC_CAN_STATE_ENABLED);
     /* A live parameter changes while enabled and is echoed. */
-    set_param(MC_CAN_P_RHO, 3.0f);
+    set_param(MC_CAN_P_RHO, 2.4f);
     hal_can_frame_t pv;
     assert_int_equal(run_ticks(1, MC_CAN_MSG_PARAM_VALUE, &pv), 1);
     mc_can_param_val_t p;
     assert_int_equal(mc_can_dec_param(&pv, &p), MC_CAN_ERR_NONE);
-    assert_true(p.value == 3.0f);
+    assert_true(p.value == 2.4f);
     /* Rebuilt by the main loop after that tick, taken at the next. */
     run_ticks(1, MC_CAN_MSG_ACK, NULL);
     if (arith == MC_ARITH_FIXED) {
-        assert_int_equal(MC_DRIVE_KERNEL(&app)->q.smc.rho_q24, mcq_mv_to_q24(3000u));
+        assert_int_equal(MC_DRIVE_KERNEL(&app)->q.smc.rho_q24, mcq_mv_to_q24(2400u));
     } else {
-        assert_true(MC_DRIVE_KERNEL(&app)->f.smc.rho_v == 3.0f);
+        assert_true(MC_DRIVE_KERNEL(&app)->f.smc.rho_v == 2.4f);
     }
 }
 
@@ -422,8 +422,10 @@ static void test_param_set_changes_output(void **s)
         mc_can_param_t id;
         float value;
     } cases[] = {
-        {MC_CAN_P_J_A, 20.0f * 6.87e-5f}, {MC_CAN_P_LAMBDA, 10.0f}, {MC_CAN_P_RHO, 0.5f},
-        {MC_CAN_P_GAMMA, 0.2f},           {MC_CAN_P_U_LIMIT, 0.8f}, {MC_CAN_P_VEL_TAU, 0.02f},
+        /* Each in range, valid with the defaults (mc_config_check_combination)
+         * and able to follow the move (mc_config_check_move). */
+        {MC_CAN_P_J_A, 2.0f * 6.87e-5f}, {MC_CAN_P_LAMBDA, 10.0f}, {MC_CAN_P_RHO, 1.5f},
+        {MC_CAN_P_GAMMA, 0.06f},         {MC_CAN_P_VEL_TAU, 0.02f},
     };
     uint16_t ref[150];
     uint16_t got[150];
@@ -440,15 +442,28 @@ static void test_param_set_changes_output(void **s)
         int differ = 0;
         for (int k = 0; k < 150; ++k) {
             differ += got[k] != ref[k];
-            if (cases[c].id == MC_CAN_P_U_LIMIT) {
-                /* 0.8 V = 2621.44 LSB: the clamp holds on the DAC. */
-                assert_true(abs((int)got[k] - (int)MC_DAC_CODE_ZERO) <= 2622);
-            }
         }
         if (differ < 50) {
             fail_msg("parameter %u = %g: only %d of 150 DAC codes differ from the default",
                      (unsigned)cases[c].id, (double)cases[c].value, differ);
         }
+    }
+    /* u_limit: a move is accepted only if the plant's peak voltage fits
+     * under it (mc_config_check_move), so the clamp is set live, at its
+     * lowest (u_limit >= rho = 2.5 V), once the move runs: it reaches the
+     * kernel and holds on the DAC (2.5 V = 8192 LSB). */
+    boot(NULL);
+    enable_and_move();
+    set_param(MC_CAN_P_U_LIMIT, 2.5f);
+    assert_int_equal(run_ticks(1, MC_CAN_MSG_PARAM_VALUE, NULL), 1);
+    lagging_move(150, got);
+    if (arith == MC_ARITH_FIXED) {
+        assert_int_equal(MC_DRIVE_KERNEL(&app)->q.u_limit_q24, mcq_mv_to_q24(2500u));
+    } else {
+        assert_true(MC_DRIVE_KERNEL(&app)->f.u_limit_v == 2.5f);
+    }
+    for (int k = 0; k < 150; ++k) {
+        assert_true(abs((int)got[k] - (int)MC_DAC_CODE_ZERO) <= 8192);
     }
 }
 
@@ -718,7 +733,7 @@ static void test_rx_bounded_per_tick(void **s)
 {
     (void)s;
     boot(NULL);
-    for (int i = 0; i < 20; ++i) {
+    for (int i = 0; i < 40; ++i) {
         inject_empty(MC_CAN_MSG_HOST_HB);
     }
     mc_app_can_tick(&ac);

@@ -58,8 +58,10 @@ def expect(r, rc, text):
         assert len(err) == 1, r.stderr  # one line
 
 
-def wait_status(c, text, limit_s=20.0):
-    """Poll status until text shows (an upper bound, not a measurement)."""
+def wait_status(c, text, limit_s=120.0):
+    """Poll status until text shows. What is judged is the drive's state; the
+    bound only stops a hung run (generous: the drive's ticks come from the
+    HIL plant, which a loaded machine slows down)."""
     end = time.monotonic() + limit_s
     out = ""
     while time.monotonic() < end:
@@ -68,6 +70,26 @@ def wait_status(c, text, limit_s=20.0):
             return out
         time.sleep(0.2)
     raise AssertionError("status never showed %r; last: %s" % (text, out))
+
+
+def accepted(c):
+    """The drive's count of accepted commands (heartbeat rx_ok, via status)."""
+    out = c.tool("status").stdout
+    return int(out.split("accepted commands ")[1].split()[0])
+
+
+def wait_streaming(c, limit_s=120.0):
+    """Until the drive has taken 3 more frames than before: a host is
+    streaming heartbeats, so the command timeout is armed (judged by the
+    drive's own counter, never by how long a loaded machine took to start
+    the streaming process). status itself sends nothing the drive accepts."""
+    base = accepted(c)
+    end = time.monotonic() + limit_s
+    while time.monotonic() < end:
+        if accepted(c) >= base + 3:
+            return
+        time.sleep(0.2)
+    raise AssertionError("the drive never saw the host stream heartbeats")
 
 
 def test_readme_commands_one_at_a_time(chain, tmp_path):
@@ -106,7 +128,7 @@ def test_streaming_host_that_dies_stops_the_motor(chain):
     ka = subprocess.Popen(c.tool_cmd("keepalive", "60"), stdout=subprocess.DEVNULL,
                           stderr=subprocess.DEVNULL)
     try:
-        time.sleep(1.5)  # heartbeats flow: the timeout is armed
+        wait_streaming(c)  # heartbeats flow: the timeout is armed
         expect(c.tool("status", check=False), 0, "node 1: enabled, faults: none")
         ka.send_signal(signal.SIGKILL)
         ka.wait(timeout=10)
@@ -148,7 +170,7 @@ class Pty:
                 except OSError:
                     chunk = b""
                 if not chunk:
-                    raise AssertionError("shell ended; got:\n%s" % self.buf.decode("replace"))
+                    raise AssertionError("shell ended; got:\n%s" % self.buf.decode(errors="replace"))
                 self.buf += chunk
         i = self.buf.index(text.encode()) + len(text)
         seen, self.buf = self.buf[:i], self.buf[i:]
@@ -203,7 +225,7 @@ def test_shell_typed_on_a_terminal(chain, tmp_path):
         sh.type("move 0.2 --duration 0.5 --wait\r")
         assert "accepted" in sh.expect("mcdrive[1]> ")
         sh.type("set lambda 1e40\r")  # errors print and the shell goes on
-        assert "error: set lambda: 1e+40 is out of range: lambda is 0.1 .. 2000" in \
+        assert "error: set lambda: 1e+40 is out of range: lambda is 10 .. 500" in \
             sh.expect("mcdrive[1]> ")
         sh.type("fly\r")
         assert "unknown command 'fly'" in sh.expect("mcdrive[1]> ")
@@ -229,6 +251,7 @@ def test_shell_killed_stops_the_motor(chain, tmp_path):
         sh.expect("mcdrive[1]> ")
         sh.type("enable\r")
         sh.expect("enable: ok")
+        wait_streaming(c)  # the shell's background keepalive has armed the timeout
         os.kill(sh.pid, signal.SIGKILL)
         os.waitpid(sh.pid, 0)
         sh.pid = -1
@@ -239,10 +262,10 @@ def test_shell_killed_stops_the_motor(chain, tmp_path):
 
 
 BAD = [
-    (["set", "lambda", "1e40"], 2, "set lambda: 1e+40 is out of range: lambda is 0.1 .. 2000"),
+    (["set", "lambda", "1e40"], 2, "set lambda: 1e+40 is out of range: lambda is 10 .. 500"),
     (["set", "lambda", "nan"], 2, "VALUE must be finite, not 'nan'"),
     (["set", "tel_rate", "2.5"], 2, "tel_rate takes whole numbers"),
-    (["set", "j_a", "-1"], 2, "j_a is 1e-07 .. 0.01"),
+    (["set", "j_a", "-1"], 2, "j_a is 3e-06 .. 0.0015"),
     (["set", "bogus", "1"], 2, "unknown parameter 'bogus'"),
     (["get", "bogus"], 2, "unknown parameter 'bogus'"),
     (["log", "--csv", "/nonexistent/x.csv"], 2, "cannot write CSV '/nonexistent/x.csv'"),
