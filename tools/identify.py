@@ -108,12 +108,20 @@ def identify(t, theta, u, k, n, sigma_ms=20.0, min_speed_frac=0.05, u_sat=10.0, 
     x, *_ = np.linalg.lstsq(a / scale, b, rcond=None)
     x /= scale
     resid = b - a @ x
+    # Standard errors as if the residuals were white (they are filtered, so
+    # this understates them; it is a measure of how well the samples pin
+    # each parameter: collinear columns, e.g. samples all near one speed,
+    # leave v and xi confounded and their errors large).
+    dof = max(int(keep.sum()) - 3, 1)
+    cov = np.linalg.pinv(a.T @ a) * (float(resid @ resid) / dof)
+    rel_se = np.sqrt(np.abs(np.diag(cov))) / np.maximum(np.abs(x), 1e-30)
     dirs = (int(np.sum(keep & (s_f > 0))), int(np.sum(keep & (s_f < 0))))
     out = {
         "j_kg_m2": float(x[0]), "v_nm_s": float(x[1]), "xi_nm": float(x[2]),
         "samples_used": int(keep.sum()), "samples_positive": dirs[0],
         "samples_negative": dirs[1], "residual_rms_nm": float(np.sqrt(np.mean(resid ** 2))),
         "dt_s": dt, "sigma_ms": sigma_ms,
+        "rel_se": {"j": float(rel_se[0]), "v": float(rel_se[1]), "xi": float(rel_se[2])},
     }
     if series:
         out["series"] = {"t": t[half:len(t) - half][keep], "b": b, "fit": a @ x}
@@ -150,6 +158,9 @@ def main(argv=None):
         print(f"J  = {r['j_kg_m2']:.5g} kg m^2  ({r['j_kg_m2'] / J_NOMINAL:.4g} x nominal)")
         print(f"v  = {r['v_nm_s']:.5g} N m s")
         print(f"xi = {r['xi_nm']:.5g} N m")
+        se = r["rel_se"]
+        print(f"standard errors (white-residual, relative): J {100 * se['j']:.3f} %, "
+              f"v {100 * se['v']:.3f} %, xi {100 * se['xi']:.3f} %")
         print(f"samples used {r['samples_used']} (+{r['samples_positive']} / "
               f"-{r['samples_negative']}), residual RMS {r['residual_rms_nm']:.3g} N m")
         print(f"suggested J_a = {r['j_kg_m2']:.5g} kg m^2 "
