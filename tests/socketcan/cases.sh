@@ -43,5 +43,9 @@ case_run transport transport
 case_run hil hil
 case_run candump candump_case
 case_run mcdrive "$MC_PY" "$MC_ROOT/tests/socketcan/mcdrive_case.py" "$R"
+# J/10 and J: python-can in the emulated machine receives 10-30 % of the
+# 3,000 telemetry frames/s, and at 10 J that is not enough for a trusted fit
+# within identify's 30 s of moves (it then fails, rightly, with the loss
+# figures); J/10 ... 10 J is asserted on the UDP bus (identify.drive_udp).
 case_run identify "$MC_PY" "$MC_ROOT/tests/socketcan/identify_case.py" --bin "$MC_BIN" \
-    --scales 0.1,10 --cycles 1
+    --scales 0.1,1 --cycles 1
