@@ -20,6 +20,7 @@ add_test(NAME abuse.params_property COMMAND test_abuse_params 3000 16)
 set_tests_properties(abuse.params_property PROPERTIES LABELS "abuse" TIMEOUT 600)
 add_executable(test_abuse_files test_abuse_files.c)
 target_link_libraries(test_abuse_files PRIVATE mc_transport mc_can)
+target_include_directories(test_abuse_files PRIVATE ${PROJECT_SOURCE_DIR}/tests/can)
 target_compile_options(test_abuse_files PRIVATE ${MC_WARNINGS})
 add_test(NAME abuse.transport_and_store
          COMMAND test_abuse_files ${CMAKE_CURRENT_BINARY_DIR}/abuse_files_work)

@@ -19,6 +19,7 @@
 
 #include "mc_can.h"
 #include "mc_tp.h"
+#include "udp_free_base.h"
 #include "store_file.h"
 
 static int fails;
@@ -32,31 +33,7 @@ static int fails;
 
 static int free_base(void)
 {
-    for (int attempt = 0; attempt < 200; ++attempt) {
-        const int base = 50000 + (int)(((unsigned)getpid() + (unsigned)attempt * 7919u) % 1500u) * 8;
-        int fds[MC_TP_UDP_SLOTS];
-        unsigned ok = 0;
-        for (unsigned i = 0; i < MC_TP_UDP_SLOTS; ++i) {
-            fds[i] = socket(AF_INET, SOCK_DGRAM, 0);
-            struct sockaddr_in a;
-            memset(&a, 0, sizeof a);
-            a.sin_family = AF_INET;
-            a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-            a.sin_port = htons((uint16_t)(base + (int)i));
-            if (fds[i] >= 0 && bind(fds[i], (struct sockaddr *)&a, sizeof a) == 0) {
-                ok++;
-            }
-        }
-        for (unsigned i = 0; i < MC_TP_UDP_SLOTS; ++i) {
-            if (fds[i] >= 0) {
-                close(fds[i]);
-            }
-        }
-        if (ok == MC_TP_UDP_SLOTS) {
-            return base;
-        }
-    }
-    return -1;
+    return udp_free_base(50000, 1500u);
 }
 
 /* Drain everything already queued (bounded: the socket holds what was sent). */

@@ -17,6 +17,7 @@
 #include "hal_can_hil_frame.h"
 #include "mc_can.h"
 #include "mc_tp.h"
+#include "udp_free_base.h"
 
 static int fails;
 #define CHECK(c)                                                       \
@@ -27,35 +28,9 @@ static int fails;
         }                                                              \
     } while (0)
 
-/* A base port whose MC_TP_UDP_SLOTS loopback ports are all free now, so
- * parallel tests (and the HIL cases) never share a bus with this one. */
 static int free_base(void)
 {
-    for (int attempt = 0; attempt < 200; ++attempt) {
-        const int base = 40000 + (int)(((unsigned)getpid() + (unsigned)attempt * 7919u) % 2400u) * 8;
-        int fds[MC_TP_UDP_SLOTS];
-        unsigned ok = 0;
-        for (unsigned i = 0; i < MC_TP_UDP_SLOTS; ++i) {
-            fds[i] = socket(AF_INET, SOCK_DGRAM, 0);
-            struct sockaddr_in a;
-            memset(&a, 0, sizeof a);
-            a.sin_family = AF_INET;
-            a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-            a.sin_port = htons((uint16_t)(base + (int)i));
-            if (fds[i] >= 0 && bind(fds[i], (struct sockaddr *)&a, sizeof a) == 0) {
-                ok++;
-            }
-        }
-        for (unsigned i = 0; i < MC_TP_UDP_SLOTS; ++i) {
-            if (fds[i] >= 0) {
-                close(fds[i]);
-            }
-        }
-        if (ok == MC_TP_UDP_SLOTS) {
-            return base;
-        }
-    }
-    return -1;
+    return udp_free_base(40000, 2400u);
 }
 
 static int recv_wait(mc_tp_t *tp, hal_can_frame_t *f, uint64_t *ts, int64_t us)
