@@ -217,7 +217,10 @@ void mc_drive_hold_start(mc_drive_t *d)
     MC_ARITH_CALL(d, mc_pipe_hold_start(&k->f), mcq_pipe_hold_start(&k->q));
 }
 
-mc_drive_out_t mc_drive_step(mc_drive_t *d, const mc_drive_in_t *in)
+/* The step's body, inlined into mc_drive_tick: one frame less on the
+ * tick's stack path (tools/check.d/20-mcu.sh). */
+__attribute__((always_inline)) static inline mc_drive_out_t drive_step(mc_drive_t *d,
+                                                                       const mc_drive_in_t *in)
 {
     mc_drive_commit(d);
     mc_kernel_t *k = MC_DRIVE_KERNEL(d);
@@ -253,6 +256,11 @@ mc_drive_out_t mc_drive_step(mc_drive_t *d, const mc_drive_in_t *in)
     return d->out;
 }
 
+mc_drive_out_t mc_drive_step(mc_drive_t *d, const mc_drive_in_t *in)
+{
+    return drive_step(d, in);
+}
+
 void mc_drive_tick(void *ctx)
 {
     mc_drive_t *d = (mc_drive_t *)ctx;
@@ -263,7 +271,7 @@ void mc_drive_tick(void *ctx)
     in->overruns = hal_tick_overruns();
     in->host_alive = d->host_alive;
     d->host_alive = false;
-    const mc_drive_out_t out = mc_drive_step(d, in);
+    const mc_drive_out_t out = drive_step(d, in);
     if (out.amp_on != d->amp_on) {
         /* off before the DAC is written, as the reaction requires */
         d->amp_on = out.amp_on;

@@ -75,6 +75,25 @@ mc_status_t mcq_pipe_start(mcq_pipe_t *p, int32_t counts0)
     return st;
 }
 
+/* The reference of this tick into tel and the law's input (p->law_in).
+ * Out of line, and the input kept in the instance: neither the
+ * reference's temporaries nor the input sit on the stack below the
+ * control law, the tick's deepest path (tools/check.d/20-mcu.sh). */
+__attribute__((noinline)) static void pipe_input(mcq_pipe_t *p, int32_t counts)
+{
+    mcq_pipe_tel_t *tel = &p->tel;
+    mcq_ctrl_in_t *in = &p->law_in;
+    const mcq_ref_t ref = mcq_traj_ref(&p->traj);
+    mcq_traj_advance(&p->traj);
+    tel->theta_ref_q16 = ref.theta_q16;
+    tel->omega_ref_q8 = ref.omega_q8;
+    in->theta_ref_q16 = ref.theta_q16;
+    in->omega_ref_q8 = ref.omega_q8;
+    in->alpha_ref_q4 = ref.alpha_q4;
+    in->theta_meas_counts = counts;
+    in->omega_est_q8 = tel->omega_est_q8;
+}
+
 uint16_t mcq_pipe_step(mcq_pipe_t *p, int32_t counts, bool running, bool *driven_hard)
 {
     mcq_pipe_tel_t *tel = &p->tel;
@@ -83,28 +102,18 @@ uint16_t mcq_pipe_step(mcq_pipe_t *p, int32_t counts, bool running, bool *driven
     tel->u_cmd_q24 = 0;
     tel->s_q16 = 0;
     if (running) {
-        const mcq_ref_t ref = mcq_traj_ref(&p->traj);
-        mcq_traj_advance(&p->traj);
-        tel->theta_ref_q16 = ref.theta_q16;
-        tel->omega_ref_q8 = ref.omega_q8;
-        const mcq_ctrl_in_t in = {
-            .theta_ref_q16 = ref.theta_q16,
-            .omega_ref_q8 = ref.omega_q8,
-            .alpha_ref_q4 = ref.alpha_q4,
-            .theta_meas_counts = counts,
-            .omega_est_q8 = tel->omega_est_q8,
-        };
+        pipe_input(p, counts);
         mcq_ctrl_out_t out;
         switch (p->ctrl_mode) {
         case MC_CTRL_ROBUST:
-            out = mcq_rsmc_step(&p->rsmc, &in);
+            out = mcq_rsmc_step(&p->rsmc, &p->law_in);
             break;
         case MC_CTRL_PID:
-            out = mcq_pid_step(&p->pid, &in);
+            out = mcq_pid_step(&p->pid, &p->law_in);
             break;
         case MC_CTRL_PAPER:
         default:
-            out = mcq_smc_step(&p->smc, &in);
+            out = mcq_smc_step(&p->smc, &p->law_in);
             break;
         }
         tel->u_cmd_q24 = out.u_q24;

@@ -52,6 +52,7 @@ typedef struct {
     int64_t urad_per_count_q32;     /* telemetry: 2 pi 1e6 / cpr, Q32 */
     int64_t e4_per_count_q32;       /* telemetry: 2 pi 1e4 / cpr, Q32 */
     mcq_pipe_tel_t tel;
+    mcq_ctrl_in_t law_in;   /* this tick's input to the law: here, not on the tick's stack */
 } mcq_pipe_t;
 
 /* As mc_pipe.h, on the scaled-integer configuration. */

@@ -11,7 +11,8 @@
 #             script enforces)
 # Budgets (tools/fw_budget.py): flash <= 32 KiB, RAM <= 8 KiB (incl. the
 # reserved main stack), tick stack <= 512 B incl. the exception frame
-# (stm32f4: <= 384 B, issue 10: nothing is built in the tick), and no heap
+# (stm32f4: <= 384 B, issue 10: nothing is built in the tick; cortex-m0:
+# <= 448 B, issue 10: 64 B of margin under the 512 B stack), and no heap
 # or stdio symbol linked.
 set -euo pipefail
 cd "$(dirname "$0")/../.."
@@ -94,7 +95,8 @@ status=0
     "${prune[@]}" || status=1
 /usr/bin/python3 tools/fw_budget.py --elf build/cortex-m0/bin/mc_template.elf \
     --build-dir build/cortex-m0 --root hal_template_tick_irq_handler \
-    --indirect hal_template_tick_irq_handler=mc_app_can_tick --frame 36 "${prune[@]}" || status=1
+    --indirect hal_template_tick_irq_handler=mc_app_can_tick --frame 36 --stack-max 448 \
+    "${prune[@]}" || status=1
 # The Cortex-M0 image (fixed arithmetic, CAN service and parameter store
 # included) links no floating-point helper at all: the CAN values are
 # checked and converted from their IEEE-754 bits in integers.
