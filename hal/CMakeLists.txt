@@ -25,6 +25,18 @@ else()
     message(FATAL_ERROR "unknown MC_PORT '${MC_PORT}'")
 endif()
 
+# What every port shares (hal/common): the CAN acceptance rules of hal.h
+# (hal_common, which hal_api brings along) and the MCU ports' CAN boot
+# frame (hal_bringup.h; hal_boot_frame, linked by the ports that send it
+# and by host tests). Pure code, built beside every port.
+add_library(hal_common STATIC common/hal_can_rules.c)
+target_include_directories(hal_common PRIVATE include)
+target_compile_options(hal_common PRIVATE ${MC_FW_WARNINGS})
+target_link_libraries(hal_api INTERFACE hal_common)
+add_library(hal_boot_frame STATIC common/hal_boot_frame.c)
+target_link_libraries(hal_boot_frame PUBLIC hal_api)
+target_compile_options(hal_boot_frame PRIVATE ${MC_FW_WARNINGS})
+
 # HIL-over-CAN port (hal/can_hil): portable, so it is built beside the
 # selected port; the host virtual drive links it instead of hal_port.
 # Its two frames are the port's own (hal_can_hil_frame.h): a pure codec the

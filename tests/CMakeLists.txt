@@ -44,4 +44,10 @@ add_subdirectory(bringup)
 add_test(NAME license.spdx
          COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tools/spdx_check.py ${PROJECT_SOURCE_DIR})
 set_tests_properties(license.spdx PROPERTIES LABELS "license")
+# The folders' arrows (tools/arrows.py): hal/ includes and links nothing from
+# firmware/can, firmware/app, host_sim; firmware/core nothing outside itself.
+add_test(NAME arch.arrows
+         COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tools/arrows.py --self-test
+                 ${PROJECT_SOURCE_DIR})
+set_tests_properties(arch.arrows PROPERTIES LABELS "arch")
 add_subdirectory(abuse)

@@ -133,7 +133,9 @@ static void apply_service(mc_app_can_t *ac)
     const uint32_t node = fixed_param(ac, MC_CAN_P_NODE_ID);
     if (node != ac->node) {
         ac->node = node;
-        (void)hal_can_set_node_filter(node); /* 1..15 by the schema range */
+        hal_can_rule_t rules[MC_CAN_NODE_RULES];
+        mc_can_node_rules(node, rules); /* node 1..15 by the schema range */
+        (void)hal_can_set_filter(rules, MC_CAN_NODE_RULES);
     }
     ac->tel_div = tel_div_for(fixed_param(ac, MC_CAN_P_TEL_RATE));
     ac->pos_limit_urad = (int32_t)fixed_param(ac, MC_CAN_P_POS_LIMIT);
@@ -205,6 +207,8 @@ mc_status_t mc_app_can_init(mc_app_can_t *ac, mc_drive_t *drive, const mc_drive_
         return st;
     }
     ac->hb_count = MC_APP_CAN_HB_PERIOD_TICKS; /* first heartbeat at once */
+    /* The urgent class before the filter opens (hal.h). */
+    hal_can_set_urgent(mc_can_id_is_urgent);
     apply_service(ac); /* node, receive filter, timeout, position window */
     /* The position window into the running kernel (not the tick: set-up). */
     const mc_sup_limits_t lim = drive->lim;

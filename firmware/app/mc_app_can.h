@@ -7,7 +7,7 @@
  *     1. takes at most MC_APP_CAN_RX_PER_TICK frames from hal_can_recv and
  *        dispatches them (mc_app_can_handle_frame); the bound is above what
  *        a 1 Mbit/s bus can carry in 1 ms, so the queue never grows while
- *        the tick runs, and the port's filter (hal_can_set_node_filter)
+ *        the tick runs, and the port's filter (hal_can_set_filter)
  *        keeps other nodes' traffic out of the queue altogether,
  *     2. runs mc_drive_tick, whose supervisor checks every fault, the
  *        command timeout included (cmd_timeout; any accepted frame counts

@@ -24,6 +24,31 @@
 #include "mc_app_can.h"
 #include "mc_drive.h"
 
+/* The heartbeat's state as the port's LED shows it (hal_bringup.h). */
+static hal_show_t mc_main_show(mc_can_state_t st)
+{
+    hal_show_t s;
+    switch (st) {
+    case MC_CAN_STATE_ENABLED:
+        s = HAL_SHOW_ENABLED;
+        break;
+    case MC_CAN_STATE_READY:
+        s = HAL_SHOW_READY;
+        break;
+    case MC_CAN_STATE_RAMPING:
+        s = HAL_SHOW_RAMPING;
+        break;
+    case MC_CAN_STATE_FAULT:
+        s = HAL_SHOW_FAULT;
+        break;
+    case MC_CAN_STATE_DISABLED:
+    default:
+        s = HAL_SHOW_DISABLED;
+        break;
+    }
+    return s;
+}
+
 static void mc_main_halt(void)
 {
     hal_amp_enable(false);
@@ -55,7 +80,7 @@ int main(void)
         /* Requests come from the tick; a WFI wakes on every tick, so the
          * work starts within 1 ms. The tick never builds or writes flash. */
         mc_app_can_background(&mc_main_can);
-        hal_show_state((uint32_t)mc_main_can.state);
+        hal_show_state(mc_main_show(mc_main_can.state));
         hal_idle();
     }
 }

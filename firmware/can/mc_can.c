@@ -135,9 +135,17 @@ bool mc_can_rx_for_node(uint32_t node, uint32_t id)
     return (node >= 1u) && (node <= MC_CAN_NODE_MASK) && (mc_can_id_node(id) == node);
 }
 
-bool mc_can_is_urgent(uint32_t msg)
+void mc_can_node_rules(uint32_t node, hal_can_rule_t rules[MC_CAN_NODE_RULES])
 {
-    switch (msg) {
+    rules[0].id = (uint16_t)(node & MC_CAN_NODE_MASK);
+    rules[0].mask = (uint16_t)MC_CAN_NODE_MASK;
+    rules[1].id = (uint16_t)mc_can_id(MC_CAN_MSG_DISABLE, MC_CAN_NODE_BROADCAST);
+    rules[1].mask = 0x7FFu;
+}
+
+bool mc_can_id_is_urgent(uint32_t id)
+{
+    switch (mc_can_id_msg(id)) {
     case MC_CAN_MSG_DISABLE:
     case MC_CAN_MSG_ENABLE:
     case MC_CAN_MSG_CLEAR_FAULT:
@@ -368,19 +376,6 @@ void mc_can_enc_heartbeat(hal_can_frame_t *f, uint32_t node, const mc_can_heartb
     f->data[3] = h->last_error;
     put_u16(&f->data[4], h->rx_errors);
     put_u16(&f->data[6], h->rx_ok);
-}
-
-void mc_can_enc_boot(hal_can_frame_t *f, uint32_t node, const mc_can_boot_t *b)
-{
-    frame_init(f, MC_CAN_MSG_BOOT, node, 8u);
-    f->data[0] = b->fw_major;
-    f->data[1] = b->fw_minor;
-    f->data[2] = b->fw_patch;
-    f->data[3] = (uint8_t)((b->reset_cause & 0x0Fu) | (uint8_t)((b->clk_src & 0x03u) << 4) |
-                           (uint8_t)((b->dac_ok & 0x01u) << 6));
-    f->data[4] = b->init_fail;
-    f->data[5] = (uint8_t)(b->param_src & 0x0Fu);
-    put_u16(&f->data[6], b->dac_ctrl);
 }
 
 void mc_can_enc_dac_test(hal_can_frame_t *f, uint32_t node, int16_t out_mv)

@@ -26,6 +26,7 @@
 #include <stdbool.h>
 #include <stdint.h>
 #include "hal.h"
+#include "hal_bringup.h"
 #include "mc_config_schema.h"
 #include "mc_supsm.h"
 
@@ -161,10 +162,18 @@ static inline uint32_t mc_can_id_node(uint32_t id)
  * code: an unknown code is answered with an error), or the broadcast
  * `disable`. Everything else (other nodes, remote/extended ids) is foreign. */
 bool mc_can_rx_for_node(uint32_t node, uint32_t id);
-/* Commands that change the drive's state: disable, enable, clear_fault,
- * move, param_set, save, dac_test. Ports queue them apart from the streaming ones
- * (setpoint, host_heartbeat, param_get) so a stream never crowds them out. */
-bool mc_can_is_urgent(uint32_t msg);
+/* The same as acceptance rules for the port's filter (hal_can_set_filter):
+ * rules[0] (id & 0x00F) == node, rules[1] exactly the broadcast disable.
+ * A frame passes them (hal_can_rule_match) exactly when
+ * mc_can_rx_for_node(node, id), for node 1..15 (tests/can). */
+#define MC_CAN_NODE_RULES 2u
+void mc_can_node_rules(uint32_t node, hal_can_rule_t rules[MC_CAN_NODE_RULES]);
+/* True for an id (any node) of the commands that change the drive's
+ * state: disable, enable, clear_fault, move, param_set, save, dac_test.
+ * The application hands it to the port (hal_can_set_urgent), which queues
+ * them apart from the streaming ones (setpoint, host_heartbeat, param_get)
+ * so a stream never crowds them out. Pure: runs in the receive interrupt. */
+bool mc_can_id_is_urgent(uint32_t id);
 
 /* Fixed data length of a message code; -1 for a code we do not define. */
 int mc_can_msg_dlc(uint32_t msg);
@@ -206,23 +215,14 @@ typedef struct {
 } mc_can_tel_t;
 /* Boot frame of an MCU port (hal/stm32f4: docs/bringup.md): sent once the
  * parameters are loaded, repeated every 10 s, and every 5 s while init
- * failed. Codes: reset_cause and clk_src as the port's F4_RESET_* and
- * F4_CLK_* (DBC value tables); init_fail a bit mask (1 clock, 2 DAC,
- * 4 CAN); param_src an mc_can_psrc_t or MC_CAN_BOOT_PSRC_NONE. */
-/* MISRA-DEV-05: used by the MCU ports' boot frame only (rule 2.5). */
-// cppcheck-suppress misra-c2012-2.5
-#define MC_CAN_BOOT_PSRC_NONE 15u
-typedef struct {
-    uint8_t fw_major;
-    uint8_t fw_minor;
-    uint8_t fw_patch;
-    uint8_t reset_cause;    /* 4 bits */
-    uint8_t clk_src;        /* 2 bits */
-    uint8_t dac_ok;         /* 1 bit: DAC control register read back as written */
-    uint8_t init_fail;
-    uint8_t param_src;      /* 4 bits */
-    uint16_t dac_ctrl;      /* control register as read back (11 bits) */
-} mc_can_boot_t;
+ * failed. The frame is the port's, sent before (or without) the drive:
+ * its layout and encoder are the HAL's (hal_bringup.h,
+ * hal_boot_frame_encode); the protocol reserves MC_CAN_MSG_BOOT for it
+ * and decodes it (mc_can_dec_boot) for the host tools. Codes: reset_cause
+ * and clk_src as the port's F4_RESET_* and F4_CLK_* (DBC value tables);
+ * init_fail a bit mask (1 clock, 2 DAC, 4 CAN); param_src an
+ * mc_can_psrc_t or HAL_BOOT_PSRC_NONE. */
+typedef hal_boot_info_t mc_can_boot_t;
 /* HIL_ENC / HIL_DAC are the HIL port's frames: their codec is
  * hal/can_hil/hal_can_hil_frame.h (tests/can checks codes and DLCs agree). */
 
@@ -245,7 +245,6 @@ void mc_can_enc_heartbeat(hal_can_frame_t *f, uint32_t node, const mc_can_heartb
 void mc_can_enc_bus_status(hal_can_frame_t *f, uint32_t node, const mc_can_bus_status_t *b);
 /* Telemetry takes three frames: out[0] TEL_REF, out[1] TEL_MEAS, out[2] TEL_EST. */
 void mc_can_enc_tel(hal_can_frame_t out[3], uint32_t node, const mc_can_tel_t *t);
-void mc_can_enc_boot(hal_can_frame_t *f, uint32_t node, const mc_can_boot_t *b);
 void mc_can_enc_dac_test(hal_can_frame_t *f, uint32_t node, int16_t out_mv);
 
 /* Decoders: MC_CAN_ERR_NONE, or MC_CAN_ERR_DLC when f->dlc is not the

@@ -74,17 +74,49 @@ typedef struct {
  * full, HAL_ERR_PARAM for an id above 0x7FF or a dlc above 8. */
 hal_status_t hal_can_send(const hal_can_frame_t *frame);
 
+/* One acceptance rule over 11-bit identifiers, plain numbers the
+ * application chooses (the HAL knows no protocol): a frame passes when
+ * (frame id & mask) == (id & mask); a mask bit 1 means "must match". Only
+ * classic data frames with standard ids are ever received. */
+typedef struct {
+    uint16_t id;            /* 0..0x7FF; bits outside the mask are ignored */
+    uint16_t mask;          /* 0..0x7FF */
+} hal_can_rule_t;
+
+/* Rules every port takes in hal_can_set_filter (bxCAN: one filter bank in
+ * dual 16-bit mask mode holds two). */
+#define HAL_CAN_FILTER_MAX 2u
+
+/* The application's class of a received identifier: true for the frames
+ * a port with two receive queues hands out first (hal_can_set_urgent).
+ * Runs in the port's receive interrupt: pure and bounded, no HAL call. */
+typedef bool (*hal_can_urgent_fn_t)(uint32_t id);
+
 /* Pop the oldest received frame into *frame; false when none is waiting.
- * A port may hand out the drive's urgent commands (mc_can_is_urgent) ahead
- * of frames that came earlier (bxCAN: a separate ring). */
+ * A port may hand out the frames the application calls urgent
+ * (hal_can_set_urgent) ahead of frames that came earlier (bxCAN: a
+ * separate ring). */
 bool hal_can_recv(hal_can_frame_t *frame);
 
-/* Receive only what drive `node` must see: ids (id & 0x00F) == node and the
- * broadcast id of `disable` (docs/can.md "Receive path"). Ports with
- * acceptance filters program them (bxCAN: one bank); the others return
- * HAL_OK and leave the check to the CAN service. HAL_ERR_PARAM for a node
- * outside 1..15. */
-hal_status_t hal_can_set_node_filter(uint32_t node);
+/* Receive only frames that pass one of rules[0..n-1]; n = 0 receives
+ * nothing. Ports with acceptance filters program them (bxCAN: bank 0, so
+ * other traffic costs no CPU); the others return HAL_OK and leave the
+ * check to the application. HAL_ERR_PARAM, and nothing changed, for
+ * rules == NULL with n > 0, n > HAL_CAN_FILTER_MAX, or an id or mask above
+ * 0x7FF. */
+hal_status_t hal_can_set_filter(const hal_can_rule_t *rules, uint32_t n);
+
+/* Frames whose id is_urgent(id) calls urgent are handed out first by a
+ * port with two receive queues, so a stream can never push out a command;
+ * NULL (the state after hal_init): nothing is urgent. Set it before
+ * hal_can_set_filter opens reception (the receive interrupt reads it, no
+ * lock). Ports with one queue ignore it. */
+void hal_can_set_urgent(hal_can_urgent_fn_t is_urgent);
+
+/* Validity of a rule table for hal_can_set_filter (id and mask within 11
+ * bits, rules != NULL when n > 0, n <= max): what every port checks
+ * (hal/common/hal_can_rules.c, linked with hal_api). */
+bool hal_can_rules_ok(const hal_can_rule_t *rules, uint32_t n, uint32_t max);
 
 /* Received frames the port had to drop (receive queue full, hardware
  * overrun, unsupported frame), running count since hal_init. */

@@ -11,8 +11,9 @@ add_library(hal_port STATIC ${STM32F4_PORT_SOURCES} vectors_stm32f446.c)
 # Cold: the parameter store runs on SAVE and at boot only (firmware/CMakeLists.txt).
 set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/flash_store.c PROPERTIES COMPILE_OPTIONS "-Os")
 target_include_directories(hal_port PUBLIC . PRIVATE ${PROJECT_SOURCE_DIR}/hal/cortex_m)
-# mc_can: the boot frame (mc_can_enc_boot) of the boot report.
-target_link_libraries(hal_port PUBLIC hal_api mc_can)
+# hal_boot_frame: the boot frame of the boot report (hal/ includes nothing
+# from firmware/can: tests/arrows).
+target_link_libraries(hal_port PUBLIC hal_api hal_boot_frame)
 target_compile_options(hal_port PRIVATE ${MC_FW_WARNINGS})
 target_compile_definitions(hal_port PRIVATE ${MC_FW_VERSION_DEFS})
 

@@ -15,17 +15,18 @@
  * the usual recommendation is 75-80 %, not the 87.5 % of slower rates.
  * On the HSI without PLL (16 MHz, init failed: boot report only): BRP + 1
  * = 1, 16 tq = 1 + 12 + 3, 81 %.
- * Receive: filter bank 0 in dual 16-bit mask mode (hal_can_set_node_filter;
- * inactive, i.e. nothing received, until the service sets its node) into
- * FIFO 0: filter 1 passes (id & 0x00F) == node, filter 2 exactly the
- * broadcast disable 0x010; both require RTR = 0 and IDE = 0, so remote and
- * extended frames never reach the FIFO. Other nodes' traffic costs no CPU.
- * The FIFO 0 interrupt (priority 4, below the tick) moves frames into two
- * rings that hal_can_recv pops, urgent first: the drive's state commands
- * (mc_can_is_urgent: disable, enable, clear_fault, move, param_set, save,
- * dac_test)
- * into an 8-frame ring, the streams (setpoint, host heartbeat, param_get)
- * into a 32-frame one, so a setpoint stream can never push out a disable.
+ * Receive: filter bank 0 in dual 16-bit mask mode (hal_can_set_filter;
+ * inactive, i.e. nothing received, until the application sets its rules)
+ * into FIFO 0: one rule per 16-bit filter (the drive's: (id & 0x00F) ==
+ * node, and exactly the broadcast disable 0x010); both require RTR = 0 and
+ * IDE = 0, so remote and extended frames never reach the FIFO. Other
+ * nodes' traffic costs no CPU. The FIFO 0 interrupt (priority 4, below the
+ * tick) moves frames into two rings that hal_can_recv pops, urgent first:
+ * the frames the application calls urgent (hal_can_set_urgent; the
+ * drive's state commands: disable, enable, clear_fault, move,
+ * param_set, save, dac_test) into an 8-frame ring, the others (setpoint,
+ * host heartbeat, param_get) into a 32-frame one, so a setpoint stream can
+ * never push out a disable.
  * One producer (the ISR) and one consumer (whoever calls hal_can_recv: tick
  * or main loop, not both), so head/tail need no lock. A full ring or a
  * hardware overrun is counted (hal_can_rx_dropped).
@@ -35,7 +36,6 @@
 #include <stddef.h>
 
 #include "hal.h"
-#include "mc_can.h"
 #include "hal_stm32f4.h"
 #include "nucleo_f446re.h"
 #include "stm32f4_gpio.h"
@@ -52,6 +52,7 @@ typedef struct {
     volatile uint8_t u_head;     /* urgent ring, same roles */
     volatile uint8_t u_tail;
     volatile uint32_t dropped;   /* ring full, unsupported frame or FIFO overrun */
+    volatile hal_can_urgent_fn_t is_urgent; /* the application's class (hal_can_set_urgent) */
 } bxcan_state_t;
 
 static bxcan_state_t bxcan;
@@ -113,27 +114,43 @@ bool bxcan_init(uint32_t pclk1_hz)
 #define FILT16_IDE ((uint32_t)1u << 3)
 #define FILT16_HI_POS 16u   /* mask mode: FxRy = mask[31:16] | id[15:0] */
 
-hal_status_t hal_can_set_node_filter(uint32_t node)
+hal_status_t hal_can_set_filter(const hal_can_rule_t *rules, uint32_t n)
 {
-    if ((node < 1u) || (node > MC_CAN_NODE_MASK)) {
+    /* The checks of hal_can_rules_ok, folded into the loop (smaller). */
+    if ((n > HAL_CAN_FILTER_MAX) || ((n > 0u) && (rules == NULL))) {
         return HAL_ERR_PARAM;
     }
-    const uint32_t own_id = node << FILT16_STID_POS;
-    const uint32_t own_mask = (MC_CAN_NODE_MASK << FILT16_STID_POS) | FILT16_RTR | FILT16_IDE;
-    const uint32_t bc_id = mc_can_id(MC_CAN_MSG_DISABLE, MC_CAN_NODE_BROADCAST) << FILT16_STID_POS;
-    const uint32_t bc_mask = (0x7FFu << FILT16_STID_POS) | FILT16_RTR | FILT16_IDE;
+    /* Mask mode, per 16-bit filter: mask[15:0] above id[15:0]. RTR and IDE
+     * are in the mask and 0 in the id: data frames with standard ids only.
+     * One rule fills both filters (the same rule twice). */
+    uint32_t fr[HAL_CAN_FILTER_MAX] = {0u, 0u};
+    for (uint32_t i = 0u; (i < HAL_CAN_FILTER_MAX) && (n > 0u); ++i) {
+        const hal_can_rule_t *r = &rules[(i < n) ? i : 0u];
+        if ((r->id > 0x7FFu) || (r->mask > 0x7FFu)) {
+            return HAL_ERR_PARAM; /* nothing written yet */
+        }
+        const uint32_t mask = ((uint32_t)r->mask << FILT16_STID_POS) | FILT16_RTR | FILT16_IDE;
+        fr[i] = (mask << FILT16_HI_POS) | ((uint32_t)r->id << FILT16_STID_POS);
+    }
     /* Bank registers may change only with FINIT set and the bank inactive
      * (RM0390 bxCAN "Filter bank scale and mode configuration"). */
     CAN_FMR |= CAN_FMR_FINIT;
     CAN_FA1R &= ~1u;
-    CAN_FS1R &= ~1u;  /* bank 0: dual 16-bit scale (FSC0 = 0) */
-    CAN_FM1R &= ~1u;  /* identifier mask mode (FBM0 = 0) */
-    CAN_FFA1R &= ~1u; /* to FIFO 0 (FFA0 = 0) */
-    CAN_F0R1 = (own_mask << FILT16_HI_POS) | own_id;
-    CAN_F0R2 = (bc_mask << FILT16_HI_POS) | bc_id;
-    CAN_FA1R |= 1u;   /* FACT0 */
+    if (n > 0u) {
+        CAN_FS1R &= ~1u;  /* bank 0: dual 16-bit scale (FSC0 = 0) */
+        CAN_FM1R &= ~1u;  /* identifier mask mode (FBM0 = 0) */
+        CAN_FFA1R &= ~1u; /* to FIFO 0 (FFA0 = 0) */
+        CAN_F0R1 = fr[0];
+        CAN_F0R2 = fr[1];
+        CAN_FA1R |= 1u;   /* FACT0 */
+    }
     CAN_FMR &= ~CAN_FMR_FINIT;
     return HAL_OK;
+}
+
+void hal_can_set_urgent(hal_can_urgent_fn_t is_urgent)
+{
+    bxcan.is_urgent = is_urgent;
 }
 
 uint32_t hal_can_rx_dropped(void)
@@ -193,7 +210,8 @@ void CAN1_RX0_IRQHandler(void)
         const uint32_t hi = CAN_RDH0R;
         CAN_RF0R = CAN_RF0R_RFOM0; /* release the FIFO slot */
         const uint32_t id = rir >> CAN_RIR_STID_POS;
-        const bool urgent = mc_can_is_urgent(mc_can_id_msg(id));
+        const hal_can_urgent_fn_t is_urgent = bxcan.is_urgent;
+        const bool urgent = (is_urgent != NULL) && is_urgent(id);
         const uint8_t h = urgent ? bxcan.u_head : bxcan.head;
         const uint8_t next = urgent ? (uint8_t)((h + 1u) & (CAN_RX_URGENT - 1u))
                                     : (uint8_t)((h + 1u) & (CAN_RX_RING - 1u));

@@ -28,7 +28,6 @@
 #include "hal.h"
 #include "hal_bringup.h"
 #include "hal_main.h"
-#include "mc_can.h"
 #include "hal_stm32f4.h"
 #include "nucleo_f446re.h"
 #include "stm32f4_gpio.h"
@@ -63,7 +62,7 @@ typedef struct {
     uint16_t dac_test_code;
     uint32_t dac_test_ms;   /* ms since the test code was set */
     uint32_t enc_zero;  /* CNT at hal_init, so counts start at 0 */
-    volatile uint32_t led_state;  /* mc_can_state_t from hal_show_state */
+    volatile hal_show_t led_state;  /* from hal_show_state */
     uint32_t ms;        /* TIM6 interrupts since the tick timer started */
     bool can_up;
     bool reported;      /* hal_boot_report ran: node and psrc are valid */
@@ -414,19 +413,19 @@ static void boot_frame_send(void)
         return;
     }
     const f4_boot_t *b = &hal_f4.boot;
-    const mc_can_boot_t m = {
+    const hal_boot_info_t m = {
         .fw_major = (uint8_t)MC_FW_VERSION_MAJOR,
         .fw_minor = (uint8_t)MC_FW_VERSION_MINOR,
         .fw_patch = (uint8_t)MC_FW_VERSION_PATCH,
         .reset_cause = b->reset_cause,
         .clk_src = b->clk_src,
         .init_fail = b->init_fail,
-        .param_src = hal_f4.reported ? (uint8_t)hal_f4.param_src : (uint8_t)MC_CAN_BOOT_PSRC_NONE,
+        .param_src = hal_f4.reported ? (uint8_t)hal_f4.param_src : (uint8_t)HAL_BOOT_PSRC_NONE,
         .dac_ok = b->dac_ok ? 1u : 0u,
         .dac_ctrl = (uint16_t)(b->dac_readback & AD5761R_CTRL_MASK),
     };
     hal_can_frame_t f;
-    mc_can_enc_boot(&f, hal_f4.reported ? hal_f4.node : MC_CAN_NODE_DEFAULT, &m);
+    hal_boot_frame_encode(&f, hal_f4.reported ? hal_f4.node : HAL_BOOT_NODE_DEFAULT, &m);
     (void)hal_can_send(&f);
 }
 
@@ -453,7 +452,7 @@ void hal_boot_report(uint32_t node, uint32_t param_src)
 
 /* MISRA-DEV-07: hal_bringup.h, implemented by this port only (rule 8.6). */
 // cppcheck-suppress misra-c2012-8.6
-void hal_show_state(uint32_t state)
+void hal_show_state(hal_show_t state)
 {
     hal_f4.led_state = state;
 }
@@ -481,17 +480,17 @@ static bool led_on(uint32_t ms)
         on = (t < (n * 400u)) && ((t % 400u) < 200u);
     } else {
         switch (hal_f4.led_state) {
-        case MC_CAN_STATE_ENABLED:
+        case HAL_SHOW_ENABLED:
             on = true;
             break;
-        case MC_CAN_STATE_READY:
+        case HAL_SHOW_READY:
             on = (ms % 250u) < 125u;
             break;
-        case MC_CAN_STATE_RAMPING:
-        case MC_CAN_STATE_FAULT:
+        case HAL_SHOW_RAMPING:
+        case HAL_SHOW_FAULT:
             on = (ms % 100u) < 50u;
             break;
-        case MC_CAN_STATE_DISABLED:
+        case HAL_SHOW_DISABLED:
         default:
             on = (ms % 2000u) < 1000u;
             break;

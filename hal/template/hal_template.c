@@ -85,7 +85,7 @@ void hal_boot_report(uint32_t node, uint32_t param_src)
     (void)param_src;
 }
 
-void hal_show_state(uint32_t state)
+void hal_show_state(hal_show_t state)
 {
     /* A real port shows the drive state on a LED. */
     (void)state;
@@ -187,11 +187,21 @@ const hal_store_t *hal_param_store(void)
     return &tpl_store;
 }
 
-hal_status_t hal_can_set_node_filter(uint32_t node)
+hal_status_t hal_can_set_filter(const hal_can_rule_t *rules, uint32_t n)
 {
-    /* Program the acceptance filters: (id & 0x00F) == node, and the
-     * broadcast disable id (hal.h). */
-    return ((node >= 1u) && (node <= 15u)) ? HAL_OK : HAL_ERR_PARAM;
+    /* Program the acceptance filters, one per rule (hal.h; the drive
+     * passes two: its node and the broadcast disable); n = 0 closes them.
+     * A controller with fewer filters than HAL_CAN_FILTER_MAX accepts more
+     * and leaves the rest to the application. */
+    return hal_can_rules_ok(rules, n, HAL_CAN_FILTER_MAX) ? HAL_OK : HAL_ERR_PARAM;
+}
+
+void hal_can_set_urgent(hal_can_urgent_fn_t is_urgent)
+{
+    /* Keep it if the receive path has a second queue for urgent frames
+     * (called from the receive interrupt, as hal/stm32f4/bxcan.c); with
+     * one queue there is nothing to do. */
+    (void)is_urgent;
 }
 
 uint32_t hal_can_rx_dropped(void)

@@ -62,8 +62,8 @@ void mc_tp_close(mc_tp_t *tp);
  * filters added (none added: all frames). Returns -1 when full. */
 int mc_tp_add_filter(mc_tp_t *tp, uint32_t id, uint32_t mask);
 
-/* Replace the filters by what drive `node` must receive (hal.h
- * hal_can_set_node_filter): (id & 0x00F) == node, and the broadcast
+/* Replace the filters by what drive `node` must receive (mc_can.h
+ * mc_can_node_rules, hal.h hal_can_set_filter): (id & 0x00F) == node, and the broadcast
  * disable 0x010. 0, or -1 for a node outside 1..15 or a kernel error. */
 int mc_tp_filter_node(mc_tp_t *tp, uint32_t node);
 

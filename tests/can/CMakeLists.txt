@@ -1,11 +1,11 @@
 # SPDX-License-Identifier: MIT
 # CAN protocol, parameter record and the application's CAN service.
-mc_add_cmocka_test(test_mc_can SOURCES test_mc_can.c LIBS mc_can LABELS can)
+mc_add_cmocka_test(test_mc_can SOURCES test_mc_can.c LIBS mc_can hal_boot_frame LABELS can)
 mc_add_cmocka_test(test_mc_app_can SOURCES test_mc_app_can.c LIBS mc_app_can hal_port LABELS can)
 mc_add_cmocka_test(test_hal_can_hil SOURCES test_hal_can_hil.c LIBS hal_port_can_hil mc_can LABELS can)
 
 add_executable(mc_can_dump mc_can_dump.c)
-target_link_libraries(mc_can_dump PRIVATE mc_can hal_can_hil_frame)
+target_link_libraries(mc_can_dump PRIVATE mc_can hal_can_hil_frame hal_boot_frame)
 target_compile_options(mc_can_dump PRIVATE ${MC_WARNINGS})
 
 # Transports: the loopback bus always; SocketCAN on vcan0 skips (exit 77)

@@ -75,8 +75,9 @@ int main(void)
     const mc_can_heartbeat_t hb = {3u, 0x0241u, 2u, 6u, 300u, 65535u};
     mc_can_enc_heartbeat(&f, 3u, &hb);
     frame("heartbeat", &f, 0);
-    const mc_can_boot_t bt = {0u, 1u, 2u, 5u, 1u, 1u, 2u, 15u, 0x268u};
-    mc_can_enc_boot(&f, 3u, &bt);
+    /* The boot frame's encoder is the HAL's (hal_bringup.h). */
+    const hal_boot_info_t bt = {0u, 1u, 2u, 5u, 1u, 1u, 2u, 15u, 0x268u};
+    hal_boot_frame_encode(&f, 3u, &bt);
     frame("boot", &f, 0);
     mc_can_enc_dac_test(&f, 3u, -2500);
     frame("dac_test", &f, 0);

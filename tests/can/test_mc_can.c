@@ -223,6 +223,70 @@ static void test_every_decoder_checks_dlc_exactly(void **state)
     }
 }
 
+/* The port-facing side of the protocol: what the application hands a port
+ * as plain numbers (hal.h, hal_bringup.h) says what mc_can says. */
+static bool rules_pass(const hal_can_rule_t *r, uint32_t n, uint32_t id)
+{
+    /* hal.h: (frame id & mask) == (id & mask) for one of the rules. */
+    for (uint32_t i = 0u; i < n; ++i) {
+        if ((id & r[i].mask) == ((uint32_t)r[i].id & r[i].mask)) {
+            return true;
+        }
+    }
+    return false;
+}
+
+static void test_port_side_agrees(void **state)
+{
+    (void)state;
+    /* The filter rules pass exactly the frames the drive takes, every node. */
+    for (uint32_t node = 1u; node <= 15u; ++node) {
+        hal_can_rule_t r[MC_CAN_NODE_RULES];
+        mc_can_node_rules(node, r);
+        for (uint32_t k = 0u; k < MC_CAN_NODE_RULES; ++k) {
+            assert_true((r[k].id <= 0x7FFu) && (r[k].mask <= 0x7FFu));
+        }
+        assert_true(MC_CAN_NODE_RULES <= HAL_CAN_FILTER_MAX);
+        for (uint32_t id = 0u; id <= 0x7FFu; ++id) {
+            assert_int_equal(rules_pass(r, MC_CAN_NODE_RULES, id), mc_can_rx_for_node(node, id));
+        }
+    }
+    /* Urgent: the seven state commands, for any node, nothing else. */
+    static const uint32_t urgent[] = {MC_CAN_MSG_DISABLE, MC_CAN_MSG_ENABLE,
+                                      MC_CAN_MSG_CLEAR_FAULT, MC_CAN_MSG_MOVE,
+                                      MC_CAN_MSG_PARAM_SET, MC_CAN_MSG_SAVE,
+                                      MC_CAN_MSG_DAC_TEST};
+    for (uint32_t id = 0u; id <= 0x7FFu; ++id) {
+        bool want = false;
+        for (uint32_t k = 0u; k < 7u; ++k) {
+            want = want || (mc_can_id_msg(id) == urgent[k]);
+        }
+        assert_int_equal(mc_can_id_is_urgent(id), want);
+    }
+    /* The boot frame: the HAL's codes are the protocol's, and the HAL's
+     * encoder decodes to the same fields (every field at its widest). */
+    assert_int_equal(HAL_BOOT_MSG, (uint32_t)MC_CAN_MSG_BOOT);
+    assert_int_equal(HAL_BOOT_DLC, (uint32_t)mc_can_msg_dlc(MC_CAN_MSG_BOOT));
+    assert_int_equal(HAL_BOOT_NODE_DEFAULT, MC_CAN_NODE_DEFAULT);
+    assert_true(HAL_BOOT_PSRC_NONE > (uint32_t)MC_CAN_PSRC_UNREADABLE);
+    assert_true(HAL_BOOT_PSRC_NONE <= 15u);
+    const hal_boot_info_t cases[] = {
+        {0u, 1u, 2u, 5u, 1u, 1u, 2u, 15u, 0x268u},
+        {255u, 255u, 255u, 15u, 3u, 1u, 7u, 4u, 0x7FFu},
+        {0u, 0u, 0u, 0u, 0u, 0u, 0u, 0u, 0u},
+    };
+    for (uint32_t c = 0u; c < 3u; ++c) {
+        hal_can_frame_t f;
+        memset(&f, 0xA5, sizeof f);
+        hal_boot_frame_encode(&f, 7u, &cases[c]);
+        assert_int_equal(f.id, mc_can_id(MC_CAN_MSG_BOOT, 7u));
+        mc_can_boot_t b;
+        memset(&b, 0, sizeof b);
+        assert_int_equal(mc_can_dec_boot(&f, &b), MC_CAN_ERR_NONE);
+        assert_memory_equal(&b, &cases[c], sizeof b);
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -235,6 +299,7 @@ int main(void)
         cmocka_unit_test(test_param_check),
         cmocka_unit_test(test_record),
         cmocka_unit_test(test_every_decoder_checks_dlc_exactly),
+        cmocka_unit_test(test_port_side_agrees),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

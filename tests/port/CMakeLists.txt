@@ -9,7 +9,7 @@ add_library(stm32f4_port_model STATIC
 target_include_directories(stm32f4_port_model PUBLIC ${STM32F4_DIR}
     ${PROJECT_SOURCE_DIR}/hal/cortex_m ${PROJECT_SOURCE_DIR}/hal/include)
 target_compile_definitions(stm32f4_port_model PUBLIC STM32F4_PORT_MODEL ${MC_FW_VERSION_DEFS})
-target_link_libraries(stm32f4_port_model PUBLIC mc_can)
+target_link_libraries(stm32f4_port_model PUBLIC hal_api hal_boot_frame)
 target_compile_options(stm32f4_port_model PRIVATE ${MC_FW_WARNINGS})
 mc_add_cmocka_test(test_port SOURCES test_port.c port_model.c
-    LIBS stm32f4_port_model LABELS port)
+    LIBS stm32f4_port_model mc_can LABELS port)

@@ -64,6 +64,13 @@ static uint32_t spi_rx;
 static uint32_t dac_in, dac_bits, dac_sdo, dac_readback_pending;
 static bool dac_bad_mode;
 static bool can_inak, can_slak;
+/* bxCAN receive FIFO 0: the mailbox words as RM0390 lays them out. */
+typedef struct {
+    uint32_t rir, rdtr, rdlr, rdhr;
+} can_rx_mb_t;
+static can_rx_mb_t can_rx[3];
+static uint32_t can_rx_n;
+static bool can_rx_ovr;
 
 void pm_fail(const char *file, int line, const char *cond, const char *fmt, ...)
 {
@@ -286,6 +293,72 @@ static void dispatch(void)
     }
 }
 
+/* ---- bxCAN acceptance (RM0390 "Identifier filtering", bank 0) ------------ */
+/* The frame as a 16-bit filter word: STID[10:0] 15:5, RTR 4, IDE 3,
+ * EXID[17:15] 2:0 (0 for a standard id). */
+static uint32_t can_word16(uint32_t id, bool rtr, bool ide)
+{
+    return ((id & 0x7FFu) << 5) | (rtr ? 0x10u : 0u) | (ide ? 0x08u : 0u);
+}
+
+/* The frame as a 32-bit filter word: STID 31:21, EXID 20:3, IDE 2, RTR 1. */
+static uint32_t can_word32(uint32_t id, bool rtr, bool ide)
+{
+    return ((id & 0x7FFu) << 21) | (ide ? 0x4u : 0u) | (rtr ? 0x2u : 0u);
+}
+
+static bool can_bank0_accepts(uint32_t id, bool rtr, bool ide)
+{
+    if (((pm_peek(CAN1_BASE + 0x200u) & 1u) != 0u) ||   /* FINIT: no reception */
+        ((pm_peek(CAN1_BASE + 0x21Cu) & 1u) == 0u) ||   /* FACT0 clear */
+        ((pm_peek(CAN1_BASE + 0x214u) & 1u) != 0u)) {   /* FFA0: FIFO 1 */
+        return false;
+    }
+    const bool scale32 = (pm_peek(CAN1_BASE + 0x20Cu) & 1u) != 0u;  /* FSC0 */
+    const bool list = (pm_peek(CAN1_BASE + 0x204u) & 1u) != 0u;     /* FBM0 */
+    const uint32_t r1 = pm_peek(CAN1_BASE + 0x240u);
+    const uint32_t r2 = pm_peek(CAN1_BASE + 0x244u);
+    if (scale32) {
+        const uint32_t w = can_word32(id, rtr, ide);
+        return list ? ((w == r1) || (w == r2)) : ((w & r2) == (r1 & r2));
+    }
+    const uint32_t w = can_word16(id, rtr, ide);
+    const uint32_t lo1 = r1 & 0xFFFFu, hi1 = r1 >> 16, lo2 = r2 & 0xFFFFu, hi2 = r2 >> 16;
+    if (list) {
+        return (w == lo1) || (w == hi1) || (w == lo2) || (w == hi2);
+    }
+    /* Mask mode: FxR1 = mask 0 (31:16) | id 0 (15:0), FxR2 likewise. */
+    return ((w & hi1) == (lo1 & hi1)) || ((w & hi2) == (lo2 & hi2));
+}
+
+bool pm_can_offer(uint32_t id, bool rtr, bool ide, uint8_t dlc, const uint8_t data[8])
+{
+    commit(); /* the driver's last register write first */
+    if (can_inak || !can_bank0_accepts(id, rtr, ide)) { /* offline in init mode */
+        return false;
+    }
+    can_rx_mb_t mb;
+    mb.rir = ((id & 0x7FFu) << 21) | (ide ? 0x4u : 0u) | (rtr ? 0x2u : 0u);
+    mb.rdtr = dlc & 0xFu;
+    mb.rdlr = (uint32_t)data[0] | ((uint32_t)data[1] << 8) | ((uint32_t)data[2] << 16) |
+              ((uint32_t)data[3] << 24);
+    mb.rdhr = (uint32_t)data[4] | ((uint32_t)data[5] << 8) | ((uint32_t)data[6] << 16) |
+              ((uint32_t)data[7] << 24);
+    if (can_rx_n == 3u) {
+        can_rx[2] = mb; /* RFLM = 0: the newest overwrites the last */
+        can_rx_ovr = true;
+    } else {
+        can_rx[can_rx_n++] = mb;
+    }
+    return true;
+}
+
+uint32_t pm_can_fifo0(void)
+{
+    commit();
+    return can_rx_n;
+}
+
 /* ---- reads ------------------------------------------------------------ */
 static bool is_flash_word(uint32_t a)
 {
@@ -352,6 +425,14 @@ static uint32_t read_value(uint32_t a)
         v = (can_inak ? CAN_MSR_INAK : 0u) | (can_slak ? CAN_MSR_SLAK : 0u);
     } else if (a == (CAN1_BASE + 0x008u)) {
         v = CAN_TSR_TME_ANY; /* frames leave at once */
+    } else if (a == (CAN1_BASE + 0x00Cu)) {
+        /* RF0R: FMP0 1:0, FULL0 3, FOVR0 4 */
+        v = can_rx_n | ((can_rx_n == 3u) ? 0x8u : 0u) | (can_rx_ovr ? CAN_RF0R_FOVR0 : 0u);
+    } else if ((a >= (CAN1_BASE + 0x1B0u)) && (a <= (CAN1_BASE + 0x1BCu))) {
+        /* Receive FIFO 0 mailbox: the oldest frame (undefined when empty: 0). */
+        const can_rx_mb_t *mb = &can_rx[0];
+        const uint32_t w[4] = {mb->rir, mb->rdtr, mb->rdlr, mb->rdhr};
+        v = (can_rx_n > 0u) ? w[(a - (CAN1_BASE + 0x1B0u)) / 4u] : 0u;
     } else if (a == (TIM5_BASE + 0x24u)) {
         const uint64_t psc = pm_peek(TIM5_BASE + 0x28u) + 1u;
         const uint64_t f = timclk1_hz();
@@ -602,6 +683,16 @@ static void do_write(uint32_t a, uint32_t before, uint32_t v)
             pm->text[pm->n_text++] = (char)(v & 0xFFu);
             pm->text[pm->n_text] = '\0';
         }
+    } else if (a == (CAN1_BASE + 0x00Cu)) {
+        /* RFOM0 releases the oldest frame; FOVR0 and FULL0 are rc_w1. */
+        if (((v & CAN_RF0R_RFOM0) != 0u) && (can_rx_n > 0u)) {
+            can_rx[0] = can_rx[1];
+            can_rx[1] = can_rx[2];
+            can_rx_n--;
+        }
+        if ((v & CAN_RF0R_FOVR0) != 0u) {
+            can_rx_ovr = false;
+        }
     } else if (a == (CAN1_BASE + 0x000u)) {
         *m = v;
         if ((v & CAN_MCR_INRQ) != 0u) {
@@ -812,6 +903,9 @@ void pm_power_on(const pm_config_t *cfg)
     dac_in = dac_bits = dac_sdo = dac_readback_pending = 0u;
     can_inak = false;
     can_slak = true;
+    memset(can_rx, 0, sizeof(can_rx));
+    can_rx_n = 0u;
+    can_rx_ovr = false;
     /* RM0390 reset values. */
     *mem(RCC_CR_ADDR) = RCC_CR_HSION | 0x80u;
     *mem(RCC_BASE + 0x04u) = 0x24003010u;

@@ -121,6 +121,15 @@ void pm_run_us(uint64_t us);
 /* Commit the last access (before inspecting the log). */
 void pm_sync(void);
 
+/* A frame on the bus for bxCAN1 (child side): the model applies filter
+ * bank 0 as RM0390 "Identifier filtering" defines it (FINIT, FACT0, FSC0
+ * 16/32-bit scale, FBM0 mask/list mode, FFA0 FIFO assignment) and stores
+ * an accepted frame in receive FIFO 0 (3 deep; a fourth overwrites the
+ * last and sets FOVR0, RFLM = 0). True when the frame reached FIFO 0. */
+bool pm_can_offer(uint32_t id, bool rtr, bool ide, uint8_t dlc, const uint8_t data[8]);
+/* Frames waiting in FIFO 0 (FMP0). */
+uint32_t pm_can_fifo0(void);
+
 /* Fork, power on with cfg, run fn(arg) in the child; returns the child's
  * exit status (0 = all PM_CHECKs passed) or 100 + signal. */
 int pm_run(const pm_config_t *cfg, void (*fn)(void *arg), void *arg);

@@ -444,6 +444,157 @@ static void test_bxcan_uart_and_boot_report(void **state)
     assert_int_equal(bt.param_src, MC_CAN_PSRC_STORED);
 }
 
+/* ---- bxCAN receive path: filter bank 0 and the urgent ring -------------- */
+#define PM_CAN_F0R1 (CAN1_BASE + 0x240u)
+#define PM_CAN_F0R2 (CAN1_BASE + 0x244u)
+#define PM_CAN_FA1R (CAN1_BASE + 0x21Cu)
+
+/* Offer a data frame; when it reached FIFO 0, the receive interrupt must
+ * hand exactly it to hal_can_recv. */
+static bool offer_and_take(uint32_t id)
+{
+    static const uint8_t d[8] = {1u, 2u, 3u, 4u, 5u, 6u, 7u, 8u};
+    const bool in_fifo = pm_can_offer(id, false, false, 8u, d);
+    CAN1_RX0_IRQHandler();
+    hal_can_frame_t f;
+    const bool got = hal_can_recv(&f);
+    PM_CHECK(got == in_fifo, "id 0x%03x: fifo %d, received %d", (unsigned)id, in_fifo, got);
+    PM_CHECK(!got || ((f.id == id) && (f.dlc == 8u) && (memcmp(f.data, d, 8u) == 0)),
+             "id 0x%03x came out as 0x%03x", (unsigned)id, (unsigned)f.id);
+    return got;
+}
+
+static void sc_can_filter(void *arg)
+{
+    (void)arg;
+    boot();
+    PM_CHECK(res()->init_status == (int)HAL_OK, "init %d", res()->init_status);
+    /* Until the application sets its rules, bank 0 is inactive: nothing. */
+    PM_CHECK(!offer_and_take(mc_can_id(MC_CAN_MSG_DISABLE, MC_CAN_NODE_BROADCAST)), "closed");
+    /* Bad tables are refused before any register changes. */
+    const hal_can_rule_t bad_id[1] = {{0x800u, 0x7FFu}};
+    const hal_can_rule_t bad_mask[1] = {{0x001u, 0x800u}};
+    const hal_can_rule_t three[3] = {{1u, 0xFu}, {2u, 0xFu}, {3u, 0xFu}};
+    pm_sync();
+    const uint32_t r1 = pm_peek(PM_CAN_F0R1), r2 = pm_peek(PM_CAN_F0R2);
+    const uint32_t fa = pm_peek(PM_CAN_FA1R);
+    PM_CHECK(hal_can_set_filter(bad_id, 1u) == HAL_ERR_PARAM, "id above 0x7FF");
+    PM_CHECK(hal_can_set_filter(bad_mask, 1u) == HAL_ERR_PARAM, "mask above 0x7FF");
+    PM_CHECK(hal_can_set_filter(three, 3u) == HAL_ERR_PARAM, "more rules than filters");
+    PM_CHECK(hal_can_set_filter(NULL, 1u) == HAL_ERR_PARAM, "NULL table");
+    pm_sync();
+    PM_CHECK((pm_peek(PM_CAN_F0R1) == r1) && (pm_peek(PM_CAN_F0R2) == r2) &&
+                 (pm_peek(PM_CAN_FA1R) == fa), "registers changed by a refused table");
+    /* The drive's rules for three nodes: the bank passes, as RM0390 reads
+     * its registers, exactly the frames mc_can_rx_for_node takes; remote
+     * and extended frames never. */
+    static const uint32_t nodes[] = {1u, 3u, 15u};
+    for (uint32_t k = 0u; k < 3u; ++k) {
+        hal_can_rule_t rules[MC_CAN_NODE_RULES];
+        mc_can_node_rules(nodes[k], rules);
+        PM_CHECK(hal_can_set_filter(rules, MC_CAN_NODE_RULES) == HAL_OK, "node %u", nodes[k]);
+        pm_sync();
+        PM_CHECK((pm_peek(CAN1_BASE + 0x200u) & CAN_FMR_FINIT) == 0u, "FINIT left set");
+        uint32_t taken = 0u;
+        static const uint8_t z[8] = {0};
+        for (uint32_t id = 0u; id <= 0x7FFu; ++id) {
+            const bool got = offer_and_take(id);
+            PM_CHECK(got == mc_can_rx_for_node(nodes[k], id), "node %u id 0x%03x: %d",
+                     nodes[k], (unsigned)id, got);
+            taken += got ? 1u : 0u;
+            PM_CHECK(!pm_can_offer(id, true, false, 0u, z), "remote frame 0x%03x", (unsigned)id);
+            PM_CHECK(!pm_can_offer(id, false, true, 0u, z), "extended frame 0x%03x", (unsigned)id);
+        }
+        /* 128 message codes of its own node, plus the broadcast disable. */
+        PM_CHECK(taken == 129u, "node %u took %u ids", nodes[k], taken);
+    }
+    /* One rule fills both filters: exactly that id. */
+    const hal_can_rule_t one[1] = {{0x123u, 0x7FFu}};
+    PM_CHECK(hal_can_set_filter(one, 1u) == HAL_OK, "one rule");
+    for (uint32_t id = 0u; id <= 0x7FFu; ++id) {
+        PM_CHECK(offer_and_take(id) == (id == 0x123u), "one rule, id 0x%03x", (unsigned)id);
+    }
+    /* No rules: the bank is switched off. */
+    PM_CHECK(hal_can_set_filter(NULL, 0u) == HAL_OK, "no rules");
+    pm_sync();
+    PM_CHECK((pm_peek(PM_CAN_FA1R) & 1u) == 0u, "FACT0 still set");
+    PM_CHECK(!offer_and_take(0x123u), "closed again");
+    pm_sync();
+    res()->done = true;
+}
+
+static void test_bxcan_filter_bank(void **state)
+{
+    (void)state;
+    pm_config_t cfg;
+    pm_config_default(&cfg);
+    assert_int_equal(pm_run(&cfg, sc_can_filter, NULL), 0);
+    assert_true(res()->done);
+    /* The bank as the last rule set left it, in RM0390 terms: 16-bit scale
+     * (FSC0 = 0), mask mode (FBM0 = 0), FIFO 0 (FFA0 = 0), inactive. */
+    assert_int_equal(pm_peek(CAN1_BASE + 0x20Cu) & 1u, 0u);
+    assert_int_equal(pm_peek(CAN1_BASE + 0x204u) & 1u, 0u);
+    assert_int_equal(pm_peek(CAN1_BASE + 0x214u) & 1u, 0u);
+    assert_int_equal(pm_peek(PM_CAN_FA1R) & 1u, 0u);
+    /* one = {0x123, 0x7FF} in both 16-bit filters: mask 0x7FF << 5 with
+     * RTR (bit 4) and IDE (bit 3) set above the id 0x123 << 5. */
+    const uint32_t want = (((0x7FFu << 5) | 0x18u) << 16) | (0x123u << 5);
+    assert_int_equal(pm_peek(PM_CAN_F0R1), want);
+    assert_int_equal(pm_peek(PM_CAN_F0R2), want);
+}
+
+/* Frames in, in this order, three per FIFO fill: the state commands come
+ * out first when the application classifies them, in arrival order
+ * otherwise. */
+static void sc_can_urgent(void *arg)
+{
+    const bool classify = (arg != NULL);
+    boot();
+    if (classify) {
+        hal_can_set_urgent(mc_can_id_is_urgent);
+    }
+    hal_can_rule_t rules[MC_CAN_NODE_RULES];
+    mc_can_node_rules(3u, rules);
+    PM_CHECK(hal_can_set_filter(rules, MC_CAN_NODE_RULES) == HAL_OK, "filter");
+    const uint32_t in[6] = {
+        mc_can_id(MC_CAN_MSG_SETPOINT, 3u), mc_can_id(MC_CAN_MSG_SETPOINT, 3u),
+        mc_can_id(MC_CAN_MSG_HOST_HB, 3u),  mc_can_id(MC_CAN_MSG_DISABLE, MC_CAN_NODE_BROADCAST),
+        mc_can_id(MC_CAN_MSG_ENABLE, 3u),   mc_can_id(MC_CAN_MSG_PARAM_GET, 3u),
+    };
+    static const uint8_t d[8] = {0};
+    for (uint32_t i = 0u; i < 6u; ++i) {
+        PM_CHECK(pm_can_offer(in[i], false, false, 0u, d), "frame %u filtered out", i);
+        if ((i % 3u) == 2u) {
+            CAN1_RX0_IRQHandler();
+            PM_CHECK(pm_can_fifo0() == 0u, "FIFO 0 not drained");
+        }
+    }
+    const uint32_t urgent[6] = {in[3], in[4], in[0], in[1], in[2], in[5]};
+    const uint32_t *want = classify ? urgent : in;
+    for (uint32_t i = 0u; i < 6u; ++i) {
+        hal_can_frame_t f;
+        PM_CHECK(hal_can_recv(&f), "frame %u missing", i);
+        PM_CHECK(f.id == want[i], "frame %u: 0x%03x, want 0x%03x", i, (unsigned)f.id,
+                 (unsigned)want[i]);
+    }
+    hal_can_frame_t f;
+    PM_CHECK(!hal_can_recv(&f), "extra frame");
+    PM_CHECK(hal_can_rx_dropped() == 0u, "dropped %u", (unsigned)hal_can_rx_dropped());
+    res()->done = true;
+}
+
+static void test_bxcan_urgent_first(void **state)
+{
+    (void)state;
+    pm_config_t cfg;
+    pm_config_default(&cfg);
+    static int yes;
+    assert_int_equal(pm_run(&cfg, sc_can_urgent, &yes), 0);
+    assert_true(res()->done);
+    assert_int_equal(pm_run(&cfg, sc_can_urgent, NULL), 0);
+    assert_true(res()->done);
+}
+
 static void test_reset_cause_decoding(void **state)
 {
     (void)state;
@@ -789,6 +940,8 @@ int main(void)
         cmocka_unit_test(test_tim2_encoder),
         cmocka_unit_test(test_tim6_tick_feeds_iwdg_over_lsi_range),
         cmocka_unit_test(test_bxcan_uart_and_boot_report),
+        cmocka_unit_test(test_bxcan_filter_bank),
+        cmocka_unit_test(test_bxcan_urgent_first),
         cmocka_unit_test(test_dac_test_hold_and_timeout),
         cmocka_unit_test(test_save_worst_case_does_not_reset),
         cmocka_unit_test(test_save_with_tick_at_the_unlock),
