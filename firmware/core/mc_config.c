@@ -33,13 +33,11 @@ const char *mc_status_name(mc_status_t st)
 #define MC_CFG_FV_CTRL(v, s) (v)
 #define MC_CFG_FV_TRAJ(v, s) (v)
 
-#define MC_CFG_DEF(k, f, q, s, d, lo, hi, live, unit, doc) .f = MC_CFG_FV_##k(d, s),
-#define MC_CFG_DEF_C(k, f, q, s, d, lo, hi, live, unit, doc, id, sym, name) \
-    MC_CFG_DEF(k, f, q, s, d, lo, hi, live, unit, doc)
+#define MC_CFG_DEF(k, f, q, s, d, ...) .f = MC_CFG_FV_##k(d, s),
 
 void mc_config_default(mc_config_t *cfg)
 {
-    static const mc_config_t defaults = {MC_CONFIG_TABLE(MC_CFG_DEF, MC_CFG_DEF_C)};
+    static const mc_config_t defaults = {MC_CONFIG_TABLE(MC_CFG_DEF, MC_CFG_DEF)};
     if (cfg != NULL) {
         *cfg = defaults;
     }
@@ -63,13 +61,9 @@ static bool in_f(float x, float lo, float hi)
     (mc_cfg_in_u32((uint32_t)(x), (uint32_t)(lo), (uint32_t)(hi)) != 0)
 #define MC_CFG_OK_TRAJ(x, s, lo, hi) MC_CFG_OK_CTRL(x, s, lo, hi)
 
-#define MC_CFG_NF(k, f, q, s, d, lo, hi, live, unit, doc) nonfinite += MC_CFG_NF_##k(cfg->f);
-#define MC_CFG_NF_C(k, f, q, s, d, lo, hi, live, unit, doc, id, sym, name) \
-    MC_CFG_NF(k, f, q, s, d, lo, hi, live, unit, doc)
-#define MC_CFG_OK(k, f, q, s, d, lo, hi, live, unit, doc) \
+#define MC_CFG_NF(k, f, ...) nonfinite += MC_CFG_NF_##k(cfg->f);
+#define MC_CFG_OK(k, f, q, s, d, lo, hi, ...) \
     ok = ok && MC_CFG_OK_##k(cfg->f, s, lo, hi);
-#define MC_CFG_OK_C(k, f, q, s, d, lo, hi, live, unit, doc, id, sym, name) \
-    MC_CFG_OK(k, f, q, s, d, lo, hi, live, unit, doc)
 
 mc_status_t mc_config_validate(const mc_config_t *cfg)
 {
@@ -77,12 +71,12 @@ mc_status_t mc_config_validate(const mc_config_t *cfg)
         return MC_ERR_NULL;
     }
     uint32_t nonfinite = 0u;
-    MC_CONFIG_TABLE(MC_CFG_NF, MC_CFG_NF_C)
+    MC_CONFIG_TABLE(MC_CFG_NF, MC_CFG_NF)
     if (nonfinite != 0u) {
         return MC_ERR_NONFINITE;
     }
     bool ok = true;
-    MC_CONFIG_TABLE(MC_CFG_OK, MC_CFG_OK_C)
+    MC_CONFIG_TABLE(MC_CFG_OK, MC_CFG_OK)
     return ok ? MC_OK : MC_ERR_RANGE;
 }
 
@@ -107,10 +101,8 @@ static int64_t fx_round(float x, uint32_t scale, int64_t lo, int64_t hi)
 #define MC_CFG_FX_UINT(x, s, lo, hi) (x)
 #define MC_CFG_FX_CTRL(x, s, lo, hi) (x)
 #define MC_CFG_FX_TRAJ(x, s, lo, hi) (x)
-#define MC_CFG_TOQ(k, f, q, s, d, lo, hi, live, unit, doc) \
+#define MC_CFG_TOQ(k, f, q, s, d, lo, hi, ...) \
     out->q = MC_CFG_FX_##k(in->f, s, lo, hi);
-#define MC_CFG_TOQ_C(k, f, q, s, d, lo, hi, live, unit, doc, id, sym, name) \
-    MC_CFG_TOQ(k, f, q, s, d, lo, hi, live, unit, doc)
 
 mc_status_t mc_config_to_fixed(const mc_config_t *f, struct mcq_config_s *q)
 {
@@ -123,7 +115,7 @@ mc_status_t mc_config_to_fixed(const mc_config_t *f, struct mcq_config_s *q)
     }
     const mc_config_t *in = f;
     mcq_config_t *out = q;
-    MC_CONFIG_TABLE(MC_CFG_TOQ, MC_CFG_TOQ_C)
+    MC_CONFIG_TABLE(MC_CFG_TOQ, MC_CFG_TOQ)
     return mcq_config_validate(out);
 }
 
@@ -132,15 +124,13 @@ mc_status_t mc_config_to_fixed(const mc_config_t *f, struct mcq_config_s *q)
 #define MC_CFG_FF_UINT(x, s) (x)
 #define MC_CFG_FF_CTRL(x, s) (x)
 #define MC_CFG_FF_TRAJ(x, s) (x)
-#define MC_CFG_TOF(k, f, q, s, d, lo, hi, live, unit, doc) out->f = MC_CFG_FF_##k(in->q, s);
-#define MC_CFG_TOF_C(k, f, q, s, d, lo, hi, live, unit, doc, id, sym, name) \
-    MC_CFG_TOF(k, f, q, s, d, lo, hi, live, unit, doc)
+#define MC_CFG_TOF(k, f, q, s, ...) out->f = MC_CFG_FF_##k(in->q, s);
 
 void mc_config_from_fixed(const struct mcq_config_s *q, mc_config_t *f)
 {
     const mcq_config_t *in = q;
     mc_config_t *out = f;
-    MC_CONFIG_TABLE(MC_CFG_TOF, MC_CFG_TOF_C)
+    MC_CONFIG_TABLE(MC_CFG_TOF, MC_CFG_TOF)
 }
 
 /* --- combinations the paper controller can run with (mc_config.h) -------- */

@@ -55,14 +55,12 @@ typedef enum {
 #define MC_CFG_FT_UINT uint32_t
 #define MC_CFG_FT_CTRL mc_ctrl_mode_t
 #define MC_CFG_FT_TRAJ mc_traj_kind_t
-#define MC_CFG_FFIELD(k, f, q, s, d, lo, hi, live, unit, doc) MC_CFG_FT_##k f;
-#define MC_CFG_FFIELD_C(k, f, q, s, d, lo, hi, live, unit, doc, id, sym, name) \
-    MC_CFG_FFIELD(k, f, q, s, d, lo, hi, live, unit, doc)
+#define MC_CFG_FFIELD(k, f, ...) MC_CFG_FT_##k f;
 
 /* The configuration in float32 SI units, one field per schema row, in
  * table order (units in the names). */
 typedef struct {
-    MC_CONFIG_TABLE(MC_CFG_FFIELD, MC_CFG_FFIELD_C)
+    MC_CONFIG_TABLE(MC_CFG_FFIELD, MC_CFG_FFIELD)
 } mc_config_t;
 
 /* Defaults of the schema: design at J_a = J, tuning of README

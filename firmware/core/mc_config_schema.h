@@ -21,6 +21,10 @@
  *   X (kind, float field, fixed field, scale, default, min, max, live, unit, doc)
  *   XC(... the same ..., CAN id, CAN symbol, CAN name): also a CAN parameter
  *
+ * A row macro that does not read the CAN columns takes the columns after
+ * the last one it reads as "..." and serves for both: MC_CONFIG_TABLE(M, M)
+ * (every row has 10 or 13 columns, so "..." is never empty).
+ *
  * kind  REAL  float / uint32_t fixed = round(float * scale)
  *       SREAL float / int32_t, signed
  *       UINT  uint32_t in both records (scale 1, whole numbers)
@@ -126,8 +130,12 @@
        "rad", "limit of a move or setpoint target magnitude", 9, POS_LIMIT, "pos_limit")
 /* clang-format on */
 
-/* The range test of both records' integer fields (one definition). */
+/* The range tests of both records' integer fields (one definition each). */
 static inline int mc_cfg_in_u32(uint32_t x, uint32_t lo, uint32_t hi)
+{
+    return ((x >= lo) && (x <= hi)) ? 1 : 0;
+}
+static inline int mc_cfg_in_i32(int32_t x, int32_t lo, int32_t hi)
 {
     return ((x >= lo) && (x <= hi)) ? 1 : 0;
 }

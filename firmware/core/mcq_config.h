@@ -27,13 +27,11 @@
 #define MCQ_CFG_FT_UINT uint32_t
 #define MCQ_CFG_FT_CTRL mc_ctrl_mode_t
 #define MCQ_CFG_FT_TRAJ mc_traj_kind_t
-#define MCQ_CFG_FIELD(k, f, q, s, d, lo, hi, live, unit, doc) MCQ_CFG_FT_##k q;
-#define MCQ_CFG_FIELD_C(k, f, q, s, d, lo, hi, live, unit, doc, id, sym, name) \
-    MCQ_CFG_FIELD(k, f, q, s, d, lo, hi, live, unit, doc)
+#define MCQ_CFG_FIELD(k, f, q, ...) MCQ_CFG_FT_##k q;
 
 /* One field per schema row, in the fixed unit its name carries. */
 typedef struct mcq_config_s {
-    MC_CONFIG_TABLE(MCQ_CFG_FIELD, MCQ_CFG_FIELD_C)
+    MC_CONFIG_TABLE(MCQ_CFG_FIELD, MCQ_CFG_FIELD)
 } mcq_config_t;
 
 /* The schema defaults (the values of mc_config_default() in these units). */
