@@ -170,17 +170,6 @@ static bool is_future(uint32_t ahead)
     return ahead > (elapsed_ticks + HAL_CAN_HIL_GAP_SLACK);
 }
 
-hal_status_t hal_can_set_filter(const hal_can_rule_t *rules, uint32_t n)
-{
-    /* The transport filters (host_sim/can/mc_tp.c); the service checks too. */
-    return hal_can_rules_ok(rules, n, HAL_CAN_FILTER_MAX) ? HAL_OK : HAL_ERR_PARAM;
-}
-
-void hal_can_set_urgent(hal_can_urgent_fn_t is_urgent)
-{
-    (void)is_urgent; /* one receive queue: frames leave in arrival order */
-}
-
 uint32_t hal_can_rx_dropped(void)
 {
     return hw.st.rx_dropped;

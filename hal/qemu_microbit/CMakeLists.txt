@@ -11,5 +11,5 @@ add_library(hal_port STATIC ${PROJECT_SOURCE_DIR}/hal/qemu_mps2/hal_qemu_mps2.c
 target_compile_definitions(hal_port PUBLIC HAL_QEMU_MICROBIT=1)
 target_include_directories(hal_port PUBLIC . ${PROJECT_SOURCE_DIR}/hal/qemu_mps2
                            PRIVATE ${PROJECT_SOURCE_DIR}/hal/cortex_m)
-target_link_libraries(hal_port PUBLIC hal_api)
+target_link_libraries(hal_port PUBLIC hal_api hal_can_nofilter)
 target_compile_options(hal_port PRIVATE ${MC_FW_WARNINGS})

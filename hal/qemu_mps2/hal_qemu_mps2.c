@@ -155,16 +155,6 @@ bool hal_can_recv(hal_can_frame_t *frame)
     return false;
 }
 
-hal_status_t hal_can_set_filter(const hal_can_rule_t *rules, uint32_t n)
-{
-    return hal_can_rules_ok(rules, n, HAL_CAN_FILTER_MAX) ? HAL_OK : HAL_ERR_PARAM;
-}
-
-void hal_can_set_urgent(hal_can_urgent_fn_t is_urgent)
-{
-    (void)is_urgent; /* one receive queue: frames leave in arrival order */
-}
-
 uint32_t hal_can_rx_dropped(void)
 {
     return 0u;
