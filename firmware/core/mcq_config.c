@@ -42,3 +42,241 @@ mc_status_t mcq_config_validate(const mcq_config_t *cfg)
     MC_CONFIG_TABLE(MCQ_CFG_OK, MCQ_CFG_OK_C)
     return ok ? MC_OK : MC_ERR_RANGE;
 }
+
+/* --- the combination rules in integers (mcq_config.h) --------------------
+ * Unsigned 128-bit words, four 32-bit limbs (w[0] least significant): the
+ * rules compare exact products of up to five schema values, which need up
+ * to 114 bits (the bound is given at each use). Products are 32x32->64
+ * (mcq_mul_u32_u32: four MULS on ARMv6-M), no division anywhere. */
+#include "mc_assert.h"
+#include "mcq_math.h"
+
+typedef struct {
+    uint32_t w[4];
+} mcq_u128_t;
+
+static mcq_u128_t w_of(uint64_t v)
+{
+    const mcq_u128_t r = {{(uint32_t)v, (uint32_t)(v >> 32), 0u, 0u}};
+    return r;
+}
+
+/* a m, exact. Overflow: cannot happen for the bounds stated at each call;
+ * a carry out of the top limb is a broken invariant (MC_ASSERT). */
+static mcq_u128_t w_mul(mcq_u128_t a, uint32_t m)
+{
+    mcq_u128_t r;
+    uint64_t carry = 0u;
+    for (uint32_t i = 0u; i < 4u; ++i) {
+        /* (2^32 - 1)^2 + (2^32 - 1) < 2^64: the sum cannot wrap. */
+        const uint64_t p = mcq_mul_u32_u32(a.w[i], m) + carry;
+        r.w[i] = (uint32_t)p;
+        carry = p >> 32;
+    }
+    MC_ASSERT(carry == 0u);
+    return r;
+}
+
+/* a + b, exact; a carry out is a broken invariant as in w_mul. */
+static mcq_u128_t w_add(mcq_u128_t a, mcq_u128_t b)
+{
+    mcq_u128_t r;
+    uint64_t carry = 0u;
+    for (uint32_t i = 0u; i < 4u; ++i) {
+        const uint64_t s = (uint64_t)a.w[i] + (uint64_t)b.w[i] + carry;
+        r.w[i] = (uint32_t)s;
+        carry = s >> 32;
+    }
+    MC_ASSERT(carry == 0u);
+    return r;
+}
+
+/* a m for a 64-bit m: the two 32-bit halves of m, the high one a limb up.
+ * Overflow as w_mul. */
+static mcq_u128_t w_mul64(mcq_u128_t a, uint64_t m)
+{
+    const mcq_u128_t lo = w_mul(a, (uint32_t)m);
+    const mcq_u128_t hi = w_mul(a, (uint32_t)(m >> 32));
+    MC_ASSERT(hi.w[3] == 0u);
+    const mcq_u128_t up = {{0u, hi.w[0], hi.w[1], hi.w[2]}};
+    return w_add(lo, up);
+}
+
+/* a + ceil(a / 2^MCQ_CFG_MARGIN_SHIFT): a grown by the rules' margin, so
+ * grown >= a (1 + 2^-MCQ_CFG_MARGIN_SHIFT) (and > a for every a > 0).
+ * Overflow: none below 2^127 (every use is below 2^115). */
+static mcq_u128_t w_grow(mcq_u128_t a)
+{
+    mcq_u128_t s;
+    const unsigned sh = MCQ_CFG_MARGIN_SHIFT;
+    const uint32_t frac = a.w[0] & ((1u << sh) - 1u);
+    for (uint32_t i = 0u; i < 4u; ++i) {
+        const uint32_t up = (i < 3u) ? (a.w[i + 1u] << (32u - sh)) : 0u;
+        s.w[i] = (a.w[i] >> sh) | up;
+    }
+    return w_add(w_add(a, s), w_of((frac != 0u) ? 1u : 0u));
+}
+
+/* a > b */
+static bool w_gt(mcq_u128_t a, mcq_u128_t b)
+{
+    for (uint32_t i = 4u; i > 0u; --i) {
+        if (a.w[i - 1u] != b.w[i - 1u]) {
+            return a.w[i - 1u] > b.w[i - 1u];
+        }
+    }
+    return false;
+}
+
+/* The refusing side of "refuse if a < b" (below_m) and "refuse if a > b"
+ * (above_m): a pair within the margin 2^-MCQ_CFG_MARGIN_SHIFT of equality
+ * is refused. Proof of the one-sidedness (mcq_config.h): an accepted pair
+ * is at least the margin away from the boundary, more than the float
+ * rule's rounding can move it. */
+static bool below_m(mcq_u128_t a, mcq_u128_t b)
+{
+    return w_gt(w_grow(b), a);
+}
+
+static bool above_m(mcq_u128_t a, mcq_u128_t b)
+{
+    return w_gt(w_grow(a), b);
+}
+
+/* ceil(pi 2^30): the rules' pi, rounded up (relative error 3e-10). */
+#define MCQ_CFG_PI_Q30_UP 3373259427u
+
+/* Each rule of mc_config_combination_rule, in its order, with the float
+ * rule's quantities in the schema's fixed units: rho_mv R, xi_unm X,
+ * k_unm_per_v K, gamma_urad_s G, lambda_mrad_s L, design_j_nkgm2 Jd,
+ * v_nnms V, gear_ratio_milli Ng, counts N, u_limit_mv U. With
+ * D = R K - 1000 X (> 0 once rho beats 1.5 u_b): rho - u_b = D / (1000 K)
+ * V, and the hold band e_b = G X / (D L) rad exactly. */
+mc_cfg_combo_t mcq_config_combination_rule(const mcq_config_t *q, uint32_t stale_mv)
+{
+    if ((q->u_limit_mv < stale_mv) && (q->ctrl_mode != MC_CTRL_PAPER)) {
+        return MC_CFG_COMBO_U_LIMIT; /* exact: x / 1000 keeps the order in float */
+    }
+    if (q->ctrl_mode != MC_CTRL_PAPER) {
+        return MC_CFG_COMBO_OK;
+    }
+    const uint64_t rk = mcq_mul_u32_u32(q->rho_mv, q->k_unm_per_v); /* <= 1e12 */
+    const uint64_t x1000 = mcq_mul_u32_u32(q->xi_unm, 1000u);       /* <= 1.4e9 */
+    /* rho < 1.5 xi / k  <=>  2 R K < 3000 X; both x 2^16 so that the
+     * margin is never below one unit (here and in the layer rule). */
+    if (below_m(w_mul(w_of(rk), 2u << 16), w_mul(w_of(x1000), 3u << 16))) {
+        return MC_CFG_COMBO_RHO_WEAK;
+    }
+    const uint64_t dd = rk - x1000;                                 /* (0, 1e12] */
+    const mcq_u128_t gx = w_of(mcq_mul_u32_u32(q->gamma_urad_s, q->xi_unm)); /* <= 1.12e13 */
+    const mcq_u128_t dl = w_mul(w_of(dd), q->lambda_mrad_s);       /* <= 5e17 */
+    /* e_b < 0.75 (2 pi / N)  <=>  G X N 2^31 < 3 (pi 2^30) D L: 94 and 93
+     * bits. e_b < 1.5 kick, kick = 0.5 b_min T^2 (rho - u_b) with
+     * b_min = k / (J n): kick = D / (137,400,000 Ng) rad, so
+     * G X Ng 91,600,000 < D^2 L: 90 and 99 bits. */
+    if (below_m(w_mul(w_mul(gx, q->enc_counts_per_rev), 1u << 31),
+                w_mul(w_mul(dl, MCQ_CFG_PI_Q30_UP), 3u)) ||
+        below_m(w_mul(w_mul(gx, q->gear_ratio_milli), 91600000u), w_mul64(dl, dd))) {
+        return MC_CFG_COMBO_HOLD_HUNTS;
+    }
+    /* e_b > 7e-4 rad  <=>  10,000 G X > 7 D L (57 and 62 bits). */
+    if (above_m(w_mul(gx, 10000u), w_mul(dl, 7u))) {
+        return MC_CFG_COMBO_HOLD_LOOSE;
+    }
+    /* rho > 130 gamma  <=>  100 R > 13 G. */
+    if (above_m(w_mul(w_of(mcq_mul_u32_u32(q->rho_mv, 100u)), 1u << 16),
+                w_mul(w_of(mcq_mul_u32_u32(q->gamma_urad_s, 13u)), 1u << 16))) {
+        return MC_CFG_COMBO_LAYER_STEEP;
+    }
+    /* |K| b_min T = |lambda J_a - v| / (J T... ) = |L Jd - 1000 V| / 6.87e10
+     * (n and k cancel): > 0.5  <=>  |E| > 34,350,000,000, E = L Jd - 1000 V.
+     * The float rule forms E by a subtraction, whose rounding is relative to
+     * the operands, not to E: that slack (operands x 2^-14) is added to |E|. */
+    const uint64_t lj = mcq_mul_u32_u32(q->lambda_mrad_s, q->design_j_nkgm2); /* <= 7.5e11 */
+    const uint64_t v1000 = mcq_mul_u32_u32(q->v_nnms, 1000u);                 /* <= 2e10 */
+    const uint64_t e_mag = (lj > v1000) ? (lj - v1000) : (v1000 - lj);
+    const uint64_t slack = ((lj + v1000) >> MCQ_CFG_MARGIN_SHIFT) + 1u;
+    if (above_m(w_of(e_mag + slack), w_of(34350000000ULL))) {
+        return MC_CFG_COMBO_VEL_LOOP;
+    }
+    if ((q->u_limit_mv < stale_mv) || (q->u_limit_mv < q->rho_mv)) {
+        return MC_CFG_COMBO_U_LIMIT;
+    }
+    return MC_CFG_COMBO_OK;
+}
+
+mc_status_t mcq_config_check_combination(const mcq_config_t *q, uint32_t stale_mv)
+{
+    if (q == NULL) {
+        return MC_ERR_NULL;
+    }
+    return (mcq_config_combination_rule(q, stale_mv) == MC_CFG_COMBO_OK) ? MC_OK : MC_ERR_RANGE;
+}
+
+/* p_i = 2^20 (10 x^3 - 15 x^4 + 6 x^5) at x = i / 16: i^3 (2560 - 240 i + 6 i^2). */
+static uint32_t quintic_q20(uint32_t i)
+{
+    return (i * i * i) * ((2560u + (6u * i * i)) - (240u * i));
+}
+
+/* mc_config_check_move in integers. Distance Dl = |to - from| urad
+ * (< 2^32), duration Dm ms, following limit F urad. With
+ * W = 9 R K - 10,000 X: w_max = W 1e5 / (L Jd Ng) rad/s. The float rule's
+ * 0.9 rho - u_b is a subtraction whose rounding is relative to its
+ * operands: W is lowered by (9 R K + 10,000 X) 2^-14 before use (a
+ * smaller w_max refuses more). */
+mc_status_t mcq_config_check_move(const mcq_config_t *q, int32_t from_urad, int32_t to_urad,
+                                  uint16_t duration_ms, uint32_t following_urad)
+{
+    if ((q == NULL) || (duration_ms == 0u)) {
+        return MC_ERR_RANGE;
+    }
+    const int64_t diff = (int64_t)to_urad - (int64_t)from_urad;
+    const uint32_t dist = (uint32_t)((diff < 0) ? -diff : diff); /* <= 2^32 - 1 */
+    if ((q->ctrl_mode != MC_CTRL_PAPER) || (dist == 0u)) {
+        return MC_OK;
+    }
+    const uint32_t dm = duration_ms;
+    const uint64_t rk9 = mcq_mul_u32_u32(q->rho_mv * 9u, q->k_unm_per_v); /* <= 9e12 */
+    const uint64_t x1e4 = mcq_mul_u32_u32(q->xi_unm, 10000u);             /* <= 1.4e10 */
+    const uint64_t w_slack = ((rk9 + x1e4) >> MCQ_CFG_MARGIN_SHIFT) + 1u;
+    if (rk9 <= (x1e4 + w_slack)) {
+        return MC_ERR_RANGE; /* w_max <= 0 (or within the margin of it) */
+    }
+    const mcq_u128_t wd = w_mul(w_of(rk9 - x1e4 - w_slack), dm); /* W Dm <= 5.9e17 */
+    const uint64_t dm2 = mcq_mul_u32_u32(dm, dm);                  /* < 2^32 */
+    const mcq_u128_t jn = w_of(mcq_mul_u32_u32(q->design_j_nkgm2, q->gear_ratio_milli)); /* 1.5e12 */
+    /* u_b + visc w_pk + acc_v > u_limit, times 1e12 K Dm^2:
+     * 1e12 X Dm^2 + 1875 V Ng Dl Dm + 5,774,000 Jd Ng Dl > 1e9 U K Dm^2
+     * (93, 103, 95 and 102 bits). */
+    mcq_u128_t a = w_mul64(w_mul(w_of(mcq_mul_u32_u32(q->xi_unm, 1000000u)), 1000000u), dm2);
+    a = w_add(a, w_mul(w_mul(w_mul(w_of(mcq_mul_u32_u32(q->v_nnms, q->gear_ratio_milli)), dist),
+                             dm), 1875u));
+    a = w_add(a, w_mul(w_mul(jn, dist), 5774000u));
+    mcq_u128_t b = w_mul64(w_mul(w_of(mcq_mul_u32_u32(q->u_limit_mv, q->k_unm_per_v)),
+                                 1000000000u), dm2);
+    if (above_m(a, b)) {
+        return MC_ERR_RANGE;
+    }
+    /* d / w_max > 2 dt  <=>  Dl L Jd Ng > 2e8 Dm W (92 and 87 bits). */
+    const mcq_u128_t ljn = w_mul(jn, q->lambda_mrad_s); /* <= 7.5e17 */
+    const mcq_u128_t dljn = w_mul(ljn, dist);           /* <= 3.2e27 */
+    if (above_m(dljn, w_mul(wd, 200000000u))) {
+        return MC_ERR_RANGE;
+    }
+    /* w_max < w_pk  <=>  8e8 W Dm < 15 Dl L Jd Ng; within the margin the
+     * points are checked too (they can only refuse more). At x = i / 16 the
+     * lead over a shaft at w_max beyond 0.5 F, times 2^20 1e6 L Jd Ng:
+     * Dl p_i L Jd Ng > i W Dm 1e8 2^16 + 2^19 F L Jd Ng (112 and 111 bits). */
+    if ((following_urad > 0u) && below_m(w_mul(wd, 800000000u), w_mul(dljn, 15u))) {
+        const mcq_u128_t step = w_mul(w_mul(wd, 100000000u), 65536u);
+        b = w_mul(w_mul(ljn, following_urad), 1u << 19);
+        for (uint32_t i = 1u; i <= 16u; ++i) {
+            b = w_add(b, step);
+            if (above_m(w_mul(dljn, quintic_q20(i)), b)) {
+                return MC_ERR_RANGE;
+            }
+        }
+    }
+    return MC_OK;
+}

@@ -16,3 +16,10 @@ add_test(NAME config.docs_table
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_param_doc.py
                  $<TARGET_FILE:mc_param_doc> ${PROJECT_SOURCE_DIR}/docs/can.md)
 set_tests_properties(config.docs_table PROPERTIES LABELS "config")
+# The integer combination and move rules (the fixed-point images) against
+# the float ones on random and boundary parameter sets (issue 16).
+add_executable(test_combo_fixed test_combo_fixed.c)
+target_link_libraries(test_combo_fixed PRIVATE mc_schema)
+target_compile_options(test_combo_fixed PRIVATE ${MC_WARNINGS})
+add_test(NAME config.combo_fixed_vs_float COMMAND test_combo_fixed 100000 16)
+set_tests_properties(config.combo_fixed_vs_float PROPERTIES LABELS "config" TIMEOUT 600)
