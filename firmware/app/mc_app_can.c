@@ -146,31 +146,40 @@ static void apply_service(mc_app_can_t *ac)
 }
 
 #if MC_HAVE_FLOAT
-/* The float view of the configuration with parameter set p (the drive's
- * own record for a float drive, the fixed one converted otherwise), in
- * ac->cand_cfg: the input of the combination checks. */
+/* The drive's float record with parameter set p, in ac->cand_cfg. */
 static const mc_config_t *float_view(mc_app_can_t *ac, const mc_params_t *p)
 {
     mc_config_t *c = &ac->cand_cfg;
-#if MC_HAVE_FIXED
-    if (ac->cfg.arith == MC_ARITH_FIXED) {
-        mc_config_from_fixed(&ac->cfg.q, c);
-    } else {
-        *c = ac->cfg.f;
-    }
-#else
     *c = ac->cfg.f;
-#endif
     mc_params_to_config(p, c);
     return c;
 }
+#endif
 
-/* The stale-encoder voltage of the drive's supervisor. */
-static float stale_v(const mc_app_can_t *ac)
+#if MC_HAVE_FIXED
+/* The drive's fixed record with parameter set p, in ac->cand_q. */
+static const mcq_config_t *fixed_view(mc_app_can_t *ac, const mc_params_t *p)
 {
-    return (float)ac->drive->lim.stale_mv / 1000.0f;
+    mcq_config_t *c = &ac->cand_q;
+    *c = ac->cfg.q;
+    mc_params_to_fixed(p, c);
+    return c;
 }
 #endif
+
+/* Does parameter set p, with the rest of the drive's configuration, pass
+ * the combination rules (mc_config.h) in the drive's arithmetic? The
+ * stale-encoder threshold is the drive supervisor's. Integer on a fixed
+ * drive (mcq_config_combination_rule): the Cortex-M0 image has no float. */
+static bool combination_ok(mc_app_can_t *ac, const mc_params_t *p)
+{
+    const int32_t st = ac->drive->lim.stale_mv;
+    const uint32_t stale_mv = (st > 0) ? (uint32_t)st : 0u; /* <= 0: no threshold */
+    return MC_ARITH_CALL(ac->drive,
+                         mc_config_check_combination(float_view(ac, p),
+                                                     (float)stale_mv / 1000.0f) == MC_OK,
+                         mcq_config_check_combination(fixed_view(ac, p), stale_mv) == MC_OK);
+}
 
 mc_status_t mc_app_can_init(mc_app_can_t *ac, mc_drive_t *drive, const mc_drive_cfg_t *cfg,
                             const mc_store_t *store)
@@ -186,12 +195,10 @@ mc_status_t mc_app_can_init(mc_app_can_t *ac, mc_drive_t *drive, const mc_drive_
     ac->cfg = *cfg;
     apply_params(ac);
     mc_status_t st = mc_drive_init(drive, &ac->cfg);
-#if MC_HAVE_FLOAT
     if ((st == MC_OK) && (ac->param_src == MC_CAN_PSRC_STORED) &&
-        (mc_config_check_combination(float_view(ac, &ac->params), stale_v(ac)) != MC_OK)) {
+        !combination_ok(ac, &ac->params)) {
         st = MC_ERR_RANGE; /* a record from before a rule tightened */
     }
-#endif
     if ((st != MC_OK) && (ac->param_src == MC_CAN_PSRC_STORED)) {
         /* A stored set the core refuses (cannot happen with in-range values,
          * but the core's rules may tighten): fall back, and say so. */
@@ -283,30 +290,29 @@ static void do_clear(mc_app_can_t *ac, uint32_t msg)
 /* The checks below are out of line: their locals are never on the stack
  * while a move starts (tools/fw_budget.py: the deepest tick path). */
 
-/* Can the tuning follow a move to target_urad in duration_ms (float
- * images: mc_config_check_move; it would lag and stall or trip the
- * following error otherwise)? */
+/* Can the tuning follow a move to target_urad in duration_ms
+ * (mc_config_check_move, or its integer form on a fixed drive)? It would
+ * lag and stall or trip the following error otherwise. The distance is
+ * formed exactly, in 64 bits, for both. */
 __attribute__((noinline)) static bool move_feasible(mc_app_can_t *ac, int32_t target_urad,
-                                                    uint32_t duration_ms)
+                                                    uint16_t duration_ms)
 {
-#if MC_HAVE_FLOAT
     mc_tel_wire_t w;
     wire_tel(ac->drive, &w);
-    const float delta_rad = ((float)target_urad - (float)w.theta_ref_urad) / 1.0e6f;
-    return mc_config_check_move(float_view(ac, &ac->params), delta_rad,
-                                (float)duration_ms / 1000.0f,
-                                (float)ac->drive->lim.following_urad / 1.0e6f) == MC_OK;
-#else
-    (void)ac;
-    (void)target_urad;
-    (void)duration_ms;
-    return true;
-#endif
+    const int32_t fl = ac->drive->lim.following_urad;
+    const uint32_t foll_urad = (fl > 0) ? (uint32_t)fl : 0u; /* 0: not checked */
+    return MC_ARITH_CALL(
+        ac->drive,
+        mc_config_check_move(float_view(ac, &ac->params),
+                             (float)((int64_t)target_urad - (int64_t)w.theta_ref_urad) / 1.0e6f,
+                             (float)duration_ms / 1000.0f, (float)foll_urad / 1.0e6f) == MC_OK,
+        mcq_config_check_move(&ac->cfg.q, w.theta_ref_urad, target_urad, duration_ms,
+                              foll_urad) == MC_OK);
 }
 
 /* PARAM_SET of an in-range value: a pos_limit the shaft is already beyond
- * would fault at once; and (float images) the set as a whole must pass
- * mc_config_check_combination. */
+ * would fault at once; and the set as a whole must pass the combination
+ * rules (combination_ok). */
 __attribute__((noinline)) static bool set_acceptable(mc_app_can_t *ac, uint32_t id, float value)
 {
     if (id == (uint32_t)MC_CAN_P_POS_LIMIT) {
@@ -319,13 +325,9 @@ __attribute__((noinline)) static bool set_acceptable(mc_app_can_t *ac, uint32_t 
             return false;
         }
     }
-#if MC_HAVE_FLOAT
     ac->cand_params = ac->params;
     ac->cand_params.v[id] = value;
-    return mc_config_check_combination(float_view(ac, &ac->cand_params), stale_v(ac)) == MC_OK;
-#else
-    return true;
-#endif
+    return combination_ok(ac, &ac->cand_params);
 }
 
 static void do_move(mc_app_can_t *ac, const hal_can_frame_t *f, uint32_t msg)

@@ -106,10 +106,16 @@ typedef struct {
     uint32_t tx_dropped;        /* hal_can_send refused (queue full) */
     bool host_streaming;        /* a host streams HOST_HB/SETPOINT: timeout armed */
     uint32_t stream_quiet_ticks; /* ticks since the last HOST_HB/SETPOINT */
-#if MC_HAVE_FLOAT
-    /* Scratch of the combination checks, here rather than on the tick stack. */
+    /* Scratch of the combination checks, here rather than on the tick stack:
+     * the candidate parameter set, and the configuration it gives in the
+     * drive's arithmetic (the float rules for a float drive, their integer
+     * form, mcq_config.h, for a fixed one). */
     mc_params_t cand_params;
+#if MC_HAVE_FLOAT
     mc_config_t cand_cfg;
+#endif
+#if MC_HAVE_FIXED
+    mcq_config_t cand_q;
 #endif
 } mc_app_can_t;
 

@@ -44,10 +44,12 @@ mc_status_t mcq_config_validate(const mcq_config_t *cfg)
 }
 
 /* --- the combination rules in integers (mcq_config.h) --------------------
- * Unsigned 128-bit words, four 32-bit limbs (w[0] least significant): the
- * rules compare exact products of up to five schema values, which need up
- * to 114 bits (the bound is given at each use). Products are 32x32->64
- * (mcq_mul_u32_u32: four MULS on ARMv6-M), no division anywhere. */
+ * Unsigned 128-bit words, four 32-bit limbs (w[0] least significant),
+ * worked on in place through pointers (nothing large on the tick's stack,
+ * no structure returned in registers): the rules compare exact products
+ * of up to five schema values, up to 112 bits (the bound is given at each
+ * product). Products are 32x32->64 (mcq_mul_u32_u32: four MULS on
+ * ARMv6-M); no division anywhere. */
 #include "mc_assert.h"
 #include "mcq_math.h"
 
@@ -55,92 +57,109 @@ typedef struct {
     uint32_t w[4];
 } mcq_u128_t;
 
-static mcq_u128_t w_of(uint64_t v)
+/* *r = v m, exact (m = 1: the 64-bit v itself). */
+static void w_set(mcq_u128_t *r, uint64_t v, uint32_t m)
 {
-    const mcq_u128_t r = {{(uint32_t)v, (uint32_t)(v >> 32), 0u, 0u}};
-    return r;
+    const uint64_t lo = mcq_mul_u32_u32((uint32_t)v, m);
+    const uint64_t hi = mcq_mul_u32_u32((uint32_t)(v >> 32), m) + (lo >> 32);
+    r->w[0] = (uint32_t)lo;
+    r->w[1] = (uint32_t)hi;
+    r->w[2] = (uint32_t)(hi >> 32);
+    r->w[3] = 0u;
 }
 
-/* a m, exact. Overflow: cannot happen for the bounds stated at each call;
- * a carry out of the top limb is a broken invariant (MC_ASSERT). */
-static mcq_u128_t w_mul(mcq_u128_t a, uint32_t m)
+/* *r *= m, exact. Overflow: cannot happen for the bounds stated at each
+ * call; a carry out of the top limb is a broken invariant (MC_ASSERT). */
+static void w_mul(mcq_u128_t *r, uint32_t m)
 {
-    mcq_u128_t r;
     uint64_t carry = 0u;
     for (uint32_t i = 0u; i < 4u; ++i) {
         /* (2^32 - 1)^2 + (2^32 - 1) < 2^64: the sum cannot wrap. */
-        const uint64_t p = mcq_mul_u32_u32(a.w[i], m) + carry;
-        r.w[i] = (uint32_t)p;
+        const uint64_t p = mcq_mul_u32_u32(r->w[i], m) + carry;
+        r->w[i] = (uint32_t)p;
         carry = p >> 32;
     }
     MC_ASSERT(carry == 0u);
-    return r;
 }
 
-/* a + b, exact; a carry out is a broken invariant as in w_mul. */
-static mcq_u128_t w_add(mcq_u128_t a, mcq_u128_t b)
+/* *r += *b, exact; a carry out is a broken invariant as in w_mul. */
+static void w_add(mcq_u128_t *r, const mcq_u128_t *b)
 {
-    mcq_u128_t r;
     uint64_t carry = 0u;
     for (uint32_t i = 0u; i < 4u; ++i) {
-        const uint64_t s = (uint64_t)a.w[i] + (uint64_t)b.w[i] + carry;
-        r.w[i] = (uint32_t)s;
+        const uint64_t s = (uint64_t)r->w[i] + (uint64_t)b->w[i] + carry;
+        r->w[i] = (uint32_t)s;
         carry = s >> 32;
     }
     MC_ASSERT(carry == 0u);
-    return r;
 }
 
-/* a m for a 64-bit m: the two 32-bit halves of m, the high one a limb up.
- * Overflow as w_mul. */
-static mcq_u128_t w_mul64(mcq_u128_t a, uint64_t m)
+/* *r *= m for a 64-bit m: the high half of m a limb up. Overflow as w_mul. */
+static void w_mul64(mcq_u128_t *r, uint64_t m)
 {
-    const mcq_u128_t lo = w_mul(a, (uint32_t)m);
-    const mcq_u128_t hi = w_mul(a, (uint32_t)(m >> 32));
+    mcq_u128_t hi = *r;
+    w_mul(&hi, (uint32_t)(m >> 32));
     MC_ASSERT(hi.w[3] == 0u);
-    const mcq_u128_t up = {{0u, hi.w[0], hi.w[1], hi.w[2]}};
-    return w_add(lo, up);
+    hi.w[3] = hi.w[2];
+    hi.w[2] = hi.w[1];
+    hi.w[1] = hi.w[0];
+    hi.w[0] = 0u;
+    w_mul(r, (uint32_t)m);
+    w_add(r, &hi);
 }
 
-/* a + ceil(a / 2^MCQ_CFG_MARGIN_SHIFT): a grown by the rules' margin, so
- * grown >= a (1 + 2^-MCQ_CFG_MARGIN_SHIFT) (and > a for every a > 0).
- * Overflow: none below 2^127 (every use is below 2^115). */
-static mcq_u128_t w_grow(mcq_u128_t a)
-{
-    mcq_u128_t s;
-    const unsigned sh = MCQ_CFG_MARGIN_SHIFT;
-    const uint32_t frac = a.w[0] & ((1u << sh) - 1u);
-    for (uint32_t i = 0u; i < 4u; ++i) {
-        const uint32_t up = (i < 3u) ? (a.w[i + 1u] << (32u - sh)) : 0u;
-        s.w[i] = (a.w[i] >> sh) | up;
-    }
-    return w_add(w_add(a, s), w_of((frac != 0u) ? 1u : 0u));
-}
-
-/* a > b */
-static bool w_gt(mcq_u128_t a, mcq_u128_t b)
+/* *a > *b */
+static bool w_gt(const mcq_u128_t *a, const mcq_u128_t *b)
 {
     for (uint32_t i = 4u; i > 0u; --i) {
-        if (a.w[i - 1u] != b.w[i - 1u]) {
-            return a.w[i - 1u] > b.w[i - 1u];
+        if (a->w[i - 1u] != b->w[i - 1u]) {
+            return a->w[i - 1u] > b->w[i - 1u];
         }
     }
     return false;
 }
 
-/* The refusing side of "refuse if a < b" (below_m) and "refuse if a > b"
- * (above_m): a pair within the margin 2^-MCQ_CFG_MARGIN_SHIFT of equality
- * is refused. Proof of the one-sidedness (mcq_config.h): an accepted pair
- * is at least the margin away from the boundary, more than the float
- * rule's rounding can move it. */
-static bool below_m(mcq_u128_t a, mcq_u128_t b)
+/* *g = *a + ceil(*a / 2^MCQ_CFG_MARGIN_SHIFT): grown by the rules' margin,
+ * so *g >= *a (1 + 2^-MCQ_CFG_MARGIN_SHIFT), and *g > *a for *a > 0.
+ * Overflow: none below 2^127 (every use is below 2^115). */
+static void w_grown(mcq_u128_t *g, const mcq_u128_t *a)
 {
-    return w_gt(w_grow(b), a);
+    const unsigned sh = MCQ_CFG_MARGIN_SHIFT;
+    const unsigned up = 32u - sh;
+    const uint32_t round_up = ((a->w[0] & ((1u << sh) - 1u)) != 0u) ? 1u : 0u;
+    for (uint32_t i = 0u; i < 3u; ++i) {
+        g->w[i] = (a->w[i] >> sh) | (a->w[i + 1u] << up);
+    }
+    g->w[3] = a->w[3] >> sh;
+    g->w[0] += round_up; /* below 2^18 before: no carry */
+    w_add(g, a);
 }
 
-static bool above_m(mcq_u128_t a, mcq_u128_t b)
+/* The refusing side of "refuse if a < b" (below_m) and "refuse if a > b"
+ * (above_m): a pair within the margin 2^-MCQ_CFG_MARGIN_SHIFT of equality
+ * counts as refused. An accepted pair is then at least the margin from
+ * the boundary, more than the float rule's rounding can move it
+ * (mcq_config.h). */
+static bool below_m(const mcq_u128_t *a, const mcq_u128_t *b)
 {
-    return w_gt(w_grow(a), b);
+    mcq_u128_t g;
+    w_grown(&g, b);
+    return w_gt(&g, a);
+}
+
+static bool above_m(const mcq_u128_t *a, const mcq_u128_t *b)
+{
+    mcq_u128_t g;
+    w_grown(&g, a);
+    return w_gt(&g, b);
+}
+
+/* a b, exact, where the caller's bound keeps it below 2^64. */
+static uint64_t mul_u64_u32(uint64_t a, uint32_t b)
+{
+    const uint64_t hi = mcq_mul_u32_u32((uint32_t)(a >> 32), b);
+    MC_ASSERT(hi <= 0xFFFFFFFFu);
+    return mcq_mul_u32_u32((uint32_t)a, b) + (hi << 32);
 }
 
 /* ceil(pi 2^30): the rules' pi, rounded up (relative error 3e-10). */
@@ -154,49 +173,63 @@ static bool above_m(mcq_u128_t a, mcq_u128_t b)
  * V, and the hold band e_b = G X / (D L) rad exactly. */
 mc_cfg_combo_t mcq_config_combination_rule(const mcq_config_t *q, uint32_t stale_mv)
 {
-    if ((q->u_limit_mv < stale_mv) && (q->ctrl_mode != MC_CTRL_PAPER)) {
-        return MC_CFG_COMBO_U_LIMIT; /* exact: x / 1000 keeps the order in float */
-    }
     if (q->ctrl_mode != MC_CTRL_PAPER) {
-        return MC_CFG_COMBO_OK;
+        /* exact: u / 1000 keeps the order of whole millivolts in float */
+        return (q->u_limit_mv < stale_mv) ? MC_CFG_COMBO_U_LIMIT : MC_CFG_COMBO_OK;
     }
+    mcq_u128_t a;
+    mcq_u128_t b;
     const uint64_t rk = mcq_mul_u32_u32(q->rho_mv, q->k_unm_per_v); /* <= 1e12 */
     const uint64_t x1000 = mcq_mul_u32_u32(q->xi_unm, 1000u);       /* <= 1.4e9 */
     /* rho < 1.5 xi / k  <=>  2 R K < 3000 X; both x 2^16 so that the
      * margin is never below one unit (here and in the layer rule). */
-    if (below_m(w_mul(w_of(rk), 2u << 16), w_mul(w_of(x1000), 3u << 16))) {
+    w_set(&a, rk, 2u << 16);
+    w_set(&b, x1000, 3u << 16);
+    if (below_m(&a, &b)) {
         return MC_CFG_COMBO_RHO_WEAK;
     }
-    const uint64_t dd = rk - x1000;                                 /* (0, 1e12] */
-    const mcq_u128_t gx = w_of(mcq_mul_u32_u32(q->gamma_urad_s, q->xi_unm)); /* <= 1.12e13 */
-    const mcq_u128_t dl = w_mul(w_of(dd), q->lambda_mrad_s);       /* <= 5e17 */
-    /* e_b < 0.75 (2 pi / N)  <=>  G X N 2^31 < 3 (pi 2^30) D L: 94 and 93
-     * bits. e_b < 1.5 kick, kick = 0.5 b_min T^2 (rho - u_b) with
-     * b_min = k / (J n): kick = D / (137,400,000 Ng) rad, so
-     * G X Ng 91,600,000 < D^2 L: 90 and 99 bits. */
-    if (below_m(w_mul(w_mul(gx, q->enc_counts_per_rev), 1u << 31),
-                w_mul(w_mul(dl, MCQ_CFG_PI_Q30_UP), 3u)) ||
-        below_m(w_mul(w_mul(gx, q->gear_ratio_milli), 91600000u), w_mul64(dl, dd))) {
+    const uint64_t dd = rk - x1000;                                      /* (0, 1e12] */
+    const uint64_t gx = mcq_mul_u32_u32(q->gamma_urad_s, q->xi_unm);     /* <= 1.12e13 */
+    const uint64_t dl = mul_u64_u32(dd, q->lambda_mrad_s);               /* <= 5e17 */
+    /* e_b < 0.75 (2 pi / N)  <=>  G X N 2^31 < 3 (pi 2^30) D L: 94 and 93 bits. */
+    w_set(&a, gx, q->enc_counts_per_rev);
+    w_mul(&a, 1u << 31);
+    w_set(&b, dl, MCQ_CFG_PI_Q30_UP);
+    w_mul(&b, 3u);
+    bool hunts = below_m(&a, &b);
+    /* e_b < 1.5 kick, kick = 0.5 b_min T^2 (rho - u_b), b_min = k / (J n):
+     * kick = D / (137,400,000 Ng) rad, so G X Ng 91,600,000 < D^2 L: 91
+     * and 99 bits. */
+    w_set(&a, gx, q->gear_ratio_milli);
+    w_mul(&a, 91600000u);
+    w_set(&b, dl, 1u);
+    w_mul64(&b, dd);
+    hunts = hunts || below_m(&a, &b);
+    if (hunts) {
         return MC_CFG_COMBO_HOLD_HUNTS;
     }
     /* e_b > 7e-4 rad  <=>  10,000 G X > 7 D L (57 and 62 bits). */
-    if (above_m(w_mul(gx, 10000u), w_mul(dl, 7u))) {
+    w_set(&a, gx, 10000u);
+    w_set(&b, dl, 7u);
+    if (above_m(&a, &b)) {
         return MC_CFG_COMBO_HOLD_LOOSE;
     }
     /* rho > 130 gamma  <=>  100 R > 13 G. */
-    if (above_m(w_mul(w_of(mcq_mul_u32_u32(q->rho_mv, 100u)), 1u << 16),
-                w_mul(w_of(mcq_mul_u32_u32(q->gamma_urad_s, 13u)), 1u << 16))) {
+    w_set(&a, (uint64_t)q->rho_mv * 100u, 1u << 16);
+    w_set(&b, (uint64_t)q->gamma_urad_s * 13u, 1u << 16);
+    if (above_m(&a, &b)) {
         return MC_CFG_COMBO_LAYER_STEEP;
     }
-    /* |K| b_min T = |lambda J_a - v| / (J T... ) = |L Jd - 1000 V| / 6.87e10
-     * (n and k cancel): > 0.5  <=>  |E| > 34,350,000,000, E = L Jd - 1000 V.
+    /* |K| b_min T = |lambda J_a - v| n / k x k / (J n) x T = |E| / 6.87e10
+     * with E = L Jd - 1000 V (n and k cancel): > 0.5  <=>  |E| > 3.435e10.
      * The float rule forms E by a subtraction, whose rounding is relative to
      * the operands, not to E: that slack (operands x 2^-14) is added to |E|. */
     const uint64_t lj = mcq_mul_u32_u32(q->lambda_mrad_s, q->design_j_nkgm2); /* <= 7.5e11 */
     const uint64_t v1000 = mcq_mul_u32_u32(q->v_nnms, 1000u);                 /* <= 2e10 */
     const uint64_t e_mag = (lj > v1000) ? (lj - v1000) : (v1000 - lj);
-    const uint64_t slack = ((lj + v1000) >> MCQ_CFG_MARGIN_SHIFT) + 1u;
-    if (above_m(w_of(e_mag + slack), w_of(34350000000ULL))) {
+    w_set(&a, e_mag + ((lj + v1000) >> MCQ_CFG_MARGIN_SHIFT) + 1u, 1u);
+    w_set(&b, 34350000000ULL, 1u);
+    if (above_m(&a, &b)) {
         return MC_CFG_COMBO_VEL_LOOP;
     }
     if ((q->u_limit_mv < stale_mv) || (q->u_limit_mv < q->rho_mv)) {
@@ -220,11 +253,11 @@ static uint32_t quintic_q20(uint32_t i)
 }
 
 /* mc_config_check_move in integers. Distance Dl = |to - from| urad
- * (< 2^32), duration Dm ms, following limit F urad. With
- * W = 9 R K - 10,000 X: w_max = W 1e5 / (L Jd Ng) rad/s. The float rule's
- * 0.9 rho - u_b is a subtraction whose rounding is relative to its
- * operands: W is lowered by (9 R K + 10,000 X) 2^-14 before use (a
- * smaller w_max refuses more). */
+ * (< 2^32), duration Dm ms, following limit F urad; names as in
+ * mcq_config_combination_rule. With W = 9 R K - 10,000 X:
+ * w_max = W 1e5 / (L Jd Ng) rad/s. The float rule's 0.9 rho - u_b is a
+ * subtraction whose rounding is relative to its operands: W is lowered by
+ * (9 R K + 10,000 X) 2^-14 before use (a smaller w_max refuses more). */
 mc_status_t mcq_config_check_move(const mcq_config_t *q, int32_t from_urad, int32_t to_urad,
                                   uint16_t duration_ms, uint32_t following_urad)
 {
@@ -243,39 +276,57 @@ mc_status_t mcq_config_check_move(const mcq_config_t *q, int32_t from_urad, int3
     if (rk9 <= (x1e4 + w_slack)) {
         return MC_ERR_RANGE; /* w_max <= 0 (or within the margin of it) */
     }
-    const mcq_u128_t wd = w_mul(w_of(rk9 - x1e4 - w_slack), dm); /* W Dm <= 5.9e17 */
-    const uint64_t dm2 = mcq_mul_u32_u32(dm, dm);                  /* < 2^32 */
-    const mcq_u128_t jn = w_of(mcq_mul_u32_u32(q->design_j_nkgm2, q->gear_ratio_milli)); /* 1.5e12 */
+    const uint64_t wd = mul_u64_u32(rk9 - x1e4 - w_slack, dm);          /* W Dm <= 5.9e17 */
+    const uint64_t dm2 = mcq_mul_u32_u32(dm, dm);                         /* < 2^32 */
+    const uint64_t jn = mcq_mul_u32_u32(q->design_j_nkgm2, q->gear_ratio_milli); /* <= 1.5e12 */
+    mcq_u128_t a;
+    mcq_u128_t b;
+    mcq_u128_t t;
     /* u_b + visc w_pk + acc_v > u_limit, times 1e12 K Dm^2:
      * 1e12 X Dm^2 + 1875 V Ng Dl Dm + 5,774,000 Jd Ng Dl > 1e9 U K Dm^2
      * (93, 103, 95 and 102 bits). */
-    mcq_u128_t a = w_mul64(w_mul(w_of(mcq_mul_u32_u32(q->xi_unm, 1000000u)), 1000000u), dm2);
-    a = w_add(a, w_mul(w_mul(w_mul(w_of(mcq_mul_u32_u32(q->v_nnms, q->gear_ratio_milli)), dist),
-                             dm), 1875u));
-    a = w_add(a, w_mul(w_mul(jn, dist), 5774000u));
-    mcq_u128_t b = w_mul64(w_mul(w_of(mcq_mul_u32_u32(q->u_limit_mv, q->k_unm_per_v)),
-                                 1000000000u), dm2);
-    if (above_m(a, b)) {
+    w_set(&a, mcq_mul_u32_u32(q->xi_unm, 1000000u), 1000000u);
+    w_mul64(&a, dm2);
+    w_set(&t, mcq_mul_u32_u32(q->v_nnms, q->gear_ratio_milli), dist);
+    w_mul(&t, dm);
+    w_mul(&t, 1875u);
+    w_add(&a, &t);
+    w_set(&t, jn, dist);
+    w_mul(&t, 5774000u);
+    w_add(&a, &t);
+    w_set(&b, mcq_mul_u32_u32(q->u_limit_mv, q->k_unm_per_v), 1000000000u);
+    w_mul64(&b, dm2);
+    if (above_m(&a, &b)) {
         return MC_ERR_RANGE;
     }
     /* d / w_max > 2 dt  <=>  Dl L Jd Ng > 2e8 Dm W (92 and 87 bits). */
-    const mcq_u128_t ljn = w_mul(jn, q->lambda_mrad_s); /* <= 7.5e17 */
-    const mcq_u128_t dljn = w_mul(ljn, dist);           /* <= 3.2e27 */
-    if (above_m(dljn, w_mul(wd, 200000000u))) {
+    const uint64_t ljn = mul_u64_u32(jn, q->lambda_mrad_s); /* <= 7.5e17 */
+    w_set(&a, ljn, dist);                                    /* Dl L Jd Ng <= 3.2e27 */
+    w_set(&b, wd, 200000000u);
+    if (above_m(&a, &b)) {
         return MC_ERR_RANGE;
     }
     /* w_max < w_pk  <=>  8e8 W Dm < 15 Dl L Jd Ng; within the margin the
      * points are checked too (they can only refuse more). At x = i / 16 the
      * lead over a shaft at w_max beyond 0.5 F, times 2^20 1e6 L Jd Ng:
      * Dl p_i L Jd Ng > i W Dm 1e8 2^16 + 2^19 F L Jd Ng (112 and 111 bits). */
-    if ((following_urad > 0u) && below_m(w_mul(wd, 800000000u), w_mul(dljn, 15u))) {
-        const mcq_u128_t step = w_mul(w_mul(wd, 100000000u), 65536u);
-        b = w_mul(w_mul(ljn, following_urad), 1u << 19);
-        for (uint32_t i = 1u; i <= 16u; ++i) {
-            b = w_add(b, step);
-            if (above_m(w_mul(dljn, quintic_q20(i)), b)) {
-                return MC_ERR_RANGE;
-            }
+    w_set(&b, wd, 800000000u);
+    w_set(&t, ljn, dist);
+    w_mul(&t, 15u);
+    if ((following_urad == 0u) || !below_m(&b, &t)) {
+        return MC_OK;
+    }
+    w_set(&b, ljn, following_urad);
+    w_mul(&b, 1u << 19);
+    w_set(&t, wd, 100000000u);
+    w_mul(&t, 65536u); /* the line's step per point */
+    for (uint32_t i = 1u; i <= 16u; ++i) {
+        mcq_u128_t lead;
+        w_add(&b, &t);
+        w_set(&lead, ljn, dist);
+        w_mul(&lead, quintic_q20(i));
+        if (above_m(&lead, &b)) {
+            return MC_ERR_RANGE;
         }
     }
     return MC_OK;
