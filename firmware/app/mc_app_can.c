@@ -301,10 +301,14 @@ __attribute__((noinline)) static bool move_feasible(mc_app_can_t *ac, int32_t ta
     wire_tel(ac->drive, &w);
     const int32_t fl = ac->drive->lim.following_urad;
     const uint32_t foll_urad = (fl > 0) ? (uint32_t)fl : 0u; /* 0: not checked */
+#if MC_HAVE_FLOAT
+    /* The rule takes |delta|: the exact distance (< 2^32) in one rounding. */
+    const int64_t diff = (int64_t)target_urad - (int64_t)w.theta_ref_urad;
+    const uint32_t dist_urad = (uint32_t)((diff < 0) ? -diff : diff);
+#endif
     return MC_ARITH_CALL(
         ac->drive,
-        mc_config_check_move(float_view(ac, &ac->params),
-                             (float)((int64_t)target_urad - (int64_t)w.theta_ref_urad) / 1.0e6f,
+        mc_config_check_move(float_view(ac, &ac->params), (float)dist_urad / 1.0e6f,
                              (float)duration_ms / 1000.0f, (float)foll_urad / 1.0e6f) == MC_OK,
         mcq_config_check_move(&ac->cfg.q, w.theta_ref_urad, target_urad, duration_ms,
                               foll_urad) == MC_OK);

@@ -9,12 +9,18 @@
 
 void abuse_loop_boot(abuse_loop_t *l, const plant_params_t *pp)
 {
+    abuse_loop_boot_ex(l, pp, MC_ARITH_FLOAT, NULL);
+}
+
+void abuse_loop_boot_ex(abuse_loop_t *l, const plant_params_t *pp, mc_arith_t arith,
+                        const mc_store_t *store)
+{
     memset(l, 0, sizeof *l);
     hal_host_reset();
     (void)hal_init();
     static mc_drive_cfg_t cfg;
-    mc_drive_cfg_default(&cfg, MC_ARITH_FLOAT);
-    (void)mc_app_can_init(&l->ac, &l->drive, &cfg, NULL);
+    mc_drive_cfg_default(&cfg, arith);
+    (void)mc_app_can_init(&l->ac, &l->drive, &cfg, store);
     plant_params_t p;
     if (pp != NULL) {
         p = *pp;

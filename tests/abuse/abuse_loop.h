@@ -31,6 +31,10 @@ typedef struct {
 
 /* Boot the drive (defaults, no store) on the nominal plant. */
 void abuse_loop_boot(abuse_loop_t *l, const plant_params_t *pp);
+/* The same with the drive's arithmetic (fixed: the integer combination
+ * rules of the Cortex-M0 image) and a parameter store (NULL: none). */
+void abuse_loop_boot_ex(abuse_loop_t *l, const plant_params_t *pp, mc_arith_t arith,
+                        const mc_store_t *store);
 /* One 1 ms tick: encoder from the plant, service tick, replies collected,
  * plant advanced with the DAC output (0 V when the amplifier is off), then
  * the main loop's work (mc_app_can_background: rebuilds, saves). */

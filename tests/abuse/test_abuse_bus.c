@@ -308,6 +308,73 @@ static void test_unreadable_store(void **s)
     assert_int_equal(mc_params_load(&st, &p), MC_CAN_PSRC_CORRUPT);
 }
 
+static int32_t rec_read(void *ctx, uint8_t *b, uint32_t len)
+{
+    const bad_store_t *r = ctx;
+    const uint32_t n = r->len < len ? r->len : len;
+    memcpy(b, r->buf, n);
+    return (int32_t)n;
+}
+
+/* The combination and move rules on both arithmetics: the fixed drive (the
+ * Cortex-M0 image's integer rules, mcq_config.h) refuses and accepts what
+ * the float drive does, over CAN, and at boot from a stored record. */
+static void test_rules_both_arithmetics(void **s)
+{
+    (void)s;
+    static const mc_arith_t ar[2] = {MC_ARITH_FLOAT, MC_ARITH_FIXED};
+    for (uint32_t k = 0; k < 2u; ++k) {
+        abuse_loop_boot_ex(&L, NULL, ar[k], NULL);
+        assert_int_equal(L.drive.arith, ar[k]);
+        assert_int_equal(set_and_reply(MC_CAN_P_LAMBDA, 200.0f), 0u); /* hold band < a count */
+        assert_int_equal(L.last_error.code, MC_CAN_ERR_RANGE);
+        assert_int_equal(set_and_reply(MC_CAN_P_J_A, 20.0f * 6.87e-5f), 0u); /* velocity loop */
+        assert_int_equal(set_and_reply(MC_CAN_P_RHO, 2.0f), 1u);
+        assert_int_equal(set_and_reply(MC_CAN_P_U_LIMIT, 1.9f), 0u); /* below rho */
+        assert_int_equal(set_and_reply(MC_CAN_P_U_LIMIT, 2.0f), 1u);
+        assert_int_equal(set_and_reply(MC_CAN_P_GAMMA, 0.012f), 0u); /* rho / gamma > 130 */
+        assert_int_equal(set_and_reply(MC_CAN_P_RHO, 2.5f), 0u);     /* now above u_limit */
+        assert_int_equal(set_and_reply(MC_CAN_P_U_LIMIT, 10.0f), 1u);
+        assert_int_equal(set_and_reply(MC_CAN_P_RHO, 2.5f), 1u);
+        assert_int_equal(set_and_reply(MC_CAN_P_LAMBDA, 60.0f), 1u); /* valid alone and together */
+        assert_true(L.ac.params.v[MC_CAN_P_LAMBDA] == 60.0f);
+        /* MOVE: 1 rad in 50 ms is beyond the tuning, in 1 s it is not. */
+        abuse_loop_tick(&L);
+        abuse_loop_cmd(&L, MC_CAN_MSG_ENABLE);
+        abuse_loop_tick(&L);
+        abuse_loop_tick(&L);
+        assert_int_equal(L.ac.state, MC_CAN_STATE_ENABLED);
+        memset(L.errors, 0, sizeof L.errors);
+        memset(L.acks, 0, sizeof L.acks);
+        abuse_loop_move(&L, 1.0f, 0.05f);
+        abuse_loop_tick(&L);
+        assert_int_equal(L.errors[MC_CAN_MSG_MOVE], 1u);
+        assert_int_equal(L.last_error.code, MC_CAN_ERR_RANGE);
+        abuse_loop_move(&L, 1.0f, 1.0f);
+        abuse_loop_tick(&L);
+        assert_int_equal(L.acks[MC_CAN_MSG_MOVE], 1u);
+        /* A stored record that breaks a rule (lambda 200, in range alone)
+         * boots as corrupt: defaults and the parameter fault. */
+        static bad_store_t bs;
+        memset(&bs, 0, sizeof bs);
+        mc_params_t p;
+        mc_params_default(&p);
+        p.v[MC_CAN_P_LAMBDA] = 200.0f;
+        mc_params_pack(&p, bs.buf);
+        bs.len = MC_PARAMS_RECORD_BYTES;
+        const mc_store_t st = {rec_read, bad_write, &bs};
+        abuse_loop_boot_ex(&L, NULL, ar[k], &st);
+        assert_int_equal(L.ac.param_src, MC_CAN_PSRC_CORRUPT);
+        assert_true((L.ac.faults & MC_FAULT_PARAM) != 0u);
+        assert_true(L.ac.params.v[MC_CAN_P_LAMBDA] == 30.0f);
+        p.v[MC_CAN_P_LAMBDA] = 60.0f; /* a valid record is taken */
+        mc_params_pack(&p, bs.buf);
+        abuse_loop_boot_ex(&L, NULL, ar[k], &st);
+        assert_int_equal(L.ac.param_src, MC_CAN_PSRC_STORED);
+        assert_true(L.ac.params.v[MC_CAN_P_LAMBDA] == 60.0f);
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -318,6 +385,7 @@ int main(void)
         cmocka_unit_test(test_pos_limit_sets_supervisor),
         cmocka_unit_test(test_move_authority),
         cmocka_unit_test(test_unreadable_store),
+        cmocka_unit_test(test_rules_both_arithmetics),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

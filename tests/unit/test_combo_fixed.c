@@ -191,7 +191,8 @@ static bool float_move_ok(const mcq_config_t *q, int32_t from, int32_t to, uint1
 {
     mc_config_t c;
     mc_config_from_fixed(q, &c);
-    const float delta_rad = (float)((int64_t)to - (int64_t)from) / 1.0e6f;
+    const int64_t diff = (int64_t)to - (int64_t)from;
+    const float delta_rad = (float)(uint32_t)((diff < 0) ? -diff : diff) / 1.0e6f;
     return mc_config_check_move(&c, delta_rad, (float)dur_ms / 1000.0f,
                                 (float)foll_urad / 1.0e6f) == MC_OK;
 }
