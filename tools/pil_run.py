@@ -95,7 +95,9 @@ def main():
         print("FAIL: --host-sim is required to compare")
         return 2
 
-    hcmd = [a.host_sim, "run", "--delta", a.delta, "--vary", a.vary,
+    # --unchecked: the PIL image runs its trajectory without the CAN
+    # service's combination and move rules (delta 20 breaks them).
+    hcmd = [a.host_sim, "run", "--unchecked", "--delta", a.delta, "--vary", a.vary,
             "--duration", a.duration, "--trajectory", a.trajectory, "--json",
             "--controller", a.controller]
     if pil.get("arith", "float") != "float":

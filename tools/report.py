@@ -110,7 +110,7 @@ def fixed_section(outdir, sweeps):
             fx = {r["delta_label"]: r for r in json.load(f)["runs"]}
         fl = {r["delta_label"]: r for r in sweeps[("paper", vary)]}
         if not out:
-            out = ["## Fixed-point path (paper mode, `host_sim sweep --arith fixed`)", "",
+            out = ["## Fixed-point path (paper mode, `host_sim sweep --unchecked --arith fixed`)", "",
                    "The integer-only controller (firmware/core/mcq_*) beside the float32 one; "
                    "equivalence figures in `equiv.txt` (`host_sim equiv`).", ""]
         out += ["`--vary %s`:" % vary, "",
@@ -140,7 +140,7 @@ def realistic_section(outdir, sweeps):
         real = json.load(f)["runs"]
     ideal = sweeps[("paper", "design")]
     out = ["## The paper's experiment on the realistic plant", "",
-           "`host_sim sweep --plant-model realistic`: amplifier lag 0.2 ms, one tick of delay, "
+           "`host_sim sweep --unchecked --plant-model realistic`: amplifier lag 0.2 ms, one tick of delay, "
            "breakaway 1.3 ξ with a Stribeck curve, the Harmonic Drive's compliance and "
            "hysteresis (docs/montecarlo_identification.md). Nothing in that set was fitted to "
            "the paper's figures.", "",

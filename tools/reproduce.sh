@@ -16,7 +16,10 @@ HS=build/host/bin/host_sim
 mkdir -p out
 
 echo "==> paper controller, the paper's experiment (--vary design)"
-$HS sweep --vary design --json out/sweep.json --csv-dir out/csv
+# --unchecked: the paper's design inertias delta >= 10 break the drive's
+# combination and move rules (host_sim refuses them by default, as the drive
+# would over CAN; README "host_sim and the drive's rules").
+$HS sweep --unchecked --vary design --json out/sweep.json --csv-dir out/csv
 cp out/sweep.json out/sweep_paper_design.json
 for ctrl in paper robust pid; do
     for vary in design payload; do
@@ -31,7 +34,7 @@ done
 echo
 echo "==> fixed-point path (integer-only controller), paper mode"
 for vary in design payload; do
-    $HS sweep --arith fixed --vary $vary --json out/sweep_paper_${vary}_fixed.json
+    $HS sweep --unchecked --arith fixed --vary $vary --json out/sweep_paper_${vary}_fixed.json
 done
 echo
 echo "==> fixed vs float equivalence (host_sim equiv)"
@@ -55,7 +58,7 @@ sed -n '/^### /,/^- worst/p' out/montecarlo.md | grep -v '^- worst'
 
 echo
 echo "==> the paper's Tables 1 and 2 on the realistic plant (paper controller)"
-$HS sweep --plant-model realistic --json out/sweep_paper_design_realistic.json
+$HS sweep --unchecked --plant-model realistic --json out/sweep_paper_design_realistic.json
 
 echo
 echo "==> identification of J, v, xi from a logged move (3x payload, 1 count noise)"

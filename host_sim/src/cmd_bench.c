@@ -58,6 +58,7 @@ int cmd_bench_main(int argc, char **argv)
     printf("bench: speed %.0f x real time (simulated s per wall s, one core)\n",
            o.duration_s / long_wall);
     sim_opts_default(&o);
+    o.unchecked = true; /* the paper's rows, up to delta 20 (sim.h) */
     t0 = now_s();
     for (int k = 0; k < SWEEP_ROWS; ++k) {
         o.delta = sweep_rows[k].delta;

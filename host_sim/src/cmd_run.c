@@ -73,7 +73,7 @@ int cmd_run_main(int argc, char **argv)
         return 1;
     }
     sim_result_t r;
-    char err[160];
+    char err[256];
     const int rc = sim_run(&o, &r, csv, err, sizeof err);
     if (csv != NULL && outpath_close(csv, csv_path) != 0) {
         cli_error("writing '%s' failed", csv_path);

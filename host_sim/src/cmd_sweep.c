@@ -63,6 +63,18 @@ int cmd_sweep_main(int argc, char **argv)
         }
     }
     options_finish(&o, move_time_set);
+    /* Every row's configuration and the drive's rules, before any output
+     * is opened or any row runs. */
+    for (int k = 0; k < SWEEP_ROWS; ++k) {
+        sim_opts_t ro = o;
+        ro.delta = sweep_rows[k].delta;
+        char err[256];
+        if (sim_check(&ro, err, sizeof err) != 0) {
+            cli_error("row delta %s (Table %d): %s", sweep_rows[k].label, sweep_rows[k].table,
+                      err);
+            return 2;
+        }
+    }
     if (csv_dir != NULL && options_ensure_dir(csv_dir) != 0) {
         return 1;
     }
@@ -93,7 +105,7 @@ int cmd_sweep_main(int argc, char **argv)
             fprintf(stderr, "\rsweep: row %2d/%d (delta %s)   ", k + 1, SWEEP_ROWS,
                     sweep_rows[k].label);
         }
-        char err[160];
+        char err[256];
         const int rc = sim_run(&ro, &res[k], csv, err, sizeof err);
         if (csv != NULL && fclose(csv) != 0) {
             cli_error("writing '%s' failed", csv_names[k]);

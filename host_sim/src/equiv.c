@@ -182,6 +182,7 @@ int equiv_main(int argc, char **argv)
 {
     sim_opts_t o;
     sim_opts_default(&o);
+    o.unchecked = true; /* the paper's rows, up to delta 20 (sim.h) */
     bool vary_design = true, vary_payload = true;
     bool ref_double = false;
     bool lockstep_limit = true;

@@ -99,6 +99,12 @@ void montecarlo_draw(uint64_t seed, uint32_t index, sim_plant_model_t model, sim
     o->delta = 1.0;
     o->vary = SIM_VARY_DESIGN;
     o->trajectory = SIM_TRAJ_MOVE;
+    /* The study is of the nominal tuning over drawn hardware, outside the
+     * drive's combination rules where they do not hold (the 16,384- and
+     * 20,000-count encoders break hold_hunts with the default tuning: a
+     * drive with them refuses every PARAM_SET): unchecked, and so are the
+     * replays. */
+    o->unchecked = true;
     /* Inertia log-uniform over [J/20, 20 J]; the design model stays J. */
     o->plant_j_scale = exp(-ln20 + 2.0 * ln20 * sim_uniform(&st));
     o->plant_xi_scale = 0.5 + sim_uniform(&st);          /* +/-50 % uniform */
@@ -123,7 +129,7 @@ void montecarlo_draw(uint64_t seed, uint32_t index, sim_plant_model_t model, sim
 static void montecarlo_replay_cmd(FILE *f, const sim_opts_t *o)
 {
     fprintf(f,
-            "host_sim run --controller %s --trajectory move --amplitude %.17g "
+            "host_sim run --unchecked --controller %s --trajectory move --amplitude %.17g "
             "--move-time %.17g --duration %.17g --counts-per-rev %u --noise-counts %.17g "
             "--noise-seed %llu --plant-j-scale %.17g --plant-v-scale %.17g "
             "--plant-xi-scale %.17g --plant-k-scale %.17g",

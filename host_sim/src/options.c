@@ -142,6 +142,10 @@ int options_parse(int argc, char **argv, int *i, sim_opts_t *o, bool *move_time_
 {
     const char *a = argv[*i];
     const char *val = (*i + 1 < argc) ? argv[*i + 1] : NULL;
+    if (strcmp(a, "--unchecked") == 0) {
+        o->unchecked = true; /* a flag: no value */
+        return 1;
+    }
     if (strcmp(a, "--param") == 0) {
         if (parse_param(a, val, o) != 0) {
             return -1;

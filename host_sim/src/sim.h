@@ -75,6 +75,14 @@ typedef struct {
      * through mc_params_to_config over the configuration built above. */
     uint32_t param_mask;
     float param_v[SIM_PARAMS_MAX];
+    /* --unchecked: run a configuration the drive would refuse. By default
+     * the controller configuration must pass the drive's combination rules
+     * (mc_config_combination_rule, or its integer form with --arith fixed,
+     * as a PARAM_SET or a stored record must) and a move or multi-segment
+     * trajectory the MOVE check (mc_config_check_move, following limit of
+     * the default supervisor): sim_check refuses it with the rule's name.
+     * The paper's experiment (--vary design up to 20) needs it. */
+    bool unchecked;
 } sim_opts_t;
 
 #define SIM_CMD_TIMEOUT_TICKS 100u
@@ -178,6 +186,11 @@ int sim_lockstep(const sim_opts_t *o, sim_lockstep_t *ls, char *err, size_t errl
  * t_s,theta_ref_rad,theta_rad,theta_meas_rad,omega_est_rad_s,u_v,s).
  * Returns 0, or -1 with a message in err (size errlen) on invalid options. */
 int sim_run(const sim_opts_t *o, sim_result_t *r, FILE *csv, char *err, size_t errlen);
+
+/* The options' configuration and the drive's rules (see unchecked above),
+ * without running: 0, or -1 with a one-line message in err naming the
+ * range or the rule (sim_run calls it first). */
+int sim_check(const sim_opts_t *o, char *err, size_t errlen);
 
 /* Print a run as one JSON object (no trailing newline); extra, if not
  * NULL, is inserted verbatim before the closing brace (", \"k\": v"). */

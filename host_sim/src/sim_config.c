@@ -6,7 +6,91 @@
 
 #include "mc_params.h"
 #include "mc_status.h"
+#include "mc_sup.h"
 #include "sim_internal.h"
+
+/* The rules' names and what each protects against (mc_config.h). */
+static const char *rule_text(mc_cfg_combo_t r)
+{
+    switch (r) {
+    case MC_CFG_COMBO_HOLD_HUNTS:
+        return "hold_hunts (hold band under 0.75 count or 1.5 one-tick kicks: the hold hunts)";
+    case MC_CFG_COMBO_HOLD_LOOSE:
+        return "hold_loose (hold band over 0.7 mrad)";
+    case MC_CFG_COMBO_RHO_WEAK:
+        return "rho_weak (rho under 1.5 x the breakaway voltage xi/k)";
+    case MC_CFG_COMBO_LAYER_STEEP:
+        return "layer_steep (rho / gamma over 130)";
+    case MC_CFG_COMBO_VEL_LOOP:
+        return "vel_loop ((lambda J_a - v) n/k b_min T over 0.5: u_eq unstable at 1 ms)";
+    case MC_CFG_COMBO_U_LIMIT:
+        return "u_limit (u_limit under rho or the 1.5 V stale-encoder threshold)";
+    case MC_CFG_COMBO_OK:
+    default:
+        return "none";
+    }
+}
+
+/* A move the drive's MOVE check takes, in the drive's arithmetic (the
+ * integer form takes whole milliseconds up to the frame's 65,535; longer
+ * moves, which only host_sim can command, get the float rule). */
+static bool move_ok(const sim_opts_t *o, const mc_config_t *cfg, const mcq_config_t *q,
+                    double from_rad, double to_rad, double dur_s, uint32_t foll_urad)
+{
+    const double ms = dur_s * 1000.0;
+    if (o->arith == SIM_ARITH_FIXED && ms >= 0.5 && ms < 65535.5) {
+        return mcq_config_check_move(q, (int32_t)llround(from_rad * 1e6),
+                                     (int32_t)llround(to_rad * 1e6), (uint16_t)llround(ms),
+                                     foll_urad) == MC_OK;
+    }
+    return mc_config_check_move(cfg, (float)fabs(to_rad - from_rad), (float)dur_s,
+                                (float)foll_urad / 1.0e6f) == MC_OK;
+}
+
+/* The drive's rules on the configuration and its moves (sim.h: unchecked). */
+static int check_rules(const sim_opts_t *o, const mc_config_t *cfg, const mcq_config_t *q,
+                       char *err, size_t errlen)
+{
+    mc_sup_limits_t lim;
+    mc_sup_limits_default(&lim, o->counts_per_rev);
+    const uint32_t stale_mv = (uint32_t)lim.stale_mv;
+    const mc_cfg_combo_t r = (o->arith == SIM_ARITH_FIXED)
+                                 ? mcq_config_combination_rule(q, stale_mv)
+                                 : mc_config_combination_rule(cfg, (float)stale_mv / 1000.0f);
+    char msg[200];
+    if (r != MC_CFG_COMBO_OK) {
+        (void)snprintf(msg, sizeof msg, "the drive refuses this set: rule %s; --unchecked runs it",
+                       rule_text(r));
+        sim_set_err(err, errlen, msg);
+        return -1;
+    }
+    const uint32_t foll = (uint32_t)lim.following_urad;
+    if (o->trajectory == SIM_TRAJ_MOVE &&
+        !move_ok(o, cfg, q, 0.0, o->amplitude_rad, o->move_s, foll)) {
+        (void)snprintf(msg, sizeof msg,
+                       "the drive refuses this move (%.6g rad in %.6g s is beyond the tuning, "
+                       "mc_config_check_move); --unchecked runs it", o->amplitude_rad, o->move_s);
+        sim_set_err(err, errlen, msg);
+        return -1;
+    }
+    if (o->trajectory == SIM_TRAJ_MULTI) {
+        double from = 0.0;
+        for (uint32_t i = 0u; i < SIM_MULTI_SEGMENTS; ++i) {
+            const double to = sim_multi_segments[i].target * o->amplitude_rad;
+            const double dur = sim_multi_segments[i].duration * o->move_s;
+            if (!move_ok(o, cfg, q, from, to, dur, foll)) {
+                (void)snprintf(msg, sizeof msg,
+                               "the drive refuses segment %u of the multi move (%.6g rad in "
+                               "%.6g s, mc_config_check_move); --unchecked runs it",
+                               i + 1u, to - from, dur);
+                sim_set_err(err, errlen, msg);
+                return -1;
+            }
+            from = to;
+        }
+    }
+    return 0;
+}
 
 int sim_config_to_fixed(const mc_config_t *f, mcq_config_t *q)
 {
@@ -97,7 +181,7 @@ int sim_make_config(const sim_opts_t *o, bool need_fixed, mc_config_t *cfg,
     }
     if (!need_fixed) {
         mcq_config_default(qcfg); /* unused */
-        return 0;
+        return o->unchecked ? 0 : check_rules(o, cfg, qcfg, err, errlen);
     }
     if (sim_config_to_fixed(cfg, qcfg) != 0) {
         sim_set_err(err, errlen,
@@ -114,6 +198,14 @@ int sim_make_config(const sim_opts_t *o, bool need_fixed, mc_config_t *cfg,
         }
         qcfg->design_j_nkgm2 = (uint32_t)llround(jn);
     }
-    return 0;
+    return o->unchecked ? 0 : check_rules(o, cfg, qcfg, err, errlen);
+}
+
+int sim_check(const sim_opts_t *o, char *err, size_t errlen)
+{
+    mc_config_t cfg;
+    mcq_config_t qcfg;
+    plant_params_t pp;
+    return sim_make_config(o, o->arith == SIM_ARITH_FIXED, &cfg, &qcfg, &pp, err, errlen);
 }
 

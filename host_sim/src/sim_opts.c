@@ -40,6 +40,7 @@ void sim_opts_default(sim_opts_t *o)
     o->plant_terms.hysteresis_scale = nan("");
     o->faults = NULL;
     o->param_mask = 0u;
+    o->unchecked = false;
 }
 
 const char *sim_vary_name(sim_vary_t v)

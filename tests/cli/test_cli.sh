@@ -53,9 +53,30 @@ expect 2 "non-negative integer" -- "$HS" run --noise-seed -4
 expect 2 "duration must be" -- "$HS" run --duration 0
 expect 2 "counts-per-rev" -- "$HS" run --counts-per-rev 2
 expect 1 "cannot write '/nonexistent/x.csv'" -- "$HS" run --csv /nonexistent/x.csv
-expect 1 "cannot write" -- "$HS" sweep --json /nonexistent/s.json
+expect 1 "cannot write" -- "$HS" sweep --unchecked --json /nonexistent/s.json
 expect 2 "unknown option" -- "$HS" sweep --delta 2
 expect 0 "E% =" -- "$HS" run --delta 1/20
+
+# The drive's combination and move rules apply by default (a one-line
+# refusal naming the rule, exit 2, nothing run or written); --unchecked runs
+# the set anyway (the paper's experiment).
+expect 2 "^host_sim: error: the drive refuses this set: rule hold_hunts .*--unchecked runs it$" \
+    -- "$HS" run --param lambda=200
+expect 2 "rule vel_loop" -- "$HS" run --delta 20
+expect 2 "rule vel_loop" -- "$HS" run --delta 20 --arith fixed
+expect 2 "rule hold_loose" -- "$HS" run --param rho=0.9
+expect 2 "rule u_limit" -- "$HS" run --param rho=2 --param u_limit=1.9
+expect 2 "the drive refuses this move \(1 rad in 1 s" -- "$HS" run --delta 10
+expect 2 "refuses this move \(1 rad in 0.05 s" -- "$HS" run --move-time 0.05
+expect 2 "refuses segment 1 of the multi move" -- "$HS" run --trajectory multi --delta 10
+expect 0 "E% =" -- "$HS" run --param rho=2 --param u_limit=2
+expect 0 "E% =" -- "$HS" run --delta 20 --unchecked
+expect 0 "E% =" -- "$HS" run --param lambda=200 --unchecked --duration 2
+expect 0 "E% =" -- "$HS" run --controller robust --delta 20
+expect 2 "^host_sim: error: row delta 10 \(Table 1\): the drive refuses this move" \
+    -- "$HS" sweep --json "$T/refused.json"
+check "a refused sweep writes nothing" test ! -e "$T/refused.json"
+expect 0 "Table 2" -- "$HS" sweep --vary payload
 
 # run --json: one object with the documented fields and sane values
 "$HS" run --delta 2 --json >"$T/run.json"
@@ -84,7 +105,7 @@ check "same seed, same run" test "$a" = "$b"
 check "other seed, other run" test "$a" != "$c"
 
 # sweep: 13 rows, both tables, JSON and per-row CSVs
-"$HS" sweep --json "$T/sweep.json" --csv-dir "$T/csv" >"$T/sweep.txt"
+"$HS" sweep --unchecked --json "$T/sweep.json" --csv-dir "$T/csv" >"$T/sweep.txt"
 check "sweep prints both tables" grep -q "Table 2" "$T/sweep.txt"
 check "sweep json" $PY - "$T/sweep.json" <<'PYEOF'
 import json, os, sys

@@ -23,6 +23,7 @@ int main(int argc, char **argv)
     }
     sim_opts_t o;
     sim_opts_default(&o);
+    o.unchecked = true; /* the PIL image runs its trajectory without the CAN service's rules */
     if (cli_parse_double("delta", argv[1], &o.delta) != 0 ||
         cli_parse_double("duration", argv[3], &o.duration_s) != 0) {
         return 2;

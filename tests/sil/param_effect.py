@@ -23,7 +23,9 @@ J = 6.87e-5  # the paper's J, kg m^2
 
 
 def run(host_sim, arith, param=None):
-    cmd = [host_sim, "run", "--json", "--arith", arith]
+    # --unchecked: several cases (j_a 20 J, rho 0.9, ...) are sets the drive
+    # refuses; the point here is that each value reaches the law.
+    cmd = [host_sim, "run", "--json", "--unchecked", "--arith", arith]
     if param:
         cmd += ["--param", param]
     p = subprocess.run(cmd, capture_output=True, text=True, timeout=120)

@@ -43,6 +43,7 @@ int main(int argc, char **argv)
     }
     sim_opts_t o;
     sim_opts_default(&o);
+    o.unchecked = true; /* the paper's rows, outside the drive's rules up to delta 20 */
     if (argc > 2 && strcmp(argv[2], "payload") == 0) {
         o.vary = SIM_VARY_PAYLOAD;
     }
