@@ -74,8 +74,9 @@ static void w_mul(mcq_u128_t *r, uint32_t m)
 {
     uint64_t carry = 0u;
     for (uint32_t i = 0u; i < 4u; ++i) {
-        /* (2^32 - 1)^2 + (2^32 - 1) < 2^64: the sum cannot wrap. */
-        const uint64_t p = mcq_mul_u32_u32(r->w[i], m) + carry;
+        /* (2^32 - 1)^2 + (2^32 - 1) < 2^64: the sum cannot wrap. A zero
+         * limb (the high ones, mostly) skips its product. */
+        const uint64_t p = ((r->w[i] != 0u) ? mcq_mul_u32_u32(r->w[i], m) : 0u) + carry;
         r->w[i] = (uint32_t)p;
         carry = p >> 32;
     }
@@ -154,6 +155,26 @@ static bool above_m(const mcq_u128_t *a, const mcq_u128_t *b)
     return w_gt(&g, b);
 }
 
+/* below_m and above_m for sides below 2^63 (the grown side cannot wrap):
+ * the rules whose products fit 64 bits, at a fraction of the cost. */
+static uint64_t grown64(uint64_t a)
+{
+    const uint64_t sh = (uint64_t)MCQ_CFG_MARGIN_SHIFT;
+    return a + (a >> sh) + (((a & ((1ULL << sh) - 1u)) != 0u) ? 1u : 0u);
+}
+
+static bool below64_m(uint64_t a, uint64_t b)
+{
+    MC_ASSERT(b < (1ULL << 63));
+    return grown64(b) > a;
+}
+
+static bool above64_m(uint64_t a, uint64_t b)
+{
+    MC_ASSERT(a < (1ULL << 63));
+    return grown64(a) > b;
+}
+
 /* a b, exact, where the caller's bound keeps it below 2^64. */
 static uint64_t mul_u64_u32(uint64_t a, uint32_t b)
 {
@@ -181,11 +202,9 @@ mc_cfg_combo_t mcq_config_combination_rule(const mcq_config_t *q, uint32_t stale
     mcq_u128_t b;
     const uint64_t rk = mcq_mul_u32_u32(q->rho_mv, q->k_unm_per_v); /* <= 1e12 */
     const uint64_t x1000 = mcq_mul_u32_u32(q->xi_unm, 1000u);       /* <= 1.4e9 */
-    /* rho < 1.5 xi / k  <=>  2 R K < 3000 X; both x 2^16 so that the
-     * margin is never below one unit (here and in the layer rule). */
-    w_set(&a, rk, 2u << 16);
-    w_set(&b, x1000, 3u << 16);
-    if (below_m(&a, &b)) {
+    /* rho < 1.5 xi / k  <=>  2 R K < 3000 X; both x 2^16 (2^57 at most) so
+     * that the margin is never below one unit (here and in the layer rule). */
+    if (below64_m((rk * 2u) << 16, (x1000 * 3u) << 16)) {
         return MC_CFG_COMBO_RHO_WEAK;
     }
     const uint64_t dd = rk - x1000;                                      /* (0, 1e12] */
@@ -209,15 +228,11 @@ mc_cfg_combo_t mcq_config_combination_rule(const mcq_config_t *q, uint32_t stale
         return MC_CFG_COMBO_HOLD_HUNTS;
     }
     /* e_b > 7e-4 rad  <=>  10,000 G X > 7 D L (57 and 62 bits). */
-    w_set(&a, gx, 10000u);
-    w_set(&b, dl, 7u);
-    if (above_m(&a, &b)) {
+    if (above64_m(mul_u64_u32(gx, 10000u), mul_u64_u32(dl, 7u))) {
         return MC_CFG_COMBO_HOLD_LOOSE;
     }
-    /* rho > 130 gamma  <=>  100 R > 13 G. */
-    w_set(&a, (uint64_t)q->rho_mv * 100u, 1u << 16);
-    w_set(&b, (uint64_t)q->gamma_urad_s * 13u, 1u << 16);
-    if (above_m(&a, &b)) {
+    /* rho > 130 gamma  <=>  100 R > 13 G (x 2^16: 37 and 43 bits). */
+    if (above64_m((uint64_t)(q->rho_mv * 100u) << 16, (uint64_t)(q->gamma_urad_s * 13u) << 16)) {
         return MC_CFG_COMBO_LAYER_STEEP;
     }
     /* |K| b_min T = |lambda J_a - v| n / k x k / (J n) x T = |E| / 6.87e10
@@ -227,9 +242,7 @@ mc_cfg_combo_t mcq_config_combination_rule(const mcq_config_t *q, uint32_t stale
     const uint64_t lj = mcq_mul_u32_u32(q->lambda_mrad_s, q->design_j_nkgm2); /* <= 7.5e11 */
     const uint64_t v1000 = mcq_mul_u32_u32(q->v_nnms, 1000u);                 /* <= 2e10 */
     const uint64_t e_mag = (lj > v1000) ? (lj - v1000) : (v1000 - lj);
-    w_set(&a, e_mag + ((lj + v1000) >> MCQ_CFG_MARGIN_SHIFT) + 1u, 1u);
-    w_set(&b, 34350000000ULL, 1u);
-    if (above_m(&a, &b)) {
+    if (above64_m(e_mag + ((lj + v1000) >> MCQ_CFG_MARGIN_SHIFT) + 1u, 34350000000ULL)) {
         return MC_CFG_COMBO_VEL_LOOP;
     }
     if ((q->u_limit_mv < stale_mv) || (q->u_limit_mv < q->rho_mv)) {
@@ -250,6 +263,37 @@ mc_status_t mcq_config_check_combination(const mcq_config_t *q, uint32_t stale_m
 static uint32_t quintic_q20(uint32_t i)
 {
     return (i * i * i) * ((2560u + (6u * i * i)) - (240u * i));
+}
+
+/* A dp_i > S, exact (dp_i = p_{i+1} - p_i, 1 <= i <= 15): the lead grows
+ * from point i to i + 1 (mcq_config_check_move). */
+static bool rises(const mcq_u128_t *a, uint32_t i, const mcq_u128_t *s)
+{
+    mcq_u128_t g = *a;
+    w_mul(&g, quintic_q20(i + 1u) - quintic_q20(i));
+    return w_gt(&g, s);
+}
+
+/* L_c + A 2^6 + 1 > 0 at point c, i.e. A p_c + A 2^6 + 1 > C + c S
+ * (mcq_config_check_move): the lead at x = c / 16 within d 2^-14 of 0.5 F
+ * or beyond. a = A, s = S, C = 2^19 F ljn. */
+static bool lead_over(const mcq_u128_t *a, const mcq_u128_t *s, uint32_t c, uint64_t ljn,
+                      uint32_t following_urad)
+{
+    mcq_u128_t lead = *a;
+    w_mul(&lead, quintic_q20(c));
+    mcq_u128_t x = *a;
+    w_mul(&x, 64u);
+    w_add(&lead, &x);
+    w_set(&x, 1u, 1u);
+    w_add(&lead, &x);
+    mcq_u128_t rhs;
+    w_set(&rhs, ljn, following_urad);
+    w_mul(&rhs, 1u << 19);
+    x = *s;
+    w_mul(&x, c);
+    w_add(&rhs, &x);
+    return w_gt(&lead, &rhs);
 }
 
 /* mc_config_check_move in integers. Distance Dl = |to - from| urad
@@ -307,27 +351,41 @@ mc_status_t mcq_config_check_move(const mcq_config_t *q, int32_t from_urad, int3
         return MC_ERR_RANGE;
     }
     /* w_max < w_pk  <=>  8e8 W Dm < 15 Dl L Jd Ng; within the margin the
-     * points are checked too (they can only refuse more). At x = i / 16 the
-     * lead over a shaft at w_max beyond 0.5 F, times 2^20 1e6 L Jd Ng:
-     * Dl p_i L Jd Ng > i W Dm 1e8 2^16 + 2^19 F L Jd Ng (112 and 111 bits). */
+     * points are checked too (they can only refuse more). */
     w_set(&b, wd, 800000000u);
     w_set(&t, ljn, dist);
     w_mul(&t, 15u);
     if ((following_urad == 0u) || !below_m(&b, &t)) {
         return MC_OK;
     }
-    w_set(&b, ljn, following_urad);
-    w_mul(&b, 1u << 19);
+    /* The float rule's 16 points x = i / 16: the lead over a shaft at w_max
+     * beyond 0.5 F, times 2^20 1e6 L Jd Ng, is L_i = A p_i - (C + i S) with
+     * A = Dl L Jd Ng (in a), C = 2^19 F L Jd Ng, S = 2^16 1e8 W Dm (112,
+     * 111 and 102 bits). L_{i+1} - L_i = A dp_i - S, and dp_i = p_{i+1} - p_i
+     * rises to i = 7, 8 and falls after: L falls, rises, falls, so its
+     * largest point is i = 1 or the end of the rise. Only those two are
+     * formed; the rise ends at the last i in 8..15 with A dp_i > S (dp
+     * falls there: a bisection). Margin: d 2^-14 on the lead (A 2^6 + 1),
+     * the float rule's rounding being relative to d. */
     w_set(&t, wd, 100000000u);
-    w_mul(&t, 65536u); /* the line's step per point */
-    for (uint32_t i = 1u; i <= 16u; ++i) {
-        mcq_u128_t lead;
-        w_add(&b, &t);
-        w_set(&lead, ljn, dist);
-        w_mul(&lead, quintic_q20(i));
-        if (above_m(&lead, &b)) {
-            return MC_ERR_RANGE;
+    w_mul(&t, 65536u); /* S */
+    uint32_t peak = 1u;
+    if (rises(&a, 8u, &t)) {
+        uint32_t lo = 8u; /* rises */
+        uint32_t hi = 16u; /* does not (16: past the last difference) */
+        while ((hi - lo) > 1u) {
+            const uint32_t mid = (lo + hi) / 2u;
+            if (rises(&a, mid, &t)) {
+                lo = mid;
+            } else {
+                hi = mid;
+            }
         }
+        peak = lo + 1u;
+    }
+    if (lead_over(&a, &t, 1u, ljn, following_urad) ||
+        ((peak > 1u) && lead_over(&a, &t, peak, ljn, following_urad))) {
+        return MC_ERR_RANGE;
     }
     return MC_OK;
 }

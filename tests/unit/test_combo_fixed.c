@@ -164,7 +164,8 @@ static bool ref_move_refuses(const mcq_config_t *q, int32_t from, int32_t to, ui
         for (int i = 1; i <= 16; ++i) {
             const ld x = (ld)i / 16.0L;
             const ld ref = d * x * x * x * (10.0L + x * (-15.0L + 6.0L * x));
-            if (gt_t(ref, w_max * x * dt + 0.5L * f, t)) {
+            /* the lead's margin is relative to d (mcq_config_check_move) */
+            if (ref - (w_max * x * dt + 0.5L * f) > -t * d) {
                 return true;
             }
         }

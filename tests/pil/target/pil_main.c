@@ -131,6 +131,10 @@ typedef struct {
     uint32_t instr_min;
     uint32_t instr_max;
     uint16_t hist[BENCH_HIST];      /* per-tick instructions / BENCH_BIN, saturating */
+#if MC_HAVE_FIXED
+    uint32_t combo_instr;           /* mcq_config_combination_rule, every rule evaluated */
+    uint32_t move_instr;            /* mcq_config_check_move through its 16 points */
+#endif
 } pil_t;
 
 /* ---- argument parsing (no libc number parsing: strtod may allocate) ---- */
@@ -386,6 +390,28 @@ __attribute__((noinline)) static uint32_t bench_nops(void)
     return clocks_to_instr(hal_qemu_systick_elapsed(t0, hal_qemu_systick_now()), 1u);
 }
 
+#if MC_HAVE_FIXED
+/* The integer combination and move rules, the PARAM_SET and MOVE checks of
+ * the CAN service, on their longest paths: the default set (accepted, so
+ * every rule runs) and a 2 rad move in 0.5 s (faster than the tuning's
+ * w_max: all 16 points checked, accepted). BENCH_REPS calls each, minus an
+ * empty loop's clocks. */
+__attribute__((noinline)) static uint32_t bench_cfg(bool move)
+{
+    static mcq_config_t q;
+    mcq_config_default(&q);
+    volatile uint32_t sink = 0u;
+    const uint32_t t0 = hal_qemu_systick_now();
+    for (uint32_t i = 0; i < BENCH_REPS; ++i) {
+        sink += move ? (uint32_t)mcq_config_check_move(&q, 0, 2000000, 500u, 2000000u)
+                     : (uint32_t)mcq_config_combination_rule(&q, 1500u);
+        __asm volatile("" ::: "memory");
+    }
+    (void)sink;
+    return hal_qemu_systick_elapsed(t0, hal_qemu_systick_now());
+}
+#endif
+
 static void pil_tick(void *ctx)
 {
     pil_t *p = (pil_t *)ctx;
@@ -397,6 +423,10 @@ static void pil_tick(void *ctx)
     if (p->k == 0u) { /* SysTick runs from here on: calibrate once */
         p->nop1000_instr = bench_nops();
         p->copy_clocks = bench_reps(p, false);
+#if MC_HAVE_FIXED
+        p->combo_instr = clocks_to_instr(bench_cfg(false), BENCH_REPS);
+        p->move_instr = clocks_to_instr(bench_cfg(true), BENCH_REPS);
+#endif
     }
     const uint32_t clocks = bench_reps(p, true);
     const uint32_t net = (clocks <= p->copy_clocks) ? 0u : (clocks - p->copy_clocks);
@@ -598,6 +628,12 @@ int main(void)
         out_fixed(1.0e9 / ((double)HAL_QEMU_SYSCLK_HZ * (double)BENCH_REPS), 3);
         out_str(", \"bench_median_bin_instr\": ");
         out_u64(BENCH_BIN);
+#if MC_HAVE_FIXED
+        out_str(", \"cfg_combo_instr\": ");
+        out_u64(pil.combo_instr);
+        out_str(", \"cfg_move_instr\": ");
+        out_u64(pil.move_instr);
+#endif
     }
     out_str("}\n");
     semihost_write0(out_buf);
