@@ -73,20 +73,26 @@ for line in open(sys.argv[1]):
     m = re.search(r'R_ARM_THM_(CALL|JUMP24|JUMP11)\s+(\S+)', line)
     if m and cur:
         calls[cur].add(m.group(2))
-seen, todo = set(), ['mc_drive_tick']
-while todo:
-    f = todo.pop()
-    if f in seen:
-        continue
-    seen.add(f)
-    todo.extend(calls.get(f, ()))
-ext = sorted(f for f in seen if f not in calls)
-div = [f for f in ext if 'div' in f]
-print('15-fixed-m0: reachable from mc_drive_tick: %d functions; external calls: %s'
-      % (len(seen - set(ext)), ', '.join(ext)))
-if div:
-    print('15-fixed-m0: FAIL: the tick reaches division helpers: ' + ', '.join(div))
-    sys.exit(1)
+# The tick, and the integer combination and move rules the CAN service
+# runs in the tick on a PARAM_SET or MOVE (firmware/core/mcq_config.c).
+for root in ('mc_drive_tick', 'mcq_config_combination_rule', 'mcq_config_check_move'):
+    if root not in calls:
+        print('15-fixed-m0: FAIL: %s not found in the objects' % root)
+        sys.exit(1)
+    seen, todo = set(), [root]
+    while todo:
+        f = todo.pop()
+        if f in seen:
+            continue
+        seen.add(f)
+        todo.extend(calls.get(f, ()))
+    ext = sorted(f for f in seen if f not in calls)
+    div = [f for f in ext if 'div' in f]
+    print('15-fixed-m0: reachable from %s: %d functions; external calls: %s'
+          % (root, len(seen - set(ext)), ', '.join(ext)))
+    if div:
+        print('15-fixed-m0: FAIL: %s reaches division helpers: %s' % (root, ', '.join(div)))
+        sys.exit(1)
 PY
 
 helpers=$(printf '%s\n' "$undef" | grep '^__aeabi' | tr '\n' ' ' || true)
