@@ -264,6 +264,30 @@ static bool to_boundary(mcq_config_t *q, uint32_t stale_mv, size_t k)
     return true;
 }
 
+/* A set exactly on a boundary of a rule with a rational form (there the
+ * float rule's rounding alone decides): rho / gamma = 130 (100 R = 13 G),
+ * rho = 1.5 xi / k (2 R K = 3000 X), |lambda J_a - v| n/k b_min T = 0.5
+ * (L Jd - 1000 V = 3.435e10). The other fields at their defaults. */
+static void exact_boundary(mcq_config_t *q, uint32_t *stale_mv)
+{
+    mcq_config_default(q);
+    *stale_mv = 1500u;
+    const uint32_t which = (uint32_t)(next_u64() % 3u);
+    if (which == 0u) {
+        const uint32_t m = draw_u(70u, 769u, false);
+        q->rho_mv = 13u * m;
+        q->gamma_urad_s = 100u * m;
+    } else if (which == 1u) {
+        q->rho_mv = draw_u(900u, 10000u, false);
+        q->xi_unm = 140u * q->rho_mv; /* k = 0.21: X = R K / 1500 */
+    } else {
+        const uint32_t t = draw_u(1u, 354999u, false);
+        q->lambda_mrad_s = 30000u;
+        q->design_j_nkgm2 = 1145000u + t;
+        q->v_nnms = 30u * t;
+    }
+}
+
 int main(int argc, char **argv)
 {
     const long n = (argc > 1) ? atol(argv[1]) : 200000;
@@ -288,6 +312,9 @@ int main(int argc, char **argv)
                 stale = 1500u;
             }
             boundary_sets += to_boundary(&q, stale, (size_t)(next_u64() % NFIELDS)) ? 1 : 0;
+        } else if ((i % 7) == 3) {
+            exact_boundary(&q, &stale);
+            boundary_sets++;
         }
         if (mcq_config_validate(&q) != MC_OK) {
             printf("draw outside the schema\n");
