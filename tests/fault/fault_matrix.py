@@ -104,7 +104,9 @@ BASE = ["--duration", "3", "--amplitude", str(AMP), "--move-time", "1"]
 
 
 def run(host_sim, opts, arith, csv_path=None):
-    cmd = [host_sim, "run", "--json", "--arith", arith] + BASE + opts
+    # --unchecked: some cases provoke their fault with a move the drive's
+    # MOVE check refuses (e.g. 5 rad in 1 s for the following error).
+    cmd = [host_sim, "run", "--json", "--unchecked", "--arith", arith] + BASE + opts
     if csv_path is not None:
         cmd += ["--csv", csv_path]
     p = subprocess.run(cmd, capture_output=True, text=True, timeout=120)

@@ -89,6 +89,7 @@ int main(int argc, char **argv)
     }
     sim_opts_t base;
     sim_opts_default(&base);
+    base.unchecked = true; /* the paper law's rows up to delta 20 are the reference */
     base.vary = strcmp(argv[1], "payload") == 0 ? SIM_VARY_PAYLOAD : SIM_VARY_DESIGN;
     base.noise_counts = atof(argv[2]);
     base.noise_seed = 11u;
