@@ -5,6 +5,8 @@
 
 #include <stdbool.h>
 #include <stddef.h>
+#include "mc_assert.h"
+#include "mcq_math.h"
 
 #define MCQ_CFG_DEF(k, f, q, s, d, lo, hi, live, unit, doc) .q = (d),
 #define MCQ_CFG_DEF_C(k, f, q, s, d, lo, hi, live, unit, doc, id, sym, name) \
@@ -50,9 +52,6 @@ mc_status_t mcq_config_validate(const mcq_config_t *cfg)
  * of up to five schema values, up to 112 bits (the bound is given at each
  * product). Products are 32x32->64 (mcq_mul_u32_u32: four MULS on
  * ARMv6-M); no division anywhere. */
-#include "mc_assert.h"
-#include "mcq_math.h"
-
 typedef struct {
     uint32_t w[4];
 } mcq_u128_t;
@@ -98,7 +97,8 @@ static void w_add(mcq_u128_t *r, const mcq_u128_t *b)
 /* *r *= m for a 64-bit m: the high half of m a limb up. Overflow as w_mul. */
 static void w_mul64(mcq_u128_t *r, uint64_t m)
 {
-    mcq_u128_t hi = *r;
+    mcq_u128_t hi;
+    hi = *r;
     w_mul(&hi, (uint32_t)(m >> 32));
     MC_ASSERT(hi.w[3] == 0u);
     hi.w[3] = hi.w[2];
@@ -127,7 +127,11 @@ static void w_grown(mcq_u128_t *g, const mcq_u128_t *a)
 {
     const unsigned sh = MCQ_CFG_MARGIN_SHIFT;
     const unsigned up = 32u - sh;
-    const uint32_t round_up = ((a->w[0] & ((1u << sh) - 1u)) != 0u) ? 1u : 0u;
+    const uint32_t low = a->w[0] & (((uint32_t)1u << sh) - 1u);
+    uint32_t round_up = 0u;
+    if (low != 0u) {
+        round_up = 1u;
+    }
     for (uint32_t i = 0u; i < 3u; ++i) {
         g->w[i] = (a->w[i] >> sh) | (a->w[i + 1u] << up);
     }
@@ -212,7 +216,7 @@ mc_cfg_combo_t mcq_config_combination_rule(const mcq_config_t *q, uint32_t stale
     const uint64_t dl = mul_u64_u32(dd, q->lambda_mrad_s);               /* <= 5e17 */
     /* e_b < 0.75 (2 pi / N)  <=>  G X N 2^31 < 3 (pi 2^30) D L: 94 and 93 bits. */
     w_set(&a, gx, q->enc_counts_per_rev);
-    w_mul(&a, 1u << 31);
+    w_mul(&a, 2147483648u); /* 2^31 */
     w_set(&b, dl, MCQ_CFG_PI_Q30_UP);
     w_mul(&b, 3u);
     bool hunts = below_m(&a, &b);
@@ -241,7 +245,10 @@ mc_cfg_combo_t mcq_config_combination_rule(const mcq_config_t *q, uint32_t stale
      * the operands, not to E: that slack (operands x 2^-14) is added to |E|. */
     const uint64_t lj = mcq_mul_u32_u32(q->lambda_mrad_s, q->design_j_nkgm2); /* <= 7.5e11 */
     const uint64_t v1000 = mcq_mul_u32_u32(q->v_nnms, 1000u);                 /* <= 2e10 */
-    const uint64_t e_mag = (lj > v1000) ? (lj - v1000) : (v1000 - lj);
+    uint64_t e_mag = v1000 - lj;
+    if (lj > v1000) {
+        e_mag = lj - v1000;
+    }
     if (above64_m(e_mag + ((lj + v1000) >> MCQ_CFG_MARGIN_SHIFT) + 1u, 34350000000ULL)) {
         return MC_CFG_COMBO_VEL_LOOP;
     }
@@ -269,7 +276,8 @@ static uint32_t quintic_q20(uint32_t i)
  * from point i to i + 1 (mcq_config_check_move). */
 static bool rises(const mcq_u128_t *a, uint32_t i, const mcq_u128_t *s)
 {
-    mcq_u128_t g = *a;
+    mcq_u128_t g;
+    g = *a;
     w_mul(&g, quintic_q20(i + 1u) - quintic_q20(i));
     return w_gt(&g, s);
 }
@@ -280,16 +288,18 @@ static bool rises(const mcq_u128_t *a, uint32_t i, const mcq_u128_t *s)
 static bool lead_over(const mcq_u128_t *a, const mcq_u128_t *s, uint32_t c, uint64_t ljn,
                       uint32_t following_urad)
 {
-    mcq_u128_t lead = *a;
+    mcq_u128_t lead;
+    lead = *a;
     w_mul(&lead, quintic_q20(c));
-    mcq_u128_t x = *a;
+    mcq_u128_t x;
+    x = *a;
     w_mul(&x, 64u);
     w_add(&lead, &x);
     w_set(&x, 1u, 1u);
     w_add(&lead, &x);
     mcq_u128_t rhs;
     w_set(&rhs, ljn, following_urad);
-    w_mul(&rhs, 1u << 19);
+    w_mul(&rhs, 524288u); /* 2^19 */
     x = *s;
     w_mul(&x, c);
     w_add(&rhs, &x);
