@@ -191,9 +191,15 @@ static inline int64_t mcq_mul_s64_s32_rshift(int64_t a, int32_t b, unsigned sh)
 /* round(a * b / 2^sh), half away from zero, 1 <= sh <= 62, for two
  * 64-bit operands (the robust controller's int64 gains times int64
  * states). Scaling: the full 126-bit product of the magnitudes is formed
- * from four 32x32->64 products, so the result is exactly rounded.
- * Overflow: saturates to +/-(2^63 - 1) when the rounded result does not
- * fit. */
+ * in four 32-bit words w3:w2:w1:w0 from at most four 32x32->64 products;
+ * a product whose high operand word is 0 is skipped (its value is 0), so
+ * an operand below 2^32 costs two products and two such operands one.
+ * Rounding: floor(|a b| / 2^sh) plus bit sh-1 of |a b|, which is exactly
+ * floor((|a b| + 2^(sh-1)) / 2^sh), so the result is exactly rounded.
+ * The shift works on 32-bit words (one instruction per word shift on
+ * ARMv6-M/ARMv7-M, also for a variable sh, where a 64-bit variable shift
+ * is a dozen). Overflow: saturates to +/-(2^63 - 1) when the rounded
+ * result does not fit. */
 static inline int64_t mcq_mul_s64_s64_rshift(int64_t a, int64_t b, unsigned sh)
 {
     const bool neg = (a < 0) != (b < 0);
@@ -204,24 +210,44 @@ static inline int64_t mcq_mul_s64_s64_rshift(int64_t a, int64_t b, unsigned sh)
     const uint32_t b0 = (uint32_t)ub;
     const uint32_t b1 = (uint32_t)(ub >> 32);
     const uint64_t p00 = mcq_mul_u32_u32(a0, b0);
-    const uint64_t p01 = mcq_mul_u32_u32(a0, b1);
-    const uint64_t p10 = mcq_mul_u32_u32(a1, b0);
-    const uint64_t p11 = mcq_mul_u32_u32(a1, b1);
-    /* 128-bit hi:lo; a1, b1 <= 2^31, so hi < 2^62 and nothing wraps. */
-    const uint64_t mid = (p00 >> 32) + (p01 & 0xFFFFFFFFULL) + (p10 & 0xFFFFFFFFULL);
-    uint64_t lo = (p00 & 0xFFFFFFFFULL) | (mid << 32);
-    uint64_t hi = p11 + (p01 >> 32) + (p10 >> 32) + (mid >> 32);
-    const unsigned sh_half = sh - 1u;
-    const uint64_t half = (uint64_t)1u << sh_half;
-    lo += half;
-    if (lo < half) {
-        hi++;
+    const uint32_t w0 = (uint32_t)p00;
+    uint32_t w1 = (uint32_t)(p00 >> 32);
+    uint32_t w2 = 0u;
+    uint32_t w3 = 0u;
+    if (b1 != 0u) {
+        /* a0 b1 + w1 <= (2^32 - 1)^2 + 2^32 - 1 < 2^64 */
+        const uint64_t t = mcq_mul_u32_u32(a0, b1) + w1;
+        w1 = (uint32_t)t;
+        w2 = (uint32_t)(t >> 32);
     }
-    if ((hi >> sh) != 0u) {
+    if (a1 != 0u) {
+        const uint64_t t = mcq_mul_u32_u32(a1, b0) + w1; /* < 2^64 as above */
+        w1 = (uint32_t)t;
+        /* a1, b1 <= 2^31: a1 b1 <= 2^62, plus two words: no wrap */
+        const uint64_t p11 = (b1 != 0u) ? mcq_mul_u32_u32(a1, b1) : 0u;
+        const uint64_t u = p11 + w2 + (t >> 32);
+        w2 = (uint32_t)u;
+        w3 = (uint32_t)(u >> 32);
+    }
+    /* The words from bit 32 (sh >= 32) or bit 0 up, shifted by s in 0..31;
+     * (x << 1) << (31 - s) is x << (32 - s), and 0 for s = 0. */
+    const bool hi_half = sh >= 32u;
+    const uint32_t u0 = hi_half ? w1 : w0;
+    const uint32_t u1 = hi_half ? w2 : w1;
+    const uint32_t u2 = hi_half ? w3 : w2;
+    const uint32_t over = hi_half ? 0u : w3;
+    const unsigned s = sh & 31u;
+    const unsigned s_up = 31u - s;
+    const uint32_t q_lo = (u0 >> s) | ((u1 << 1) << s_up);
+    const uint32_t q_hi = (u1 >> s) | ((u2 << 1) << s_up);
+    if (((over | (u2 >> s)) != 0u) || (q_hi > 0x7FFFFFFFu)) {
         return mcq_signed_sat(UINT64_MAX, neg);
     }
-    const unsigned up = 64u - sh;
-    return mcq_signed_sat((hi << up) | (lo >> sh), neg);
+    const unsigned rb_sh = (sh <= 32u) ? (sh - 1u) : (sh - 33u);
+    const uint32_t rb = (((sh <= 32u) ? w0 : w1) >> rb_sh) & 1u;
+    /* q < 2^63, so q + 1 cannot wrap; 2^63 saturates */
+    const uint64_t q = (((uint64_t)q_hi << 32) | q_lo) + rb;
+    return mcq_signed_sat(q, neg);
 }
 
 /* Number of significant bits of x (0 for 0): two mcq_clz_u32, no loop.

@@ -60,6 +60,39 @@ static void test_mul_s64_s64(void **state)
         const unsigned sh = 1u + (unsigned)(rng() % 62u);
         assert_true(mcq_mul_s64_s64_rshift(a, b, sh) == ref_mul(a, b, sh));
     }
+    /* Every shift, against the paths of the word form: operands below
+     * 2^32 (products skipped), exact halves (the rounding bit on either
+     * side of the word boundary at sh = 32, 33) and results at the
+     * saturation edge 2^63 +/- a few. */
+    for (unsigned sh = 1u; sh <= 62u; ++sh) {
+        for (int n = 0; n < 2000; ++n) {
+            const uint64_t r = rng();
+            const int64_t a = (int64_t)(rng() >> (1u + (r % 63u))) * (((r >> 8) & 1u) ? -1 : 1);
+            const int64_t b = (int64_t)(rng() >> (32u + ((r >> 9) % 32u))) *
+                              (((r >> 16) & 1u) ? -1 : 1);
+            assert_true(mcq_mul_s64_s64_rshift(a, b, sh) == ref_mul(a, b, sh));
+            assert_true(mcq_mul_s64_s64_rshift(b, a, sh) == ref_mul(b, a, sh));
+        }
+        /* (2k + 1) 2^(sh-1): exactly half an LSB above k. */
+        const int64_t odd = (int64_t)((rng() >> 40) | 1u);
+        const int64_t half = (int64_t)1 << (sh - 1u);
+        assert_true(mcq_mul_s64_s64_rshift(odd, half, sh) == ref_mul(odd, half, sh));
+        assert_true(mcq_mul_s64_s64_rshift(-odd, half, sh) == ref_mul(-odd, half, sh));
+        /* 2^(63 + sh) / b for b near 2^31 and 2^62: results at 2^63 - 1
+         * and just above. */
+        const int64_t bs[] = {0x7FFFFFFFll, 0x80000001ll, (1ll << 62) - 1};
+        for (size_t k = 0; k < sizeof bs / sizeof bs[0]; ++k) {
+            const unsigned __int128 t = ((unsigned __int128)1 << (63u + sh)) / (uint64_t)bs[k];
+            if (t > (unsigned __int128)(INT64_MAX - 2)) {
+                continue;
+            }
+            for (int64_t d = -2; d <= 2; ++d) {
+                const int64_t a = (int64_t)t + d;
+                assert_true(mcq_mul_s64_s64_rshift(a, bs[k], sh) == ref_mul(a, bs[k], sh));
+                assert_true(mcq_mul_s64_s64_rshift(-a, bs[k], sh) == ref_mul(-a, bs[k], sh));
+            }
+        }
+    }
 }
 
 static void test_config_robust_ranges(void **state)
