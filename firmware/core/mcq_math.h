@@ -49,6 +49,16 @@ static inline uint64_t mcq_mul_u32_u32_halves(uint32_t a, uint32_t b)
  * (no 32x32->64 instruction) mcq_mul_u32_u32_halves, inline: cheaper than
  * a call of the runtime's general 64x64 __aeabi_lmul; elsewhere the
  * compiler's widening multiply (UMULL on ARMv7-M). Cannot overflow. */
+/* 1 where mcq_mul_u32_u32 is the four-MULS form (ARMv6-M), so that a
+ * product known to be 0 is worth a branch to skip. */
+#ifndef MCQ_MUL_U32_IS_SLOW /* a test sets it to run the ARMv6-M branch on the host */
+#if defined(__ARM_ARCH_6M__)
+#define MCQ_MUL_U32_IS_SLOW 1
+#else
+#define MCQ_MUL_U32_IS_SLOW 0
+#endif
+#endif
+
 static inline uint64_t mcq_mul_u32_u32(uint32_t a, uint32_t b)
 {
 #if defined(__ARM_ARCH_6M__)
@@ -153,7 +163,11 @@ static inline int64_t mcq_mul_s32_s32_rshift(int32_t a, int32_t b, unsigned sh)
  * int64 as it is. */
 static inline uint64_t mcq_mul_u64_u32_rshift(uint64_t a, uint32_t b, unsigned sh)
 {
-    const uint64_t ph = mcq_mul_u32_u32((uint32_t)(a >> 32), b); /* <= 2^64 - 2^33 + 1 */
+    const uint32_t ah = (uint32_t)(a >> 32);
+    /* A zero high word has a zero product: skipped where a product is
+     * four MULS (an operand below 2^32 then costs one product); on a
+     * core with UMULL the test would cost more than it saves. */
+    const uint64_t ph = ((MCQ_MUL_U32_IS_SLOW != 0) && (ah == 0u)) ? 0u : mcq_mul_u32_u32(ah, b); /* <= 2^64 - 2^33 + 1 */
     const uint64_t pl = mcq_mul_u32_u32((uint32_t)a, b);
     if (sh <= 32u) {
         const unsigned up = 32u - sh;

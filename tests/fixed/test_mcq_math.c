@@ -10,6 +10,10 @@
 
 #define TEST_PI 3.14159265358979323846
 
+/* The ARMv6-M form of the 64x32 product (a zero high word's product
+ * skipped) is the one tested here; test_mcq_rsmc and the stage tests run
+ * the host's form. */
+#define MCQ_MUL_U32_IS_SLOW 1
 #include "mc_out.h"
 #include "mcq_math.h"
 #include "mcq_out.h"
