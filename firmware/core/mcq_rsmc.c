@@ -330,7 +330,7 @@ mcq_ctrl_out_t mcq_rsmc_step(mcq_rsmc_t *c, const mcq_ctrl_in_t *in)
     const int32_t r_q30 = (w < 0) ? -(int32_t)rm : (int32_t)rm;
     /* Friction and viscous gains of this tick: f^ = fr xi/k (V Q24),
      * c^ per count = cr kv (Q48), a^ = cr a_a (Q32). */
-    const int64_t kxf_q24 = mcq_mul_s64_s64_rshift((int64_t)c->kx_q24, c->fr_q40, 40);
+    const int64_t kxf_q24 = mcq_mul_s64_s32_rshift(c->fr_q40, c->kx_q24, 40); /* kx is int32 */
     const int64_t kvc_q48 = mcq_mul_s64_s64_rshift(c->kv_q48, c->cr_q40, 40);
     const int64_t ac_q32 = mcq_mul_s64_s64_rshift(c->a_q32, c->cr_q40, 40);
     const int64_t u_x = mcq_mul_s64_s32_rshift(kxf_q24, r_q30, 22); /* V Q32 */
@@ -409,22 +409,23 @@ mcq_ctrl_out_t mcq_rsmc_step(mcq_rsmc_t *c, const mcq_ctrl_in_t *in)
         if (wr < 0) {
             q3 = -q3;
         }
-        const int64_t s1 = sq_v2(q1);
-        const int64_t s2 = sq_v2(q2);
-        const int64_t s3 = sq_v2(q3);
         /* One estimate per tick, in turn, with three times the gain and
-         * step limit (mc_rsmc.c): one normalisation per tick. */
+         * step limit (mc_rsmc.c): one normalisation per tick, which needs
+         * the squares of the other two terms only. */
         if (c->est_phase == 0u) {
             const int64_t base_j =
-                c->u02_q32 + mcq_mul_s64_s32_rshift(s2 + s3, MCQ_RSMC_JNORM_FRIC_Q30, 30);
+                c->u02_q32 +
+                mcq_mul_s64_s32_rshift(sq_v2(q2) + sq_v2(q3), MCQ_RSMC_JNORM_FRIC_Q30, 30);
             c->jr_q40 = adapt_ratio(c, c->jr_q40, 3 * c->g_q40, rv, q1, base_j, c->jr_min_q40,
                                     c->jr_max_q40);
         } else if (c->est_phase == 1u) {
-            c->cr_q40 = adapt_ratio(c, c->cr_q40, 3 * c->gf_q40, rv, q2, c->u02_q32 + s1 + s3,
-                                    MCQ_RSMC_FR_MIN_Q40, MCQ_RSMC_FR_MAX_Q40);
+            c->cr_q40 = adapt_ratio(c, c->cr_q40, 3 * c->gf_q40, rv, q2,
+                                    c->u02_q32 + sq_v2(q1) + sq_v2(q3), MCQ_RSMC_FR_MIN_Q40,
+                                    MCQ_RSMC_FR_MAX_Q40);
         } else {
-            c->fr_q40 = adapt_ratio(c, c->fr_q40, 3 * c->gf_q40, rv, q3, c->u02_q32 + s1 + s2,
-                                    MCQ_RSMC_FR_MIN_Q40, MCQ_RSMC_FR_MAX_Q40);
+            c->fr_q40 = adapt_ratio(c, c->fr_q40, 3 * c->gf_q40, rv, q3,
+                                    c->u02_q32 + sq_v2(q1) + sq_v2(q2), MCQ_RSMC_FR_MIN_Q40,
+                                    MCQ_RSMC_FR_MAX_Q40);
         }
     }
     c->est_phase = (c->est_phase >= 2u) ? 0u : (c->est_phase + 1u);
