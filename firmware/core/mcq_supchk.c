@@ -50,9 +50,11 @@ mc_status_t mcq_supchk_init(mcq_supchk_t *k, const mc_sup_limits_t *lim,
     return MC_OK;
 }
 
-static int64_t abs64(int64_t x)
+/* |x| of an int32 as uint32 (2^31 for INT32_MIN): the checks on int32
+ * inputs compare magnitudes in 32 bits, the Cortex-M0's word. */
+static uint32_t mag32(int32_t x)
 {
-    return (x < 0) ? -x : x;
+    return (x < 0) ? (0u - (uint32_t)x) : (uint32_t)x;
 }
 
 uint16_t mcq_supchk_step(const mcq_supchk_t *k, int32_t enc_counts, int64_t theta_ref_q16,
@@ -60,18 +62,22 @@ uint16_t mcq_supchk_step(const mcq_supchk_t *k, int32_t enc_counts, int64_t thet
                          bool *driven_hard)
 {
     uint16_t f = 0u;
-    const int64_t counts_q16 = (int64_t)enc_counts * 65536;
     /* |theta*| < 2^31 counts keeps every later difference in range. */
     if ((u_cmd_q24 == INT32_MAX) || (u_cmd_q24 <= -INT32_MAX) ||
-        (abs64(theta_ref_q16) >= MCQ_SUP_REF_MAX_Q16)) {
+        (theta_ref_q16 >= MCQ_SUP_REF_MAX_Q16) || (theta_ref_q16 <= -MCQ_SUP_REF_MAX_Q16)) {
         f |= MC_FAULT_NONFINITE;
     }
-    *driven_hard = abs64((int64_t)u_cmd_q24) >= (int64_t)k->stale_u_q24;
-    if (driving && (k->following_limit_counts > 0) &&
-        (abs64(theta_ref_q16 - counts_q16) > ((int64_t)k->following_limit_counts * 65536))) {
-        f |= MC_FAULT_FOLLOWING;
+    /* |u| >= stale (a limit <= 0 is always reached, as in 64 bits). */
+    *driven_hard = (k->stale_u_q24 <= 0) || (mag32(u_cmd_q24) >= (uint32_t)k->stale_u_q24);
+    if (driving && (k->following_limit_counts > 0)) {
+        /* |d| > limit as two comparisons: no 64-bit negation. */
+        const int64_t d = theta_ref_q16 - ((int64_t)enc_counts * 65536);
+        const int64_t lim_q16 = (int64_t)k->following_limit_counts * 65536;
+        if ((d > lim_q16) || (d < -lim_q16)) {
+            f |= MC_FAULT_FOLLOWING;
+        }
     }
-    if (abs64((int64_t)omega_est_q8) > (int64_t)k->overspeed_q8) {
+    if ((k->overspeed_q8 < 0) || (mag32(omega_est_q8) > (uint32_t)k->overspeed_q8)) {
         f |= MC_FAULT_OVERSPEED;
     }
     if ((enc_counts < k->pos_min_counts) || (enc_counts > k->pos_max_counts)) {

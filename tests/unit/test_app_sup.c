@@ -275,6 +275,104 @@ static void test_fixed_checks_match_float(void **s)
     assert_int_equal(mcq_supchk_step(&q, in.enc_counts, in.theta_ref_q16, in.omega_est_q8, in.u_cmd_q24, false, &hard), MC_FAULT_POS_LIMIT);
 }
 
+/* The 32-bit form of the checks (mcq_supchk.c) against the rules written
+ * out in 64 bits, on random inputs near and across every limit, also with
+ * limits of either sign and INT32_MIN inputs. */
+static int64_t ref_abs64(int64_t x)
+{
+    return (x < 0) ? -x : x;
+}
+
+static uint16_t ref_supchk(const mcq_supchk_t *k, int32_t c, int64_t ref, int32_t om, int32_t u,
+                           bool driving, bool *hard)
+{
+    uint16_t f = 0u;
+    if ((u == INT32_MAX) || (u <= -INT32_MAX) || (ref_abs64(ref) >= (1ll << 47))) {
+        f |= MC_FAULT_NONFINITE;
+    }
+    *hard = ref_abs64((int64_t)u) >= (int64_t)k->stale_u_q24;
+    if (driving && (k->following_limit_counts > 0) &&
+        (ref_abs64(ref - (int64_t)c * 65536) > (int64_t)k->following_limit_counts * 65536)) {
+        f |= MC_FAULT_FOLLOWING;
+    }
+    if (ref_abs64((int64_t)om) > (int64_t)k->overspeed_q8) {
+        f |= MC_FAULT_OVERSPEED;
+    }
+    if ((c < k->pos_min_counts) || (c > k->pos_max_counts)) {
+        f |= MC_FAULT_POS_LIMIT;
+    }
+    return f;
+}
+
+static uint64_t chk_rng = 0x243F6A8885A308D3ull;
+static int64_t chk_rnd(void)
+{
+    chk_rng ^= chk_rng << 13;
+    chk_rng ^= chk_rng >> 7;
+    chk_rng ^= chk_rng << 17;
+    return (int64_t)(chk_rng >> 1);
+}
+
+/* Near a value: exactly it, +/-1, or a random value of random size. */
+static int64_t near(int64_t v)
+{
+    const int64_t r = chk_rnd();
+    switch (r & 3) {
+    case 0:
+        return v;
+    case 1:
+        return v + 1;
+    case 2:
+        return v - 1;
+    default:
+        return ((r >> 2) >> (r % 62)) * (((r >> 9) & 1) ? -1 : 1);
+    }
+}
+
+static int32_t near32(int64_t v)
+{
+    const int64_t x = near(v);
+    return (x > INT32_MAX) ? INT32_MAX : ((x < INT32_MIN) ? INT32_MIN : (int32_t)x);
+}
+
+static void test_fixed_checks_32bit_form(void **s)
+{
+    (void)s;
+    mc_sup_limits_t l;
+    mc_sup_limits_default(&l, 90000u);
+    mcq_supchk_t q0;
+    assert_int_equal(mcq_supchk_init(&q0, &l, 90000u), MC_OK);
+    for (int n = 0; n < 200000; ++n) {
+        mcq_supchk_t q = q0;
+        if ((n & 7) == 0) { /* limits of any sign and size, incl. disabled */
+            q.following_limit_counts = near32(q0.following_limit_counts);
+            q.stale_u_q24 = near32(q0.stale_u_q24);
+            q.overspeed_q8 = near32(q0.overspeed_q8);
+        }
+        const int32_t c = near32(((n & 1) != 0) ? q.pos_max_counts : q.pos_min_counts);
+        const int64_t lim = (int64_t)q.following_limit_counts * 65536;
+        const int64_t sgn = ((n & 2) != 0) ? 1 : -1;
+        int64_t ref = (int64_t)c * 65536 + near(sgn * lim);
+        if ((n % 5) == 0) {
+            ref = near(sgn * (1ll << 47));
+        }
+        const int32_t om = near32(sgn * (int64_t)q.overspeed_q8);
+        int32_t u = near32(sgn * (int64_t)q.stale_u_q24);
+        if ((n % 7) == 0) {
+            u = ((n & 8) != 0) ? INT32_MIN : INT32_MAX;
+        }
+        const bool driving = (n & 4) == 0;
+        bool hard = false;
+        bool hard_ref = true;
+        const uint16_t got = mcq_supchk_step(&q, c, ref, om, u, driving, &hard);
+        const uint16_t want = ref_supchk(&q, c, ref, om, u, driving, &hard_ref);
+        if ((got != want) || (hard != hard_ref)) {
+            fail_msg("n=%d: c=%d ref=%lld om=%d u=%d: got %u/%d want %u/%d", n, c,
+                     (long long)ref, om, u, got, hard, want, hard_ref);
+        }
+    }
+}
+
 /* The shared stale count: 50 driven-hard ticks without a count change. */
 static void test_stale_after_50_ticks(void **s)
 {
@@ -341,6 +439,7 @@ int main(void)
         cmocka_unit_test(test_timeout_ramp),
         cmocka_unit_test(test_hard_fault_ends_ramp),
         cmocka_unit_test(test_fixed_checks_match_float),
+        cmocka_unit_test(test_fixed_checks_32bit_form),
         cmocka_unit_test(test_stale_after_50_ticks),
         cmocka_unit_test(test_overspeed_both_directions),
     };
