@@ -45,10 +45,6 @@ static inline uint64_t mcq_mul_u32_u32_halves(uint32_t a, uint32_t b)
     return ((uint64_t)hi << 32) | lo;
 }
 
-/* a * b, exact (the full 64-bit product of two 32-bit words). On ARMv6-M
- * (no 32x32->64 instruction) mcq_mul_u32_u32_halves, inline: cheaper than
- * a call of the runtime's general 64x64 __aeabi_lmul; elsewhere the
- * compiler's widening multiply (UMULL on ARMv7-M). Cannot overflow. */
 /* 1 where mcq_mul_u32_u32 is the four-MULS form (ARMv6-M), so that a
  * product known to be 0 is worth a branch to skip. */
 #ifndef MCQ_MUL_U32_IS_SLOW /* a test sets it to run the ARMv6-M branch on the host */
@@ -59,9 +55,57 @@ static inline uint64_t mcq_mul_u32_u32_halves(uint32_t a, uint32_t b)
 #endif
 #endif
 
+#if defined(__ARM_ARCH_6M__) && defined(__GNUC__)
+/* The four 16x16 products of mcq_mul_u32_u32_halves on ARMv6-M in 18
+ * instructions, five low registers and no memory; gcc makes 24 of the C
+ * form (each half split by two shifts, values moved through spare
+ * registers), and the tick forms 25 (paper) to 120 (robust) of these
+ * products. mid = a0 b1 + a1 b0 may carry out of 32 bits; that carry is
+ * worth 2^48, i.e. 2^16 in the high word. The same column sums as the
+ * C form; checked on the target by the PIL cases (tests/pil: the M0
+ * image's sweep rows against host_sim's native products). */
+static inline uint64_t mcq_mul_u32_u32_v6m(uint32_t a, uint32_t b)
+{
+    uint32_t ah = a;
+    uint32_t bh = b;
+    uint32_t al;
+    uint32_t lo;
+    uint32_t t;
+    __asm__(".syntax unified\n\t"
+            "uxth %[al], %[ah]\n\t"        /* al = a0 */
+            "lsrs %[ah], %[ah], #16\n\t"   /* ah = a1 */
+            "uxth %[lo], %[bh]\n\t"        /* lo = b0 */
+            "lsrs %[bh], %[bh], #16\n\t"   /* bh = b1 */
+            "movs %[t], %[lo]\n\t"         /* t = b0 */
+            "muls %[lo], %[al]\n\t"        /* lo = a0 b0 */
+            "muls %[al], %[bh]\n\t"        /* al = a0 b1 */
+            "muls %[t], %[ah]\n\t"         /* t = a1 b0 */
+            "muls %[bh], %[ah]\n\t"        /* bh = a1 b1 */
+            "movs %[ah], #0\n\t"
+            "adds %[al], %[al], %[t]\n\t"  /* al = mid mod 2^32, C = carry */
+            "adcs %[ah], %[ah]\n\t"        /* ah = carry */
+            "lsls %[ah], %[ah], #16\n\t"
+            "lsls %[t], %[al], #16\n\t"    /* low half of mid, in place */
+            "lsrs %[al], %[al], #16\n\t"
+            "adds %[al], %[al], %[ah]\n\t" /* high part of mid, < 2^17 */
+            "adds %[lo], %[lo], %[t]\n\t"
+            "adcs %[bh], %[al]\n\t"        /* no carry out: a b < 2^64 */
+            : [ah] "+&l"(ah), [bh] "+&l"(bh), [al] "=&l"(al), [lo] "=&l"(lo), [t] "=&l"(t)
+            :
+            : "cc");
+    return ((uint64_t)bh << 32) | lo;
+}
+#endif
+
+/* a * b, exact (the full 64-bit product of two 32-bit words). On ARMv6-M
+ * (no 32x32->64 instruction) the four-MULS form, inline: cheaper than a
+ * call of the runtime's general 64x64 __aeabi_lmul; elsewhere the
+ * compiler's widening multiply (UMULL on ARMv7-M). Cannot overflow. */
 static inline uint64_t mcq_mul_u32_u32(uint32_t a, uint32_t b)
 {
-#if defined(__ARM_ARCH_6M__)
+#if defined(__ARM_ARCH_6M__) && defined(__GNUC__)
+    return mcq_mul_u32_u32_v6m(a, b);
+#elif defined(__ARM_ARCH_6M__)
     return mcq_mul_u32_u32_halves(a, b);
 #else
     return (uint64_t)a * b;

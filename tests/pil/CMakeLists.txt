@@ -59,3 +59,18 @@ foreach(spec m4:mps2-an386:pil-m4 m3:mps2-an385:pil-m3 m0:microbit:pil-m0)
         set_tests_properties(${t} PROPERTIES LABELS "pil" SKIP_RETURN_CODE 77 TIMEOUT 300)
     endforeach()
 endforeach()
+
+# The fixed path's products on the target ISA (tests/pil/target/
+# mcq_mul_check.c): pil-m0 runs the ARMv6-M assembly of mcq_mul_u32_u32,
+# pil-m3 UMULL; each against independent forms, exit status 0 or 1.
+foreach(spec m3:mps2-an385:pil-m3 m0:microbit:pil-m0)
+    string(REPLACE ":" ";" img "${spec}")
+    list(GET img 0 tag)
+    list(GET img 1 machine)
+    list(GET img 2 preset)
+    set(t pil_${tag}_mul_check)
+    add_test(NAME ${t}
+        COMMAND sh -c "test -f \"$0\" || { echo \"SKIP: $0 not built\"; exit 77; }; command -v \"$1\" >/dev/null || { echo \"SKIP: $1 not found\"; exit 77; }; exec \"$1\" -M \"$2\" -nographic -monitor none -serial none -semihosting-config enable=on,target=native -kernel \"$0\""
+            ${MC_PIL_BUILD_ROOT}/${preset}/bin/mcq_mul_check.elf ${MC_QEMU_ARM} ${machine})
+    set_tests_properties(${t} PROPERTIES LABELS "pil" SKIP_RETURN_CODE 77 TIMEOUT 300)
+endforeach()

@@ -14,3 +14,11 @@ mc_add_image(mc_pil
     SOURCES pil_main.c
     LIBS mc_drive hal_port rh8d_plant sim_metrics)
 # pil_main.c includes its board's header by HAL_QEMU_MICROBIT (hal_port sets it).
+# The 32x32->64 product (and the 64-bit products on it) on the target ISA
+# against independent forms (tests/pil: pil_<tag>_mul_check).
+if(MC_ARITH STREQUAL "fixed")
+    mc_add_image(mcq_mul_check
+        LINKER_SCRIPT ${MC_PIL_LD}
+        SOURCES mcq_mul_check.c
+        LIBS hal_port mcq_core)
+endif()
