@@ -75,9 +75,9 @@ uint32_t mcq_div_q30(uint64_t num, uint64_t den)
     /* Newton from below, Q31: e = 2^47 - d x0 in [0, 2^39], x1 = x0 2^16 +
      * x0 e / 2^31 (e / 2^8 fits 32 bits). Relative deficit of x1 below
      * 2^63/d: < 2^-16 + 2^-31. x1 < 2^32 since it stays below 2^63/d. */
-    const uint64_t e1 = ((uint64_t)1u << 47) - mcq_mul_u32_u32(d, x0);
+    const uint64_t e1 = ((uint64_t)1u << 47) - mcq_mul_u32_u16(d, x0); /* x0 < 2^16 */
     const uint32_t x1 =
-        (x0 << 16) + (uint32_t)(mcq_mul_u32_u32(x0, (uint32_t)(e1 >> 8)) >> 23);
+        (x0 << 16) + (uint32_t)(mcq_mul_u32_u16((uint32_t)(e1 >> 8), x0) >> 23);
     /* Second step: e = 2^63 - d x1 in [0, 2^47.1]; deficit of x2 < 1.5 2^-31. */
     const uint64_t e2 = ((uint64_t)1u << 63) - mcq_mul_u32_u32(d, x1);
     const uint32_t x2 = x1 + (uint32_t)(mcq_mul_u32_u32(x1, (uint32_t)(e2 >> 16)) >> 47);

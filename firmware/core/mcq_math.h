@@ -112,6 +112,22 @@ static inline uint64_t mcq_mul_u32_u32(uint32_t a, uint32_t b)
 #endif
 }
 
+/* a * b for b < 2^16, exact: two MULS where mcq_mul_u32_u32 is four
+ * (the product of a's high half is shifted into place), the widening
+ * multiply elsewhere. b >= 2^16 is a contract violation (the high half of
+ * b would be lost). Cannot overflow: both partial products are below
+ * 2^32 and their sum below 2^48. */
+static inline uint64_t mcq_mul_u32_u16(uint32_t a, uint32_t b16)
+{
+#if MCQ_MUL_U32_IS_SLOW
+    const uint32_t lo = (a & 0xFFFFu) * b16;
+    const uint32_t hi = (a >> 16) * b16;
+    return ((uint64_t)hi << 16) + lo;
+#else
+    return (uint64_t)a * b16;
+#endif
+}
+
 /* Number of leading zero bits of x, x != 0 (32 for 0). CLZ where the
  * instruction exists, otherwise a fixed 5-step binary search, no loop. */
 static inline unsigned mcq_clz_u32(uint32_t x_in)

@@ -234,14 +234,21 @@ void mcq_traj_advance(mcq_traj_t *tr)
 {
     mc_traj_clock_advance(&tr->clk);
     /* The running sums stay tick inv_n and phase_tick inv_n exactly
-     * (x_acc is only read while tick < N). */
-    if (tr->clk.tick < tr->clk.duration_ticks) {
-        tr->x_acc_q60 += tr->inv_n_q60;
-    }
-    if (tr->clk.phase_tick == 0u) {
-        tr->ph_acc_q60 = 0u;
+     * (x_acc is only read while tick < N). Only the kind's own sum is
+     * kept: the quintic reads x_acc, the sine ph_acc, a hold neither, and
+     * the kind changes only through mcq_traj_start_q16, which zeroes both. */
+    if (tr->kind == MC_TRAJ_MOVE) {
+        if (tr->clk.tick < tr->clk.duration_ticks) {
+            tr->x_acc_q60 += tr->inv_n_q60;
+        }
+    } else if (tr->kind == MC_TRAJ_SINE) {
+        if (tr->clk.phase_tick == 0u) {
+            tr->ph_acc_q60 = 0u;
+        } else {
+            tr->ph_acc_q60 += tr->inv_n_q60;
+        }
     } else {
-        tr->ph_acc_q60 += tr->inv_n_q60;
+        /* hold: no running sum is read */
     }
 }
 

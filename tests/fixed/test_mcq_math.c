@@ -113,6 +113,22 @@ static void test_mul_s64_s32(void **state)
     }
 }
 
+/* The 32x16 product in its ARMv6-M form (two MULS; this file forces
+ * MCQ_MUL_U32_IS_SLOW), against the native product. */
+static void test_mul_u32_u16(void **state)
+{
+    (void)state;
+    assert_true(mcq_mul_u32_u16(UINT32_MAX, 0xFFFFu) == (uint64_t)UINT32_MAX * 0xFFFFu);
+    assert_true(mcq_mul_u32_u16(0u, 0xFFFFu) == 0u);
+    for (int i = 0; i < 400000; ++i) {
+        const uint32_t a = (uint32_t)rnd() >> (rnd() % 32u);
+        const uint32_t b = (uint32_t)(rnd() & 0xFFFFu) >> (rnd() % 16u);
+        if (mcq_mul_u32_u16(a, b) != (uint64_t)a * b) {
+            fail_msg("a=%u b=%u", a, b);
+        }
+    }
+}
+
 static void test_div_q30(void **state)
 {
     (void)state;
@@ -270,7 +286,7 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_sat_s32), cmocka_unit_test(test_rshift_round), cmocka_unit_test(test_mul_s64_s32),
-        cmocka_unit_test(test_div_q30),      cmocka_unit_test(test_sin_cos),
+        cmocka_unit_test(test_mul_u32_u16),  cmocka_unit_test(test_div_q30),      cmocka_unit_test(test_sin_cos),
         cmocka_unit_test(test_muldiv),       cmocka_unit_test(test_dac_code),
         cmocka_unit_test(test_mul_u32_clz),
     };

@@ -9,7 +9,9 @@
  * of 16 edge values (0, 1, half-word and word boundaries, carries of the
  * middle column) and 400,000 random pairs of random bit lengths; the
  * 64x32 and 64x64 products of mcq_math.h on 20,000 more against the same
- * runtime multiply where the result fits 64 bits. Prints one line and
+ * runtime multiply where the result fits 64 bits; the 32x16 product and
+ * mcq_div_q30 (exactly rounded below 2^32) on 20,000 more against the
+ * runtime's multiply and divide. Prints one line and
  * exits 0 (all equal) or 1 on the semihosting console.
  */
 #include <stdint.h>
@@ -86,6 +88,19 @@ int main(void)
         bad += (mcq_mul_s64_s64_rshift((int64_t)a, (int64_t)b, 32u) != (int64_t)want) ? 1u : 0u;
         bad += (mcq_mul_s64_s64_rshift(-(int64_t)a, (int64_t)b, 32u) != -(int64_t)want) ? 1u
                                                                                        : 0u;
+        n++;
+    }
+    /* The 32x16 product (mcq_div_q30's first Newton step) and the
+     * division itself, exactly rounded below 2^32: against the runtime's
+     * 64-bit multiply and divide. */
+    for (uint32_t k = 0u; k < 20000u; k++) {
+        const uint32_t a = rnd_word();
+        const uint32_t b16 = rnd_word() & 0xFFFFu;
+        bad += (mcq_mul_u32_u16(a, b16) != ((uint64_t)a * (uint64_t)b16)) ? 1u : 0u;
+        const uint32_t den = rnd_word() | 1u;
+        const uint32_t num = (uint32_t)(rng() % den);
+        const uint64_t want = ((((uint64_t)num << 31) / den) + 1u) >> 1;
+        bad += (mcq_div_q30(num, den) != (uint32_t)want) ? 1u : 0u;
         n++;
     }
     const bool ok = (bad == 0u) && ((seen >> 63) != 0u);
