@@ -288,24 +288,28 @@ static inline int64_t mcq_mul_s64_s64_rshift(int64_t a, int64_t b, unsigned sh)
     uint32_t w1 = (uint32_t)(p00 >> 32);
     uint32_t w2 = 0u;
     uint32_t w3 = 0u;
-    if (b1 != 0u) {
+    /* The tests of zero words pay where a product is four MULS; with UMULL
+     * the products are cheaper than the branches (and a zero word gives
+     * the same words either way). */
+    const bool any = (MCQ_MUL_U32_IS_SLOW == 0);
+    if (any || (b1 != 0u)) {
         /* a0 b1 + w1 <= (2^32 - 1)^2 + 2^32 - 1 < 2^64 */
         const uint64_t t = mcq_mul_u32_u32(a0, b1) + w1;
         w1 = (uint32_t)t;
         w2 = (uint32_t)(t >> 32);
     }
-    if (a1 != 0u) {
+    if (any || (a1 != 0u)) {
         const uint64_t t = mcq_mul_u32_u32(a1, b0) + w1; /* < 2^64 as above */
         w1 = (uint32_t)t;
         /* a1, b1 <= 2^31: a1 b1 <= 2^62, plus two words: no wrap */
-        const uint64_t p11 = (b1 != 0u) ? mcq_mul_u32_u32(a1, b1) : 0u;
+        const uint64_t p11 = (any || (b1 != 0u)) ? mcq_mul_u32_u32(a1, b1) : 0u;
         const uint64_t u = p11 + w2 + (t >> 32);
         w2 = (uint32_t)u;
         w3 = (uint32_t)(u >> 32);
     }
     /* The words from bit 32 (sh >= 32) or bit 0 up, shifted by s in 0..31;
      * (x << 1) << (31 - s) is x << (32 - s), and 0 for s = 0. */
-    const bool hi_half = sh >= 32u;
+    const bool hi_half = (sh >= 32u);
     const uint32_t u0 = hi_half ? w1 : w0;
     const uint32_t u1 = hi_half ? w2 : w1;
     const uint32_t u2 = hi_half ? w3 : w2;

@@ -83,7 +83,8 @@ uint16_t mcq_pipe_step(mcq_pipe_t *p, int32_t counts, bool running, bool *driven
     tel->u_cmd_q24 = 0;
     tel->s_q16 = 0;
     if (running) {
-        const mcq_ref_t ref = mcq_traj_ref(&p->traj);
+        /* alpha* only for the laws that read it (the paper's does not) */
+        const mcq_ref_t ref = mcq_traj_ref_sel(&p->traj, p->ctrl_mode != MC_CTRL_PAPER);
         mcq_traj_advance(&p->traj);
         tel->theta_ref_q16 = ref.theta_q16;
         tel->omega_ref_q8 = ref.omega_q8;

@@ -122,7 +122,7 @@ static int64_t mul_q30(int64_t a, int64_t b_q30)
     return mcq_mul_s64_s32_rshift(a, (int32_t)b_q30, 30);
 }
 
-static mcq_ref_t quintic(const mcq_traj_t *tr)
+static mcq_ref_t quintic(const mcq_traj_t *tr, bool with_alpha)
 {
     mcq_ref_t r;
     if (tr->clk.tick >= tr->clk.duration_ticks) {
@@ -175,20 +175,23 @@ static mcq_ref_t quintic(const mcq_traj_t *tr)
     /* 30 w^2 = 15 (w^2 / 2^5) / 2^32 in Q30 from Q68; w^2 / 2^5 < 2^59. */
     const uint64_t w2 = (mcq_mul_u32_u32(w, w) + 16u) >> 5;
     int64_t dp = (int64_t)((((w2 << 4) - w2) + ((uint64_t)1u << 31)) >> 32);
-    /* 60 w (1 - 2x) = 15 (w (1 - 2x) / 2^4) / 2^32 in Q28 from Q66;
-     * 1 - 2x in Q32 is 0u - 2X (0 at x = 0, where w = 0). */
-    const uint64_t wv = (mcq_mul_u32_u32(w, 0u - (xq32 << 1)) + 8u) >> 4;
-    int64_t ddp = (int64_t)((((wv << 4) - wv) + ((uint64_t)1u << 31)) >> 32);
-    ddp = mirror ? -ddp : ddp;
     p = (p < 0) ? 0 : ((p > Q30_ONE) ? Q30_ONE : p);
     p = (!mirror) ? p : (Q30_ONE - p);
     r.theta_q16 = tr->theta0_q16 + mul_q30(tr->amp_q16, p);
     r.omega_q8 = mcq_sat_s32(mcq_mul_s64_s32_rshift(tr->vel_gain_q16, (int32_t)dp, 38));
-    r.alpha_q4 = mcq_sat_s32(mcq_mul_s64_s32_rshift(tr->acc_gain_q16, (int32_t)ddp, 40));
+    r.alpha_q4 = 0;
+    if (with_alpha) {
+        /* 60 w (1 - 2x) = 15 (w (1 - 2x) / 2^4) / 2^32 in Q28 from Q66;
+         * 1 - 2x in Q32 is 0u - 2X (0 at x = 0, where w = 0). */
+        const uint64_t wv = (mcq_mul_u32_u32(w, 0u - (xq32 << 1)) + 8u) >> 4;
+        int64_t ddp = (int64_t)((((wv << 4) - wv) + ((uint64_t)1u << 31)) >> 32);
+        ddp = mirror ? -ddp : ddp;
+        r.alpha_q4 = mcq_sat_s32(mcq_mul_s64_s32_rshift(tr->acc_gain_q16, (int32_t)ddp, 40));
+    }
     return r;
 }
 
-static mcq_ref_t raised_cosine(const mcq_traj_t *tr)
+static mcq_ref_t raised_cosine(const mcq_traj_t *tr, bool with_alpha)
 {
     mcq_ref_t r;
     /* phase_tick inv_n (the running sum, < 2^60 + N): the phase is below
@@ -199,19 +202,26 @@ static mcq_ref_t raised_cosine(const mcq_traj_t *tr)
     /* (A/2)(1 - c) = A/2 - (A/2) c: 1 - c reaches 2^31, beyond int32. */
     r.theta_q16 = tr->theta0_q16 + tr->half_amp_q16 - mul_q30(tr->half_amp_q16, c);
     r.omega_q8 = mcq_sat_s32(mcq_mul_s64_s32_rshift(tr->vel_gain_q16, (int32_t)s, 38));
-    r.alpha_q4 = mcq_sat_s32(mcq_mul_s64_s32_rshift(tr->acc_gain_q16, (int32_t)c, 42));
+    r.alpha_q4 = with_alpha
+                     ? mcq_sat_s32(mcq_mul_s64_s32_rshift(tr->acc_gain_q16, (int32_t)c, 42))
+                     : 0;
     return r;
 }
 
 mcq_ref_t mcq_traj_ref(const mcq_traj_t *tr)
 {
+    return mcq_traj_ref_sel(tr, true);
+}
+
+mcq_ref_t mcq_traj_ref_sel(const mcq_traj_t *tr, bool with_alpha)
+{
     mcq_ref_t r;
     switch (tr->kind) {
     case MC_TRAJ_MOVE:
-        r = quintic(tr);
+        r = quintic(tr, with_alpha);
         break;
     case MC_TRAJ_SINE:
-        r = raised_cosine(tr);
+        r = raised_cosine(tr, with_alpha);
         break;
     case MC_TRAJ_HOLD:
     default:

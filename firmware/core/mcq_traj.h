@@ -36,6 +36,7 @@
 #ifndef MCQ_TRAJ_H
 #define MCQ_TRAJ_H
 
+#include <stdbool.h>
 #include <stdint.h>
 #include "mc_traj_clock.h"
 #include "mcq_config.h"
@@ -77,6 +78,11 @@ void mcq_traj_reset(mcq_traj_t *tr);
 mcq_ref_t mcq_traj_step(mcq_traj_t *tr);
 /* Reference at the current tick, without advancing. Cannot fail. */
 mcq_ref_t mcq_traj_ref(const mcq_traj_t *tr);
+/* The same, with alpha* formed only if with_alpha (else alpha_q4 = 0):
+ * theta* and omega* are bit-identical to mcq_traj_ref's. For the
+ * controllers that do not read alpha* (the paper's law), it saves p'' and
+ * its 64x32 product on every tick of a move or sine. Cannot fail. */
+mcq_ref_t mcq_traj_ref_sel(const mcq_traj_t *tr, bool with_alpha);
 /* One tick on: the clock and the running sums of x and the phase (call
  * this, never mc_traj_clock_advance on tr->clk alone). Cannot fail. */
 void mcq_traj_advance(mcq_traj_t *tr);

@@ -113,6 +113,23 @@ static void test_mul_s64_s32(void **state)
     }
 }
 
+/* The 64x64 product in its ARMv6-M form (zero words' products skipped;
+ * test_mcq_rsmc tests the other form), against exact 128-bit arithmetic,
+ * operands of random bit lengths so that every skip combination occurs. */
+static void test_mul_s64_s64_skips(void **state)
+{
+    (void)state;
+    for (int i = 0; i < 400000; ++i) {
+        const int64_t a = (int64_t)(rnd() >> (1u + rnd() % 63u)) * ((rnd() & 1u) ? -1 : 1);
+        const int64_t b = (int64_t)(rnd() >> (1u + rnd() % 63u)) * ((rnd() & 1u) ? -1 : 1);
+        const unsigned sh = 1u + (unsigned)(rnd() % 62u);
+        const int64_t want = sat64(round_shift((i128)a * b, sh));
+        if (mcq_mul_s64_s64_rshift(a, b, sh) != want) {
+            fail_msg("a=%lld b=%lld sh=%u", (long long)a, (long long)b, sh);
+        }
+    }
+}
+
 /* The 32x16 product in its ARMv6-M form (two MULS; this file forces
  * MCQ_MUL_U32_IS_SLOW), against the native product. */
 static void test_mul_u32_u16(void **state)
@@ -286,7 +303,7 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_sat_s32), cmocka_unit_test(test_rshift_round), cmocka_unit_test(test_mul_s64_s32),
-        cmocka_unit_test(test_mul_u32_u16),  cmocka_unit_test(test_div_q30),      cmocka_unit_test(test_sin_cos),
+        cmocka_unit_test(test_mul_u32_u16),  cmocka_unit_test(test_mul_s64_s64_skips),  cmocka_unit_test(test_div_q30),      cmocka_unit_test(test_sin_cos),
         cmocka_unit_test(test_muldiv),       cmocka_unit_test(test_dac_code),
         cmocka_unit_test(test_mul_u32_clz),
     };

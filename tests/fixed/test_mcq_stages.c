@@ -276,6 +276,44 @@ static void test_pid(void **state)
     assert_true(worst <= 0.05 * 20.0 / 65536.0); /* 0.05 DAC LSB */
 }
 
+/* Without alpha*: theta* and omega* bit-identical to the full reference,
+ * alpha* 0; with it, everything identical (move and sine, both signs, a
+ * short and a long duration, through the end of the move). */
+static void test_traj_ref_sel(void **state)
+{
+    (void)state;
+    const struct {
+        mc_traj_kind_t kind;
+        int32_t amp_urad;
+        uint32_t dur_ms;
+    } cases[] = {{MC_TRAJ_MOVE, 1000000, 1000u}, {MC_TRAJ_MOVE, -3000000, 37u},
+                 {MC_TRAJ_SINE, -2000000, 2000u}, {MC_TRAJ_SINE, 500000, 333u},
+                 {MC_TRAJ_HOLD, 0, 1u}};
+    for (size_t i = 0; i < sizeof cases / sizeof cases[0]; ++i) {
+        mcq_traj_t t;
+        assert_int_equal(mcq_traj_start(&t, cases[i].kind, 12345, cases[i].amp_urad,
+                                        cases[i].dur_ms, 90000u),
+                         MC_OK);
+        int nonzero_alpha = 0;
+        for (uint32_t k = 0; k < cases[i].dur_ms + 5u; ++k) {
+            const mcq_ref_t full = mcq_traj_ref(&t);
+            const mcq_ref_t with = mcq_traj_ref_sel(&t, true);
+            const mcq_ref_t pv = mcq_traj_ref_sel(&t, false);
+            assert_true(full.theta_q16 == pv.theta_q16);
+            assert_int_equal(full.omega_q8, pv.omega_q8);
+            assert_int_equal(pv.alpha_q4, 0);
+            assert_true(full.theta_q16 == with.theta_q16);
+            assert_int_equal(full.omega_q8, with.omega_q8);
+            assert_int_equal(full.alpha_q4, with.alpha_q4);
+            nonzero_alpha += (full.alpha_q4 != 0) ? 1 : 0;
+            mcq_traj_advance(&t);
+        }
+        if (cases[i].kind != MC_TRAJ_HOLD) {
+            assert_true(nonzero_alpha > 0); /* the comparison saw a real alpha* */
+        }
+    }
+}
+
 static void test_traj_sine(void **state)
 {
     (void)state;
@@ -308,6 +346,7 @@ int main(void)
         cmocka_unit_test(test_traj_move), cmocka_unit_test(test_traj_move_long),
         cmocka_unit_test(test_traj_start_q16),
         cmocka_unit_test(test_traj_sine), cmocka_unit_test(test_pid),
+        cmocka_unit_test(test_traj_ref_sel),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
