@@ -59,9 +59,17 @@ int32_t mcq_vel_step(mcq_vel_t *vel, int32_t counts)
     } else {
         raw_q8 = dc * ticks_per_s_q8;
     }
-    /* |diff| < 2^32, alpha <= 2^30: round(diff alpha / 2^30) exactly. */
-    const int64_t diff = (int64_t)raw_q8 - vel->omega_q8;
-    const int64_t step = mcq_mul_s64_s32_rshift(diff, vel->alpha_q30, 30);
-    vel->omega_q8 = mcq_sat_s32((int64_t)vel->omega_q8 + step);
+    /* step = round(diff alpha / 2^30), half away from zero, exactly, in
+     * 32-bit words: |diff| = |raw - omega| <= 2^32 - 1 is the modular
+     * difference of the two int32 (no 64-bit negation), alpha <= 2^30,
+     * so |step| <= |diff| fits uint32. The new omega lies between omega
+     * and raw, both int32: it cannot overflow (no saturation needed). */
+    const int32_t om = vel->omega_q8;
+    const bool neg = raw_q8 < om;
+    const uint32_t m =
+        neg ? ((uint32_t)om - (uint32_t)raw_q8) : ((uint32_t)raw_q8 - (uint32_t)om);
+    const uint32_t alpha_u = (uint32_t)vel->alpha_q30; /* (0, 2^30] */
+    const uint32_t st = (uint32_t)((mcq_mul_u32_u32(m, alpha_u) + ((uint64_t)1u << 29)) >> 30);
+    vel->omega_q8 = (int32_t)(neg ? ((int64_t)om - (int64_t)st) : ((int64_t)om + (int64_t)st));
     return vel->omega_q8;
 }

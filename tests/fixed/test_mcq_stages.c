@@ -142,6 +142,46 @@ static void test_vel(void **state)
     assert_true(worst <= 1.5 / 256.0 * 3.0); /* 0.5/alpha LSB documented, x3 margin */
 }
 
+/* The filter step in 32-bit words against its 64-bit statement
+ * (omega + round(diff alpha / 2^30), half away from zero, saturated), over
+ * random count sequences with steps of every size up to the int32 wrap
+ * and time constants from 0 (alpha = 1) to 0.1 s (the schema's range). */
+static void test_vel_bit_exact(void **state)
+{
+    (void)state;
+    uint64_t x = 0x2545F4914F6CDD1Dull;
+    const uint32_t taus[] = {0u, 1u, 999u, 2000u, 12345u, 100000u}; /* the range: 0 .. 0.1 s */
+    for (size_t i = 0; i < sizeof taus / sizeof taus[0]; ++i) {
+        mcq_config_t c;
+        mcq_config_default(&c);
+        c.vel_tau_us = taus[i];
+        mcq_vel_t v;
+        assert_int_equal(mcq_vel_init(&v, &c), MC_OK);
+        int32_t counts = 0;
+        int32_t om = 0;
+        (void)mcq_vel_step(&v, counts);
+        for (int k = 0; k < 100000; ++k) {
+            x ^= x << 13;
+            x ^= x >> 7;
+            x ^= x << 17;
+            const int32_t dc = (int32_t)(uint32_t)(x >> 32) >> (unsigned)(x % 32u);
+            const int32_t next = (int32_t)((uint32_t)counts + (uint32_t)dc);
+            const int64_t raw = (int64_t)(int32_t)((uint32_t)next - (uint32_t)counts) * 256000;
+            const int32_t raw32 = (raw > INT32_MAX) ? INT32_MAX : ((raw < INT32_MIN) ? INT32_MIN : (int32_t)raw);
+            const __int128 d = (__int128)raw32 - om;
+            const __int128 m = ((d < 0) ? -d : d) * v.alpha_q30 + ((__int128)1 << 29);
+            const __int128 st = (d < 0) ? -(m >> 30) : (m >> 30);
+            const __int128 want = om + st;
+            om = (want > INT32_MAX) ? INT32_MAX : ((want < INT32_MIN) ? INT32_MIN : (int32_t)want);
+            counts = next;
+            const int32_t got = mcq_vel_step(&v, counts);
+            if (got != om) {
+                fail_msg("tau %u tick %d: got %d want %d", taus[i], k, got, om);
+            }
+        }
+    }
+}
+
 static void test_traj_move(void **state)
 {
     (void)state;
@@ -346,7 +386,7 @@ int main(void)
         cmocka_unit_test(test_traj_move), cmocka_unit_test(test_traj_move_long),
         cmocka_unit_test(test_traj_start_q16),
         cmocka_unit_test(test_traj_sine), cmocka_unit_test(test_pid),
-        cmocka_unit_test(test_traj_ref_sel),
+        cmocka_unit_test(test_traj_ref_sel), cmocka_unit_test(test_vel_bit_exact),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
