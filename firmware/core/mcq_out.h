@@ -6,8 +6,9 @@
  * Volts are Q24 (int32). code = 32768 + round(u 65536 / 20) with
  * u 65536/20 = u_q24 / 5120, rounded half away from zero (as lroundf) and
  * saturated to [0, 65535]; the division by 5120 is a shift by 10 and an
- * exact multiply-shift by the reciprocal of 5 (0xCCCCCCCD >> 34, exact for
- * every 32-bit dividend), so no divide instruction or helper is used.
+ * exact multiply-shift by the reciprocal of 5 (52429 >> 18, exact below
+ * 2^18, i.e. |u| < 256 V; beyond, the code saturates anyway), all in
+ * 32-bit words, so no divide instruction or helper is used.
  */
 #ifndef MCQ_OUT_H
 #define MCQ_OUT_H

@@ -291,6 +291,27 @@ static void test_dac_code(void **state)
         const int d = (int)got - (int)mc_out_dac_code((float)((double)u / 16777216.0));
         assert_true(d >= -1 && d <= 1);
     }
+    /* The whole int32 range (every 4099th value, and around the 2^18
+     * boundary of the reciprocal, |u| = 2^28 - 2560) against the same
+     * exact reference. */
+    for (int64_t u = INT32_MIN; u <= INT32_MAX; u += 4099) {
+        for (int64_t v = u; v < u + 4099; v += (u > -(1ll << 28) - 8192 && u < -(1ll << 28) + 8192) ||
+                                                      (u > (1ll << 28) - 8192 && u < (1ll << 28) + 8192)
+                                                  ? 1
+                                                  : 4099) {
+            if (v > INT32_MAX) {
+                break;
+            }
+            const int64_t m = v < 0 ? -v : v;
+            const int64_t off = (m + 2560) / 5120;
+            int64_t c = v < 0 ? 32768 - off : 32768 + off;
+            c = c < 0 ? 0 : (c > 65535 ? 65535 : c);
+            if (mcq_out_dac_code((int32_t)v) != (uint16_t)c) {
+                fail_msg("u_q24=%lld: got %u want %lld", (long long)v,
+                         mcq_out_dac_code((int32_t)v), (long long)c);
+            }
+        }
+    }
     for (uint32_t c = 0; c <= 0xFFFFu; ++c) {
         assert_int_equal(mcq_out_dac_code(mcq_out_dac_q24((uint16_t)c)), c);
     }
