@@ -7,7 +7,6 @@
 #include <stddef.h>
 #include "mcq_math.h"
 
-#define Q30_ONE MCQ_ONE_Q30
 #define MAX_AMP_Q16 140737488355328LL /* 2^47 */
 
 static int64_t apply_sign(uint64_t m, bool neg)
@@ -162,22 +161,25 @@ static mcq_ref_t quintic(const mcq_traj_t *tr, bool with_alpha)
     const uint32_t x2 = (x2_r > top) ? top : (uint32_t)x2_r;
     const uint64_t x3_r = (mcq_mul_u32_u32(x2, xq32) + ((uint64_t)1u << 30)) >> 31;
     const uint32_t x3 = (x3_r > top) ? top : (uint32_t)x3_r;
-    /* h in Q34 (9x = 36 X, products by constants as 32x32->64 so that no
-     * 64x64 helper is called); rounding can push it a few LSB below 0
-     * near x = 1/2. */
-    const uint64_t h_pos = ((uint64_t)6u << 34) - mcq_mul_u32_u32(xq32, 36u); /* 6 - 9x >= 1.5 */
-    const uint64_t h_neg = mcq_mul_u32_u32(w, 6u);
+    /* h in Q34 (9x = 36 X; the products by the constants are 32x16, so
+     * that no 64x64 helper is called and, on ARMv6-M, two MULS each);
+     * rounding can push it a few LSB below 0 near x = 1/2. */
+    const uint64_t h_pos = ((uint64_t)6u << 34) - mcq_mul_u32_u16(xq32, 36u); /* 6 - 9x >= 1.5 */
+    const uint64_t h_neg = mcq_mul_u32_u16(w, 6u);
     const int64_t h34 = (int64_t)h_pos - (int64_t)h_neg;
     const uint32_t h29 = (h34 <= 0) ? 0u : (uint32_t)(((uint64_t)h34 + 16u) >> 5);
     /* x^3 (4 + h) in Q64: x^3 h + 4 x^3 2^29; p <= 1/2 keeps it < 2^63. */
     const uint64_t p64 = mcq_mul_u32_u32(x3, h29) + ((uint64_t)x3 << 31);
-    int64_t p = (int64_t)((p64 + ((uint64_t)1u << 33)) >> 34);
+    /* p <= 1/2 + rounding and p' <= 30/16: both fit 32-bit words, in
+     * which the clamps below are done. */
+    const uint32_t p_r = (uint32_t)((p64 + ((uint64_t)1u << 33)) >> 34);
     /* 30 w^2 = 15 (w^2 / 2^5) / 2^32 in Q30 from Q68; w^2 / 2^5 < 2^59. */
     const uint64_t w2 = (mcq_mul_u32_u32(w, w) + 16u) >> 5;
-    int64_t dp = (int64_t)((((w2 << 4) - w2) + ((uint64_t)1u << 31)) >> 32);
-    p = (p < 0) ? 0 : ((p > Q30_ONE) ? Q30_ONE : p);
-    p = (!mirror) ? p : (Q30_ONE - p);
-    r.theta_q16 = tr->theta0_q16 + mul_q30(tr->amp_q16, p);
+    const uint32_t dp = (uint32_t)((((w2 << 4) - w2) + ((uint64_t)1u << 31)) >> 32);
+    const uint32_t one_q30 = (uint32_t)1u << 30;
+    const uint32_t p_c = (p_r > one_q30) ? one_q30 : p_r;
+    const uint32_t p = (!mirror) ? p_c : (one_q30 - p_c);
+    r.theta_q16 = tr->theta0_q16 + mcq_mul_s64_s32_rshift(tr->amp_q16, (int32_t)p, 30);
     r.omega_q8 = mcq_sat_s32(mcq_mul_s64_s32_rshift(tr->vel_gain_q16, (int32_t)dp, 38));
     r.alpha_q4 = 0;
     if (with_alpha) {
