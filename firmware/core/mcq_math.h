@@ -321,8 +321,10 @@ static inline int64_t mcq_mul_s64_s64_rshift(int64_t a, int64_t b, unsigned sh)
     if (((over | (u2 >> s)) != 0u) || (q_hi > 0x7FFFFFFFu)) {
         return mcq_signed_sat(UINT64_MAX, neg);
     }
-    const unsigned rb_sh = (sh <= 32u) ? (sh - 1u) : (sh - 33u);
-    const uint32_t rb = (((sh <= 32u) ? w0 : w1) >> rb_sh) & 1u;
+    const bool rb_low = (sh <= 32u); /* bit sh-1 is in w0, else in w1 */
+    const uint32_t rb_word = rb_low ? w0 : w1;
+    const unsigned rb_sh = sh - (rb_low ? 1u : 33u);
+    const uint32_t rb = (rb_word >> rb_sh) & 1u;
     /* q < 2^63, so q + 1 cannot wrap; 2^63 saturates */
     const uint64_t q = (((uint64_t)q_hi << 32) | q_lo) + rb;
     return mcq_signed_sat(q, neg);

@@ -24,7 +24,7 @@ uint16_t mcq_out_dac_code(int32_t u_q24)
     /* floor((m + 2560) / 5120) = floor(floor((m + 2560) / 1024) / 5), in
      * 32-bit words: m + 2560 < 2^32. */
     const uint32_t y = (m + 2560u) >> 10; /* < 2^22 */
-    if (y >= (1u << 18)) {
+    if (y >= 262144u) { /* 2^18 */
         return neg ? 0u : 65535u; /* |u| >= 256 V: off >= 52428, saturated */
     }
     /* floor(y / 5) = floor(y 52429 / 2^18) for y < 2^18: 52429 =
