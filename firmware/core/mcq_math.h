@@ -152,14 +152,11 @@ static inline unsigned mcq_clz_u32(uint32_t x_in)
         n += 4u;
         x <<= 4;
     }
-    if ((x >> 30) == 0u) {
-        n += 2u;
-        x <<= 2;
-    }
-    if ((x >> 31) == 0u) {
-        n += 1u;
-    }
-    return n;
+    /* The last two steps from the top nibble (non-zero here): a 16-byte
+     * table instead of two more tests and shifts. */
+    static const uint8_t clz_nibble[16] = {4u, 3u, 2u, 2u, 1u, 1u, 1u, 1u,
+                                           0u, 0u, 0u, 0u, 0u, 0u, 0u, 0u};
+    return n + clz_nibble[x >> 28];
 #endif
 }
 
