@@ -268,8 +268,10 @@ mcq_ctrl_out_t mcq_rsmc_step(mcq_rsmc_t *c, const mcq_ctrl_in_t *in)
     const unsigned bl_m1 = bl - 1u;
     const unsigned up = 63u - bl;
     const uint32_t x0 = mcq_div_q30(1ULL << bl_m1, (uint64_t)c->jr_q40);
-    /* jr > 0: a shift, not a 64x64 multiply (a runtime call on ARMv6-M) */
-    const int64_t m_q62 = (int64_t)((uint64_t)c->jr_q40 << up); /* [2^62, 2^63) */
+    /* jr > 0: a shift, not a 64x64 multiply (a runtime call on ARMv6-M);
+     * through a named uint64_t (MISRA 10.8) */
+    const uint64_t m_u_q62 = (uint64_t)c->jr_q40 << up; /* [2^62, 2^63) */
+    const int64_t m_q62 = (int64_t)m_u_q62;
     const int64_t x0_q62 = (int64_t)x0 * 4294967296LL;
     const int64_t err_q62 = MCQ_RSMC_ONE_Q62 - mcq_mul_s64_s32_rshift(m_q62, (int32_t)x0, 30);
     const int64_t inv_q56 =
