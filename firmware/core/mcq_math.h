@@ -45,16 +45,86 @@ static inline uint64_t mcq_mul_u32_u32_halves(uint32_t a, uint32_t b)
     return ((uint64_t)hi << 32) | lo;
 }
 
+/* 1 where mcq_mul_u32_u32 is the four-MULS form (ARMv6-M), so that a
+ * product known to be 0 is worth a branch to skip. */
+#ifndef MCQ_MUL_U32_IS_SLOW /* a test sets it to run the ARMv6-M branch on the host */
+#if defined(__ARM_ARCH_6M__)
+#define MCQ_MUL_U32_IS_SLOW 1
+#else
+#define MCQ_MUL_U32_IS_SLOW 0
+#endif
+#endif
+
+#if defined(__ARM_ARCH_6M__) && defined(__GNUC__)
+/* The four 16x16 products of mcq_mul_u32_u32_halves on ARMv6-M in 18
+ * instructions, five low registers and no memory; gcc makes 24 of the C
+ * form (each half split by two shifts, values moved through spare
+ * registers), and the tick forms 25 (paper) to 120 (robust) of these
+ * products. mid = a0 b1 + a1 b0 may carry out of 32 bits; that carry is
+ * worth 2^48, i.e. 2^16 in the high word. The same column sums as the
+ * C form; checked on the target by the PIL cases (tests/pil: the M0
+ * image's sweep rows against host_sim's native products). */
+static inline uint64_t mcq_mul_u32_u32_v6m(uint32_t a, uint32_t b)
+{
+    uint32_t ah = a;
+    uint32_t bh = b;
+    uint32_t al;
+    uint32_t lo;
+    uint32_t t;
+    __asm__(".syntax unified\n\t"
+            "uxth %[al], %[ah]\n\t"        /* al = a0 */
+            "lsrs %[ah], %[ah], #16\n\t"   /* ah = a1 */
+            "uxth %[lo], %[bh]\n\t"        /* lo = b0 */
+            "lsrs %[bh], %[bh], #16\n\t"   /* bh = b1 */
+            "movs %[t], %[lo]\n\t"         /* t = b0 */
+            "muls %[lo], %[al]\n\t"        /* lo = a0 b0 */
+            "muls %[al], %[bh]\n\t"        /* al = a0 b1 */
+            "muls %[t], %[ah]\n\t"         /* t = a1 b0 */
+            "muls %[bh], %[ah]\n\t"        /* bh = a1 b1 */
+            "movs %[ah], #0\n\t"
+            "adds %[al], %[al], %[t]\n\t"  /* al = mid mod 2^32, C = carry */
+            "adcs %[ah], %[ah]\n\t"        /* ah = carry */
+            "lsls %[ah], %[ah], #16\n\t"
+            "lsls %[t], %[al], #16\n\t"    /* low half of mid, in place */
+            "lsrs %[al], %[al], #16\n\t"
+            "adds %[al], %[al], %[ah]\n\t" /* high part of mid, < 2^17 */
+            "adds %[lo], %[lo], %[t]\n\t"
+            "adcs %[bh], %[al]\n\t"        /* no carry out: a b < 2^64 */
+            : [ah] "+&l"(ah), [bh] "+&l"(bh), [al] "=&l"(al), [lo] "=&l"(lo), [t] "=&l"(t)
+            :
+            : "cc");
+    return ((uint64_t)bh << 32) | lo;
+}
+#endif
+
 /* a * b, exact (the full 64-bit product of two 32-bit words). On ARMv6-M
- * (no 32x32->64 instruction) mcq_mul_u32_u32_halves, inline: cheaper than
- * a call of the runtime's general 64x64 __aeabi_lmul; elsewhere the
+ * (no 32x32->64 instruction) the four-MULS form, inline: cheaper than a
+ * call of the runtime's general 64x64 __aeabi_lmul; elsewhere the
  * compiler's widening multiply (UMULL on ARMv7-M). Cannot overflow. */
 static inline uint64_t mcq_mul_u32_u32(uint32_t a, uint32_t b)
 {
-#if defined(__ARM_ARCH_6M__)
+#if defined(__ARM_ARCH_6M__) && defined(__GNUC__)
+    return mcq_mul_u32_u32_v6m(a, b);
+#elif defined(__ARM_ARCH_6M__)
     return mcq_mul_u32_u32_halves(a, b);
 #else
     return (uint64_t)a * b;
+#endif
+}
+
+/* a * b for b < 2^16, exact: two MULS where mcq_mul_u32_u32 is four
+ * (the product of a's high half is shifted into place), the widening
+ * multiply elsewhere. b >= 2^16 is a contract violation (the high half of
+ * b would be lost). Cannot overflow: both partial products are below
+ * 2^32 and their sum below 2^48. */
+static inline uint64_t mcq_mul_u32_u16(uint32_t a, uint32_t b16)
+{
+#if MCQ_MUL_U32_IS_SLOW
+    const uint32_t lo = (a & 0xFFFFu) * b16;
+    const uint32_t hi = (a >> 16) * b16;
+    return ((uint64_t)hi << 16) + lo;
+#else
+    return (uint64_t)a * b16;
 #endif
 }
 
@@ -82,14 +152,11 @@ static inline unsigned mcq_clz_u32(uint32_t x_in)
         n += 4u;
         x <<= 4;
     }
-    if ((x >> 30) == 0u) {
-        n += 2u;
-        x <<= 2;
-    }
-    if ((x >> 31) == 0u) {
-        n += 1u;
-    }
-    return n;
+    /* The last two steps from the top nibble (non-zero here): a 16-byte
+     * table instead of two more tests and shifts. */
+    static const uint8_t clz_nibble[16] = {4u, 3u, 2u, 2u, 1u, 1u, 1u, 1u,
+                                           0u, 0u, 0u, 0u, 0u, 0u, 0u, 0u};
+    return n + clz_nibble[x >> 28];
 #endif
 }
 
@@ -153,7 +220,11 @@ static inline int64_t mcq_mul_s32_s32_rshift(int32_t a, int32_t b, unsigned sh)
  * int64 as it is. */
 static inline uint64_t mcq_mul_u64_u32_rshift(uint64_t a, uint32_t b, unsigned sh)
 {
-    const uint64_t ph = mcq_mul_u32_u32((uint32_t)(a >> 32), b); /* <= 2^64 - 2^33 + 1 */
+    const uint32_t ah = (uint32_t)(a >> 32);
+    /* A zero high word has a zero product: skipped where a product is
+     * four MULS (an operand below 2^32 then costs one product); on a
+     * core with UMULL the test would cost more than it saves. */
+    const uint64_t ph = ((MCQ_MUL_U32_IS_SLOW != 0) && (ah == 0u)) ? 0u : mcq_mul_u32_u32(ah, b); /* <= 2^64 - 2^33 + 1 */
     const uint64_t pl = mcq_mul_u32_u32((uint32_t)a, b);
     if (sh <= 32u) {
         const unsigned up = 32u - sh;
@@ -191,9 +262,15 @@ static inline int64_t mcq_mul_s64_s32_rshift(int64_t a, int32_t b, unsigned sh)
 /* round(a * b / 2^sh), half away from zero, 1 <= sh <= 62, for two
  * 64-bit operands (the robust controller's int64 gains times int64
  * states). Scaling: the full 126-bit product of the magnitudes is formed
- * from four 32x32->64 products, so the result is exactly rounded.
- * Overflow: saturates to +/-(2^63 - 1) when the rounded result does not
- * fit. */
+ * in four 32-bit words w3:w2:w1:w0 from at most four 32x32->64 products;
+ * a product whose high operand word is 0 is skipped (its value is 0), so
+ * an operand below 2^32 costs two products and two such operands one.
+ * Rounding: floor(|a b| / 2^sh) plus bit sh-1 of |a b|, which is exactly
+ * floor((|a b| + 2^(sh-1)) / 2^sh), so the result is exactly rounded.
+ * The shift works on 32-bit words (one instruction per word shift on
+ * ARMv6-M/ARMv7-M, also for a variable sh, where a 64-bit variable shift
+ * is a dozen). Overflow: saturates to +/-(2^63 - 1) when the rounded
+ * result does not fit. */
 static inline int64_t mcq_mul_s64_s64_rshift(int64_t a, int64_t b, unsigned sh)
 {
     const bool neg = (a < 0) != (b < 0);
@@ -204,24 +281,50 @@ static inline int64_t mcq_mul_s64_s64_rshift(int64_t a, int64_t b, unsigned sh)
     const uint32_t b0 = (uint32_t)ub;
     const uint32_t b1 = (uint32_t)(ub >> 32);
     const uint64_t p00 = mcq_mul_u32_u32(a0, b0);
-    const uint64_t p01 = mcq_mul_u32_u32(a0, b1);
-    const uint64_t p10 = mcq_mul_u32_u32(a1, b0);
-    const uint64_t p11 = mcq_mul_u32_u32(a1, b1);
-    /* 128-bit hi:lo; a1, b1 <= 2^31, so hi < 2^62 and nothing wraps. */
-    const uint64_t mid = (p00 >> 32) + (p01 & 0xFFFFFFFFULL) + (p10 & 0xFFFFFFFFULL);
-    uint64_t lo = (p00 & 0xFFFFFFFFULL) | (mid << 32);
-    uint64_t hi = p11 + (p01 >> 32) + (p10 >> 32) + (mid >> 32);
-    const unsigned sh_half = sh - 1u;
-    const uint64_t half = (uint64_t)1u << sh_half;
-    lo += half;
-    if (lo < half) {
-        hi++;
+    const uint32_t w0 = (uint32_t)p00;
+    uint32_t w1 = (uint32_t)(p00 >> 32);
+    uint32_t w2 = 0u;
+    uint32_t w3 = 0u;
+    /* The tests of zero words pay where a product is four MULS; with UMULL
+     * the products are cheaper than the branches (and a zero word gives
+     * the same words either way). */
+    const bool any = (MCQ_MUL_U32_IS_SLOW == 0);
+    if (any || (b1 != 0u)) {
+        /* a0 b1 + w1 <= (2^32 - 1)^2 + 2^32 - 1 < 2^64 */
+        const uint64_t t = mcq_mul_u32_u32(a0, b1) + w1;
+        w1 = (uint32_t)t;
+        w2 = (uint32_t)(t >> 32);
     }
-    if ((hi >> sh) != 0u) {
+    if (any || (a1 != 0u)) {
+        const uint64_t t = mcq_mul_u32_u32(a1, b0) + w1; /* < 2^64 as above */
+        w1 = (uint32_t)t;
+        /* a1, b1 <= 2^31: a1 b1 <= 2^62, plus two words: no wrap */
+        const uint64_t p11 = (any || (b1 != 0u)) ? mcq_mul_u32_u32(a1, b1) : 0u;
+        const uint64_t u = p11 + w2 + (t >> 32);
+        w2 = (uint32_t)u;
+        w3 = (uint32_t)(u >> 32);
+    }
+    /* The words from bit 32 (sh >= 32) or bit 0 up, shifted by s in 0..31;
+     * (x << 1) << (31 - s) is x << (32 - s), and 0 for s = 0. */
+    const bool hi_half = (sh >= 32u);
+    const uint32_t u0 = hi_half ? w1 : w0;
+    const uint32_t u1 = hi_half ? w2 : w1;
+    const uint32_t u2 = hi_half ? w3 : w2;
+    const uint32_t over = hi_half ? 0u : w3;
+    const unsigned s = sh & 31u;
+    const unsigned s_up = 31u - s;
+    const uint32_t q_lo = (u0 >> s) | ((u1 << 1) << s_up);
+    const uint32_t q_hi = (u1 >> s) | ((u2 << 1) << s_up);
+    if (((over | (u2 >> s)) != 0u) || (q_hi > 0x7FFFFFFFu)) {
         return mcq_signed_sat(UINT64_MAX, neg);
     }
-    const unsigned up = 64u - sh;
-    return mcq_signed_sat((hi << up) | (lo >> sh), neg);
+    const bool rb_low = (sh <= 32u); /* bit sh-1 is in w0, else in w1 */
+    const uint32_t rb_word = rb_low ? w0 : w1;
+    const unsigned rb_sh = sh - (rb_low ? 1u : 33u);
+    const uint32_t rb = (rb_word >> rb_sh) & 1u;
+    /* q < 2^63, so q + 1 cannot wrap; 2^63 saturates */
+    const uint64_t q = (((uint64_t)q_hi << 32) | q_lo) + rb;
+    return mcq_signed_sat(q, neg);
 }
 
 /* Number of significant bits of x (0 for 0): two mcq_clz_u32, no loop.

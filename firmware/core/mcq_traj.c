@@ -7,7 +7,6 @@
 #include <stddef.h>
 #include "mcq_math.h"
 
-#define Q30_ONE MCQ_ONE_Q30
 #define MAX_AMP_Q16 140737488355328LL /* 2^47 */
 
 static int64_t apply_sign(uint64_t m, bool neg)
@@ -122,7 +121,7 @@ static int64_t mul_q30(int64_t a, int64_t b_q30)
     return mcq_mul_s64_s32_rshift(a, (int32_t)b_q30, 30);
 }
 
-static mcq_ref_t quintic(const mcq_traj_t *tr)
+static mcq_ref_t quintic(const mcq_traj_t *tr, bool with_alpha)
 {
     mcq_ref_t r;
     if (tr->clk.tick >= tr->clk.duration_ticks) {
@@ -162,33 +161,39 @@ static mcq_ref_t quintic(const mcq_traj_t *tr)
     const uint32_t x2 = (x2_r > top) ? top : (uint32_t)x2_r;
     const uint64_t x3_r = (mcq_mul_u32_u32(x2, xq32) + ((uint64_t)1u << 30)) >> 31;
     const uint32_t x3 = (x3_r > top) ? top : (uint32_t)x3_r;
-    /* h in Q34 (9x = 36 X, products by constants as 32x32->64 so that no
-     * 64x64 helper is called); rounding can push it a few LSB below 0
-     * near x = 1/2. */
-    const uint64_t h_pos = ((uint64_t)6u << 34) - mcq_mul_u32_u32(xq32, 36u); /* 6 - 9x >= 1.5 */
-    const uint64_t h_neg = mcq_mul_u32_u32(w, 6u);
+    /* h in Q34 (9x = 36 X; the products by the constants are 32x16, so
+     * that no 64x64 helper is called and, on ARMv6-M, two MULS each);
+     * rounding can push it a few LSB below 0 near x = 1/2. */
+    const uint64_t h_pos = ((uint64_t)6u << 34) - mcq_mul_u32_u16(xq32, 36u); /* 6 - 9x >= 1.5 */
+    const uint64_t h_neg = mcq_mul_u32_u16(w, 6u);
     const int64_t h34 = (int64_t)h_pos - (int64_t)h_neg;
     const uint32_t h29 = (h34 <= 0) ? 0u : (uint32_t)(((uint64_t)h34 + 16u) >> 5);
     /* x^3 (4 + h) in Q64: x^3 h + 4 x^3 2^29; p <= 1/2 keeps it < 2^63. */
     const uint64_t p64 = mcq_mul_u32_u32(x3, h29) + ((uint64_t)x3 << 31);
-    int64_t p = (int64_t)((p64 + ((uint64_t)1u << 33)) >> 34);
+    /* p <= 1/2 + rounding and p' <= 30/16: both fit 32-bit words, in
+     * which the clamps below are done. */
+    const uint32_t p_r = (uint32_t)((p64 + ((uint64_t)1u << 33)) >> 34);
     /* 30 w^2 = 15 (w^2 / 2^5) / 2^32 in Q30 from Q68; w^2 / 2^5 < 2^59. */
     const uint64_t w2 = (mcq_mul_u32_u32(w, w) + 16u) >> 5;
-    int64_t dp = (int64_t)((((w2 << 4) - w2) + ((uint64_t)1u << 31)) >> 32);
-    /* 60 w (1 - 2x) = 15 (w (1 - 2x) / 2^4) / 2^32 in Q28 from Q66;
-     * 1 - 2x in Q32 is 0u - 2X (0 at x = 0, where w = 0). */
-    const uint64_t wv = (mcq_mul_u32_u32(w, 0u - (xq32 << 1)) + 8u) >> 4;
-    int64_t ddp = (int64_t)((((wv << 4) - wv) + ((uint64_t)1u << 31)) >> 32);
-    ddp = mirror ? -ddp : ddp;
-    p = (p < 0) ? 0 : ((p > Q30_ONE) ? Q30_ONE : p);
-    p = (!mirror) ? p : (Q30_ONE - p);
-    r.theta_q16 = tr->theta0_q16 + mul_q30(tr->amp_q16, p);
+    const uint32_t dp = (uint32_t)((((w2 << 4) - w2) + ((uint64_t)1u << 31)) >> 32);
+    const uint32_t one_q30 = (uint32_t)1u << 30;
+    const uint32_t p_c = (p_r > one_q30) ? one_q30 : p_r;
+    const uint32_t p = (!mirror) ? p_c : (one_q30 - p_c);
+    r.theta_q16 = tr->theta0_q16 + mcq_mul_s64_s32_rshift(tr->amp_q16, (int32_t)p, 30);
     r.omega_q8 = mcq_sat_s32(mcq_mul_s64_s32_rshift(tr->vel_gain_q16, (int32_t)dp, 38));
-    r.alpha_q4 = mcq_sat_s32(mcq_mul_s64_s32_rshift(tr->acc_gain_q16, (int32_t)ddp, 40));
+    r.alpha_q4 = 0;
+    if (with_alpha) {
+        /* 60 w (1 - 2x) = 15 (w (1 - 2x) / 2^4) / 2^32 in Q28 from Q66;
+         * 1 - 2x in Q32 is 0u - 2X (0 at x = 0, where w = 0). */
+        const uint64_t wv = (mcq_mul_u32_u32(w, 0u - (xq32 << 1)) + 8u) >> 4;
+        int64_t ddp = (int64_t)((((wv << 4) - wv) + ((uint64_t)1u << 31)) >> 32);
+        ddp = mirror ? -ddp : ddp;
+        r.alpha_q4 = mcq_sat_s32(mcq_mul_s64_s32_rshift(tr->acc_gain_q16, (int32_t)ddp, 40));
+    }
     return r;
 }
 
-static mcq_ref_t raised_cosine(const mcq_traj_t *tr)
+static mcq_ref_t raised_cosine(const mcq_traj_t *tr, bool with_alpha)
 {
     mcq_ref_t r;
     /* phase_tick inv_n (the running sum, < 2^60 + N): the phase is below
@@ -199,19 +204,26 @@ static mcq_ref_t raised_cosine(const mcq_traj_t *tr)
     /* (A/2)(1 - c) = A/2 - (A/2) c: 1 - c reaches 2^31, beyond int32. */
     r.theta_q16 = tr->theta0_q16 + tr->half_amp_q16 - mul_q30(tr->half_amp_q16, c);
     r.omega_q8 = mcq_sat_s32(mcq_mul_s64_s32_rshift(tr->vel_gain_q16, (int32_t)s, 38));
-    r.alpha_q4 = mcq_sat_s32(mcq_mul_s64_s32_rshift(tr->acc_gain_q16, (int32_t)c, 42));
+    r.alpha_q4 = with_alpha
+                     ? mcq_sat_s32(mcq_mul_s64_s32_rshift(tr->acc_gain_q16, (int32_t)c, 42))
+                     : 0;
     return r;
 }
 
 mcq_ref_t mcq_traj_ref(const mcq_traj_t *tr)
 {
+    return mcq_traj_ref_sel(tr, true);
+}
+
+mcq_ref_t mcq_traj_ref_sel(const mcq_traj_t *tr, bool with_alpha)
+{
     mcq_ref_t r;
     switch (tr->kind) {
     case MC_TRAJ_MOVE:
-        r = quintic(tr);
+        r = quintic(tr, with_alpha);
         break;
     case MC_TRAJ_SINE:
-        r = raised_cosine(tr);
+        r = raised_cosine(tr, with_alpha);
         break;
     case MC_TRAJ_HOLD:
     default:
@@ -234,14 +246,21 @@ void mcq_traj_advance(mcq_traj_t *tr)
 {
     mc_traj_clock_advance(&tr->clk);
     /* The running sums stay tick inv_n and phase_tick inv_n exactly
-     * (x_acc is only read while tick < N). */
-    if (tr->clk.tick < tr->clk.duration_ticks) {
-        tr->x_acc_q60 += tr->inv_n_q60;
-    }
-    if (tr->clk.phase_tick == 0u) {
-        tr->ph_acc_q60 = 0u;
+     * (x_acc is only read while tick < N). Only the kind's own sum is
+     * kept: the quintic reads x_acc, the sine ph_acc, a hold neither, and
+     * the kind changes only through mcq_traj_start_q16, which zeroes both. */
+    if (tr->kind == MC_TRAJ_MOVE) {
+        if (tr->clk.tick < tr->clk.duration_ticks) {
+            tr->x_acc_q60 += tr->inv_n_q60;
+        }
+    } else if (tr->kind == MC_TRAJ_SINE) {
+        if (tr->clk.phase_tick == 0u) {
+            tr->ph_acc_q60 = 0u;
+        } else {
+            tr->ph_acc_q60 += tr->inv_n_q60;
+        }
     } else {
-        tr->ph_acc_q60 += tr->inv_n_q60;
+        /* hold: no running sum is read */
     }
 }
 

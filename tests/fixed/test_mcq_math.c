@@ -10,6 +10,10 @@
 
 #define TEST_PI 3.14159265358979323846
 
+/* The ARMv6-M form of the 64x32 product (a zero high word's product
+ * skipped) is the one tested here; test_mcq_rsmc and the stage tests run
+ * the host's form. */
+#define MCQ_MUL_U32_IS_SLOW 1
 #include "mc_out.h"
 #include "mcq_math.h"
 #include "mcq_out.h"
@@ -105,6 +109,39 @@ static void test_mul_s64_s32(void **state)
         if (got != want) {
             fail_msg("a=%lld b=%d sh=%u: got %lld want %lld", (long long)a, b, sh,
                      (long long)got, (long long)want);
+        }
+    }
+}
+
+/* The 64x64 product in its ARMv6-M form (zero words' products skipped;
+ * test_mcq_rsmc tests the other form), against exact 128-bit arithmetic,
+ * operands of random bit lengths so that every skip combination occurs. */
+static void test_mul_s64_s64_skips(void **state)
+{
+    (void)state;
+    for (int i = 0; i < 400000; ++i) {
+        const int64_t a = (int64_t)(rnd() >> (1u + rnd() % 63u)) * ((rnd() & 1u) ? -1 : 1);
+        const int64_t b = (int64_t)(rnd() >> (1u + rnd() % 63u)) * ((rnd() & 1u) ? -1 : 1);
+        const unsigned sh = 1u + (unsigned)(rnd() % 62u);
+        const int64_t want = sat64(round_shift((i128)a * b, sh));
+        if (mcq_mul_s64_s64_rshift(a, b, sh) != want) {
+            fail_msg("a=%lld b=%lld sh=%u", (long long)a, (long long)b, sh);
+        }
+    }
+}
+
+/* The 32x16 product in its ARMv6-M form (two MULS; this file forces
+ * MCQ_MUL_U32_IS_SLOW), against the native product. */
+static void test_mul_u32_u16(void **state)
+{
+    (void)state;
+    assert_true(mcq_mul_u32_u16(UINT32_MAX, 0xFFFFu) == (uint64_t)UINT32_MAX * 0xFFFFu);
+    assert_true(mcq_mul_u32_u16(0u, 0xFFFFu) == 0u);
+    for (int i = 0; i < 400000; ++i) {
+        const uint32_t a = (uint32_t)rnd() >> (rnd() % 32u);
+        const uint32_t b = (uint32_t)(rnd() & 0xFFFFu) >> (rnd() % 16u);
+        if (mcq_mul_u32_u16(a, b) != (uint64_t)a * b) {
+            fail_msg("a=%u b=%u", a, b);
         }
     }
 }
@@ -254,6 +291,27 @@ static void test_dac_code(void **state)
         const int d = (int)got - (int)mc_out_dac_code((float)((double)u / 16777216.0));
         assert_true(d >= -1 && d <= 1);
     }
+    /* The whole int32 range (every 4099th value, and around the 2^18
+     * boundary of the reciprocal, |u| = 2^28 - 2560) against the same
+     * exact reference. */
+    for (int64_t u = INT32_MIN; u <= INT32_MAX; u += 4099) {
+        for (int64_t v = u; v < u + 4099; v += (u > -(1ll << 28) - 8192 && u < -(1ll << 28) + 8192) ||
+                                                      (u > (1ll << 28) - 8192 && u < (1ll << 28) + 8192)
+                                                  ? 1
+                                                  : 4099) {
+            if (v > INT32_MAX) {
+                break;
+            }
+            const int64_t m = v < 0 ? -v : v;
+            const int64_t off = (m + 2560) / 5120;
+            int64_t c = v < 0 ? 32768 - off : 32768 + off;
+            c = c < 0 ? 0 : (c > 65535 ? 65535 : c);
+            if (mcq_out_dac_code((int32_t)v) != (uint16_t)c) {
+                fail_msg("u_q24=%lld: got %u want %lld", (long long)v,
+                         mcq_out_dac_code((int32_t)v), (long long)c);
+            }
+        }
+    }
     for (uint32_t c = 0; c <= 0xFFFFu; ++c) {
         assert_int_equal(mcq_out_dac_code(mcq_out_dac_q24((uint16_t)c)), c);
     }
@@ -266,7 +324,7 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_sat_s32), cmocka_unit_test(test_rshift_round), cmocka_unit_test(test_mul_s64_s32),
-        cmocka_unit_test(test_div_q30),      cmocka_unit_test(test_sin_cos),
+        cmocka_unit_test(test_mul_u32_u16),  cmocka_unit_test(test_mul_s64_s64_skips),  cmocka_unit_test(test_div_q30),      cmocka_unit_test(test_sin_cos),
         cmocka_unit_test(test_muldiv),       cmocka_unit_test(test_dac_code),
         cmocka_unit_test(test_mul_u32_clz),
     };
