@@ -6,6 +6,8 @@
  * of each id does the filtering and frames leave in arrival order.
  * Contract in hal.h.
  */
+#include <stddef.h>
+
 #include "hal.h"
 
 hal_status_t hal_can_set_filter(const hal_can_rule_t *rules, uint32_t n)
@@ -15,5 +17,10 @@ hal_status_t hal_can_set_filter(const hal_can_rule_t *rules, uint32_t n)
 
 void hal_can_set_urgent(hal_can_urgent_fn_t is_urgent)
 {
-    (void)is_urgent;
+    /* One receive queue: every frame leaves in arrival order, whatever its
+     * class, so the classifier is not kept. (Compared, not cast to void:
+     * that would convert a function pointer, MISRA C:2012 rule 11.1.) */
+    if (is_urgent != NULL) {
+        /* nothing to keep */
+    }
 }

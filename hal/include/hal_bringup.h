@@ -23,9 +23,14 @@
 #include <stdint.h>
 #include "hal.h"
 
+/* MISRA-DEV-05: used by the ports that send the boot frame only (rule 2.5). */
+// cppcheck-suppress misra-c2012-2.5
 #define HAL_BOOT_MSG 0x13u          /* message code of the boot frame */
+// cppcheck-suppress misra-c2012-2.5
 #define HAL_BOOT_DLC 8u
+// cppcheck-suppress misra-c2012-2.5
 #define HAL_BOOT_NODE_DEFAULT 1u    /* node of a boot frame before the parameters are read */
+// cppcheck-suppress misra-c2012-2.5
 #define HAL_BOOT_PSRC_NONE 15u      /* parameter source not known (init failed) */
 
 /* The boot frame's fields; each is masked to its width when encoded. */

@@ -29,6 +29,7 @@ typedef struct {
     uint16_t dac_code;
     bool amp_on;
     bool dac_test;          /* hal_dac_test_hold: dac_code held */
+    hal_can_urgent_fn_t can_urgent; /* hal_can_set_urgent: for the receive interrupt */
 } hal_template_state_t;
 
 static hal_template_state_t hal_tpl;
@@ -198,10 +199,10 @@ hal_status_t hal_can_set_filter(const hal_can_rule_t *rules, uint32_t n)
 
 void hal_can_set_urgent(hal_can_urgent_fn_t is_urgent)
 {
-    /* Keep it if the receive path has a second queue for urgent frames
-     * (called from the receive interrupt, as hal/stm32f4/bxcan.c); with
-     * one queue there is nothing to do. */
-    (void)is_urgent;
+    /* The receive interrupt calls it to put urgent frames in a second
+     * queue that hal_can_recv pops first (hal/stm32f4/bxcan.c); with one
+     * queue, leave it unused. */
+    hal_tpl.can_urgent = is_urgent;
 }
 
 uint32_t hal_can_rx_dropped(void)

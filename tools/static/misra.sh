@@ -21,12 +21,17 @@ inc=(-Ifirmware/core -Ifirmware/app -Ifirmware/can -Ihal/include -Ihal/cortex_m)
 # The MCU ports are analysed with 32-bit pointers (uintptr_t = uint32_t).
 declare -A plat=([stm32f4]=--platform=unix32 [qemu_mps2]=--platform=unix32
                  [template]=--platform=unix32)
+# hal/common: what every image links (the rule check), the no-filter CAN
+# calls (host, can_hil, qemu) and the boot frame (stm32f4).
+hal_rules=hal/common/hal_can_rules.c
+hal_nofilter=hal/common/hal_can_nofilter.c
 declare -A groups=(
-    [host]="hal/host/hal_host.c"
-    [can_hil]="hal/can_hil/hal_can_hil.c hal/can_hil/hal_can_hil_frame.c"
-    [stm32f4]="firmware/app/mc_main.c $(ls hal/stm32f4/*.c) hal/cortex_m/cm_startup.c"
-    [qemu_mps2]="$(ls hal/qemu_mps2/*.c) hal/cortex_m/cm_startup.c"
-    [template]="firmware/app/mc_main.c hal/template/hal_template.c hal/cortex_m/cm_startup.c"
+    [host]="hal/host/hal_host.c $hal_rules $hal_nofilter"
+    [can_hil]="hal/can_hil/hal_can_hil.c hal/can_hil/hal_can_hil_frame.c $hal_rules $hal_nofilter"
+    [stm32f4]="firmware/app/mc_main.c $(ls hal/stm32f4/*.c) hal/cortex_m/cm_startup.c $hal_rules
+               hal/common/hal_boot_frame.c"
+    [qemu_mps2]="$(ls hal/qemu_mps2/*.c) hal/cortex_m/cm_startup.c $hal_rules $hal_nofilter"
+    [template]="firmware/app/mc_main.c hal/template/hal_template.c hal/cortex_m/cm_startup.c $hal_rules"
 )
 # (The microbit port is the qemu_mps2 group's code, unchanged: hal/qemu_microbit
 # holds only its board header and linker script.)
