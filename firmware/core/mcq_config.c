@@ -273,28 +273,24 @@ static bool rises(const mcq_u128_t *a, uint32_t i, const mcq_u128_t *s)
     return w_gt(&g, s);
 }
 
-/* L_c + A 2^6 + 1 > 0 at point c, i.e. A p_c + A 2^6 + 1 > C + c S
- * (mcq_config_check_move): the lead at x = c / 16 within d 2^-14 of 0.5 F
- * or beyond. a = A, s = S, C = 2^19 F ljn. */
+/* L_c + A 2^6 + 1 > 0 at point c, i.e. A (p_c + 2^6) + 1 > C + c S, i.e.
+ * not C + c S > A (p_c + 2^6) (integers) (mcq_config_check_move): the lead
+ * at x = c / 16 within d 2^-14 of 0.5 F or beyond. a = A, s = S,
+ * C = 2^19 F ljn. Two words on the stack: this is the deepest path of a
+ * MOVE checked in the tick (tools/check.d/20-mcu.sh). */
 static bool lead_over(const mcq_u128_t *a, const mcq_u128_t *s, uint32_t c, uint64_t ljn,
                       uint32_t following_urad)
 {
-    mcq_u128_t lead;
-    lead = *a;
-    w_mul(&lead, quintic_q20(c));
-    mcq_u128_t x;
-    x = *a;
-    w_mul(&x, 64u);
-    w_add(&lead, &x);
-    w_set(&x, 1u, 1u);
-    w_add(&lead, &x);
     mcq_u128_t rhs;
     w_set(&rhs, ljn, following_urad);
     w_mul(&rhs, 524288u); /* 2^19 */
+    mcq_u128_t x;
     x = *s;
     w_mul(&x, c);
     w_add(&rhs, &x);
-    return w_gt(&lead, &rhs);
+    x = *a;
+    w_mul(&x, quintic_q20(c) + 64u); /* p_c <= 2^20: no wrap */
+    return !w_gt(&rhs, &x);
 }
 
 /* mc_config_check_move in integers. Distance Dl = |to - from| urad
