@@ -76,10 +76,12 @@ mc_status_t mcq_pipe_start(mcq_pipe_t *p, int32_t counts0)
 }
 
 /* The reference of this tick into tel and the law's input (p->law_in).
- * Out of line, and the input kept in the instance: neither the
- * reference's temporaries nor the input sit on the stack below the
- * control law, the tick's deepest path (tools/check.d/20-mcu.sh). */
-__attribute__((noinline)) static void pipe_input(mcq_pipe_t *p, int32_t counts)
+ * The input is kept in the instance, so it does not sit on the stack
+ * below the control law, the tick's deepest path; inline (16 B more of
+ * mcq_pipe_step's frame than out of line: Cortex-M0 tick stack 444 of
+ * 448 B, paper-mode move tick 22 instructions fewer, 1,480 of its 1,500;
+ * tools/check.d/20-mcu.sh, tools/bench_pil.sh). */
+static inline void pipe_input(mcq_pipe_t *p, int32_t counts)
 {
     mcq_pipe_tel_t *tel = &p->tel;
     mcq_ctrl_in_t *in = &p->law_in;
