@@ -13,7 +13,7 @@ set(MC_SOCKETCAN_OUT ${CMAKE_BINARY_DIR}/socketcan)
 add_test(NAME socketcan.run
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/vm.py run
                  --bindir $<TARGET_FILE_DIR:host_sim> --out ${MC_SOCKETCAN_OUT})
-set_tests_properties(socketcan.run PROPERTIES LABELS "socketcan" TIMEOUT 600
+set_tests_properties(socketcan.run PROPERTIES LABELS "socketcan" TIMEOUT 1200
                      FIXTURES_SETUP socketcan SKIP_RETURN_CODE 77 RUN_SERIAL ON)
 foreach(c IN ITEMS transport hil candump mcdrive identify)
     add_test(NAME socketcan.${c}

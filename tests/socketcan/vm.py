@@ -46,7 +46,11 @@ PY_SKIP = {"test", "idlelib", "tkinter", "turtledemo", "ensurepip", "lib2to3", "
            "distutils", "site-packages", "dist-packages", "venv"}
 PY_DIST = ["can", "wrapt", "typing_extensions.py", "numpy", "packaging", "pkg_resources"]
 BEGIN, END = "==MC-RESULTS-BEGIN==", "==MC-RESULTS-END=="
-VM_TIMEOUT_S = int(os.environ.get("MC_SOCKETCAN_VM_TIMEOUT", "480"))  # a loaded host is slow
+# A watchdog for a hung VM, not a measure: the emulated machine (TCG, two
+# vCPUs) slows with the host's load; with both host cores busy its identify
+# case alone took 400 s (python-can keeps less telemetry, identify runs its
+# bounded extra cycles), about 2.5 x the idle run.
+VM_TIMEOUT_S = int(os.environ.get("MC_SOCKETCAN_VM_TIMEOUT", "1080"))
 STRICT = os.environ.get("MC_SOCKETCAN_STRICT") == "1"
 
 
