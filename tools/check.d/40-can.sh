@@ -16,7 +16,9 @@ fi
 
 cmake --preset host >/dev/null
 cmake --build --preset host
-ctest --preset host -L can
+# The emulated-Linux SocketCAN cases (label socketcan) run once, strictly, in
+# 45-socketcan.sh.
+ctest --preset host -L can -LE socketcan
 
 echo "--- pytest tools/tests (mcdrive against the virtual drive)"
 set +e
