@@ -23,6 +23,16 @@ from concurrent.futures import ThreadPoolExecutor
 
 J, V, K, XI, N = 6.87e-5, 1.041e-3, 0.21, 0.119, 50.0
 MULTI = [(1.0, 1.0), (-0.5, 1.5), (0.25, 0.6), (0.0, 0.4)]  # target x A, duration x T
+MULTI_START_S = [0.0, 2.0, 4.5, 5.5]  # commanded at these times (host_sim sim_opts.c)
+REST_S = 2.0  # every move is judged after 2 s at rest
+
+
+def duration(p):
+    """The move's end plus REST_S: for the multi move the last segment's end (6 T + 3 s, used
+    before, left 0.3 s after it at T = 0.5 s and ended before it below T = 0.45 s)."""
+    if p["traj"] == "move":
+        return p["T"] + REST_S
+    return max(t0 + d * p["T"] for t0, (_, d) in zip(MULTI_START_S, MULTI)) + REST_S
 
 
 def seg_peak(a, t, j, v, k, xi):
@@ -54,7 +64,7 @@ def draw(rng, noise):
          "T": rng.uniform(0.3, 3.0), "cpr": rng.choice((16384, 20000, 90000, 360000)),
          "noise": rng.uniform(0.0, 1.5) if noise == "draw" else float(noise),
          "traj": "multi" if rng.random() < 0.25 else "move", "seed": rng.randrange(1, 2**31)}
-    p["dur"] = (6.0 * p["T"] + 3.0) if p["traj"] == "multi" else (p["T"] + 2.0)
+    p["dur"] = duration(p)
     return p
 
 
@@ -106,6 +116,7 @@ def main():
         vals = [p[key] for p in res]
         print(f"  {key:4s} p50 {pct(vals, 50):8.4g} p90 {pct(vals, 90):8.4g} "
               f"p99 {pct(vals, 99):8.4g} max {max(vals):8.4g}")
+    print(f"  final error above 2 counts: {sum(1 for p in res if p['fin'] > 2.0)}/{len(res)}")
     for tr in ("move", "multi"):
         sub = [p for p in res if p["traj"] == tr]
         if sub:

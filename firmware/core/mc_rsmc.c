@@ -32,14 +32,19 @@
 #define MC_RSMC_GUARD_LEAK 0.98f
 #define MC_RSMC_GUARD_TRIP 1.5f
 /* Standstill integral (reference at rest, |e| beyond one count): a push
- * of HOLD_RATE f^ per second toward the target, clamped to HOLD_MAX f^,
- * restarted from zero when e changes sign and leaking within a count.
+ * toward the target of HOLD_RATE f^ per second times (|e| - 1 count),
+ * at most 1 (noise that just crosses the count adds little; at f^/2 as
+ * the cap it had not mattered), clamped to HOLD_MAX f^, restarted from zero when e changes sign and leaking within a count.
  * It is kept out of the observer's input, so while the shaft moves the
  * observer takes it as a disturbance and cancels it: it only acts on a
  * shaft that friction holds a few counts off (light loads on a fine
- * encoder, where m^'s share of the observer's integral effect is tiny). */
+ * encoder, where m^'s share of the observer's integral effect is tiny).
+ * The cap is 1.5 f^ so the push, f^ (sig + cap), still breaks away when
+ * f^ is below the real friction: at f^/2 a shaft 3-4 counts off stayed
+ * there for seconds with f^ = 0.77-0.87 f (sig ~0.6 at 90,000-360,000
+ * counts/rev), beside a leftover observer d^ pushing the other way. */
 #define MC_RSMC_HOLD_RATE 5.0f
-#define MC_RSMC_HOLD_MAX 0.5f
+#define MC_RSMC_HOLD_MAX 1.5f
 #define MC_RSMC_HOLD_LEAK 0.99f
 /* Observer bandwidth scheduling (see mc_rsmc.h, docs/robust_control.md
  * §2): after REST_TICKS with the reference at rest the observer runs at
@@ -188,7 +193,9 @@ mc_ctrl_out_t mc_rsmc_step(mc_rsmc_t *c, const mc_ctrl_in_t *in)
             c->u_hold_v = 0.0f; /* e changed sign: the push overshot */
         }
         if (!inside) {
-            const float step = MC_RSMC_HOLD_RATE * t_s * f_hat;
+            const float beyond =
+                clampf((fabsf(e_raw) / c->count_rad) - 1.0f, 0.0f, 1.0f);
+            const float step = MC_RSMC_HOLD_RATE * t_s * f_hat * beyond;
             const float cap = MC_RSMC_HOLD_MAX * f_hat;
             c->u_hold_v = clampf(c->u_hold_v - ((e_raw > 0.0f) ? step : -step), -cap, cap);
         } else {

@@ -53,7 +53,8 @@
  *    smoothed twice as wide at rest (chatter, docs §2).
  * 6. At rest (reference below a count per second and per second squared):
  *    within one count e is taken as 0 (below the encoder's resolution);
- *    beyond it a bounded volts integral (|.| <= f^/2, restarted when e
+ *    beyond it a bounded volts integral (|.| <= 1.5 f^, growing with
+ *    |e| - 1 count up to 2 counts, restarted when e
  *    changes sign, kept out of the observer's input) pushes a shaft that
  *    friction holds a few counts off.
  * Everything is a fixed number of operations per tick.
@@ -124,13 +125,20 @@ static inline uint32_t mc_rsmc_wo_scale_milli(uint32_t cpr)
 }
 
 /* Friction-direction smoothing at rest, per mille of eps: 2000 (twice as
- * wide) up to 20,000 counts/rev, 1000 from 90,000, linear between. On a
- * coarse encoder a count of noise flipping f^ is a large share of the
- * chatter; on a fine one the chatter is small anyway and the narrower
- * smoothing pushes a shaft stuck a few counts off harder. */
+ * wide) up to 20,000 counts/rev, 1000 at 90,000, linear between, and
+ * back up to 2000 at 360,000 counts/rev and finer. On a coarse encoder a
+ * count of noise flipping f^ is a large share of the chatter; at 90,000
+ * the chatter is small anyway and the narrower smoothing pushes a shaft
+ * stuck a few counts off harder. Finer, eps (1.5 counts of lambda e) is so
+ * narrow in radians that an f^ above the real friction is a relay the
+ * loop's linear terms cannot hold: shafts hunted +-20-40 counts at rest
+ * (f^ 1.3-3 x the real friction, 360,000 counts/rev); twice as wide stops
+ * that, and the standstill integral pushes a shaft stuck a few counts off. */
 static inline uint32_t mc_rsmc_eps_rest_milli(uint32_t cpr)
 {
-    return 2000u - ((mc_rsmc_wo_scale_milli(cpr) - 900u) * 2u);
+    const uint32_t fine = (cpr < 90000u) ? 90000u : ((cpr > 360000u) ? 360000u : cpr);
+    return (2000u - ((mc_rsmc_wo_scale_milli(cpr) - 900u) * 2u)) +
+           ((fine - 90000u) / 270u);
 }
 
 mc_status_t mc_rsmc_init(mc_rsmc_t *c, const mc_config_t *cfg);

@@ -343,15 +343,24 @@ mcq_ctrl_out_t mcq_rsmc_step(mcq_rsmc_t *c, const mcq_ctrl_in_t *in)
     const int64_t u_v = mcq_mul_s64_s64_rshift(kvc_q48, c->omega_q16, 32);
     /* Standstill integral (mc_rsmc.c): reference at rest, |e| beyond a
      * count; restarts on a sign change of e, leaks within a count. f^ Q32
-     * < 2^39 (fr <= 3.3, xi/k <= 100 V), so the step and cap fit. */
+     * < 2^39 (fr <= 3.3, xi/k <= 100 V), so the step and cap (1.5 f^ <
+     * 2^40) fit. */
     if (rest) {
         if (((e_raw > 0) && (c->u_hold_q32 > 0)) || ((e_raw < 0) && (c->u_hold_q32 < 0))) {
             c->u_hold_q32 = 0;
         }
         if (!inside) {
             const int64_t f32 = kxf_q24 * 256;
-            const int64_t step = mcq_mul_s64_s32_rshift(f32, MCQ_RSMC_HOLD_STEP_Q30, 30);
-            const int64_t cap = f32 / 2;
+            /* 0.005 (|e| - 1 count), Q30: |e| - 1 in (0, 1] (inside is
+             * false) from e Q32 truncated to Q30 (2^-30 counts) */
+            const uint64_t em = mag64(e_raw) >> 2;
+            const uint64_t one_q30 = (uint64_t)MCQ_ONE_Q30;
+            const int32_t beyond_q30 =
+                (int32_t)((em >= (2u * one_q30)) ? one_q30 : (em - one_q30));
+            const int32_t rate_q30 =
+                (int32_t)mcq_mul_s32_s32_rshift(beyond_q30, MCQ_RSMC_HOLD_STEP_Q30, 30);
+            const int64_t step = mcq_mul_s64_s32_rshift(f32, rate_q30, 30);
+            const int64_t cap = f32 + (f32 / 2); /* 1.5 f^ (mc_rsmc.c) */
             c->u_hold_q32 = clamp64(c->u_hold_q32 + ((e_raw > 0) ? -step : step), -cap, cap);
         } else {
             c->u_hold_q32 = mcq_mul_s64_s32_rshift(c->u_hold_q32, MCQ_RSMC_HOLD_LEAK_Q30, 30);

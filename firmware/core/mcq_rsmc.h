@@ -118,7 +118,7 @@ typedef struct {
     int64_t acc_f_q16;      /* observed acceleration, low-passed, counts/s^2 Q16 */
     uint32_t est_phase;     /* which estimate steps this tick: 0 J, 1 c, 2 f */
     int64_t u_filt_q32;
-    int64_t u_hold_q32;     /* standstill integral, V Q32, |.| <= f^/2 */
+    int64_t u_hold_q32;     /* standstill integral, V Q32, |.| <= 1.5 f^ */
     int32_t u_prev_q24;
     int64_t guard_score_q30;
     uint32_t guard_trips;

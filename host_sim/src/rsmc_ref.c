@@ -85,7 +85,8 @@ double rsmc_ref_step(rsmc_ref_t *m, double theta, double th_ref, double w_ref, d
             m->hold = 0.0;
         }
         if (!inside) {
-            m->hold = clampd(m->hold - (e_raw > 0.0 ? 0.005 * fh : -0.005 * fh), -0.5 * fh, 0.5 * fh);
+            const double st = 0.005 * fh * clampd(fabs(e_raw) / m->count - 1.0, 0.0, 1.0);
+            m->hold = clampd(m->hold - (e_raw > 0.0 ? st : -st), -1.5 * fh, 1.5 * fh);
         } else {
             m->hold *= 0.99;
         }

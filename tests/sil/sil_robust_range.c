@@ -10,11 +10,16 @@
  *   (the issue's per-move goal; chatter is a Monte Carlo p90 and sweep
  *   goal, so here only its worst value is bounded),
  * over the feasible runs (the real plant needs <= 8 V for the move).
+ * Every run is repeated on RANGE_SEEDS noise seeds and its worst figures
+ * over them decide (a final error that holds on one seed only is noise
+ * luck); every move is judged after 2 s at rest (run_duration_s).
  * Runs that miss the goal are printed; the test asserts the pass count and
  * worst figures this design reaches on that encoder (bounds[] below, with
  * docs/robust_control.md "Where it falls short"), so a regression fails
- * while the gap stays visible.
- * usage: sil_robust_range COUNTS_PER_REV [float|fixed]
+ * while the gap stays visible; the final error is asserted at the issue's
+ * 2 counts on every seed of every run.
+ * usage: sil_robust_range COUNTS_PER_REV [float|fixed] [SEEDS [SEED_BASE]]
+ * (other seeds than the default 8 from 1000 sample seeds no test uses)
  */
 #include <math.h>
 #include <stdio.h>
@@ -29,6 +34,8 @@
 #define RANGE_K 0.21
 #define RANGE_XI 0.119
 #define RANGE_N 50.0
+/* Noise seeds each run is repeated on (the goal must hold on all). */
+#define RANGE_SEEDS 8u
 
 typedef struct {
     const char *name;
@@ -67,23 +74,26 @@ typedef struct {
     double max_chatter_v;
 } bound_t;
 
-/* Measured at commit time (float and fixed alike at 90,000): 123, 117 and
- * 117 of 146 feasible runs meet the goal (129, 115, 112 before the
- * observer bandwidth was scheduled on the encoder and on rest; 128, 108,
- * 97 before the standstill integral). The misses are J/20 with low
- * friction and high gain (the loop starts 24x over-gained with little
- * Coulomb damping: a breakaway burst before the guard and the estimator
- * pull J^ down), 20 J on 0.05-0.2 rad moves (too little excitation to lift
- * J^ quickly), at 16,384 counts/rev the short multi-segment move (0.2 rad
- * in 0.5 s: 10.2-12.4 counts against the 10-count goal; the slower
- * coarse-encoder observer that buys the chatter goal costs these six) and
- * light or heavy loads stopping a few counts short (final 2.8 counts at
- * 90,000, 10.0 at 360,000 at worst, a 20 J multi move; 7.9 before). Worst figures carry ~5-10 % margin for
- * the fixed path. */
+/* Measured at commit time over the 8 noise seeds of every run (float and
+ * fixed alike at 90,000): 115, 115 and 117 of 146 feasible runs meet the
+ * goal on all 8 (with one seed per run, before: 123, 117, 117). The misses
+ * are E% misses: J/20 with low friction and high gain (the loop starts
+ * 24x over-gained with little Coulomb damping: a breakaway burst before
+ * the guard and the estimator pull J^ down), 20 J on 0.05-0.2 rad moves
+ * (too little excitation to lift J^ quickly) and the short multi-segment
+ * move (0.2 rad in 0.5 s; at 16,384 counts/rev 10.5-25 counts against the
+ * 10-count goal). The final error meets the issue's 2 counts on every seed
+ * (worst 1.56, 1.61 and 1.76 counts; on 5 x 8 other seeds per run 1 of
+ * 5,840 runs at 360,000 counts/rev missed, 2.36 counts). Before the
+ * standstill integral's cap of 1.5 f^ and the wider rest smoothing at
+ * 360,000 counts/rev: 3.05 and 2.96 counts here, 16 counts of hunting on
+ * other seeds. The E% and chatter bounds carry ~5-10 % margin for the
+ * fixed path and the seeds. */
+#define RANGE_FINAL_MAX_COUNTS 2.0
 static const bound_t bounds[] = {
-    {16384u, 123u, 16.5, 1.8, 0.66},
-    {90000u, 117u, 12.0, 3.2, 0.64},
-    {360000u, 117u, 12.0, 10.9, 0.58},
+    {16384u, 115u, 20.0, RANGE_FINAL_MAX_COUNTS, 0.66},
+    {90000u, 115u, 15.0, RANGE_FINAL_MAX_COUNTS, 0.66},
+    {360000u, 117u, 12.0, RANGE_FINAL_MAX_COUNTS, 0.64},
 };
 
 /* Peak of |J n a + v n w + xi sgn w| / k over a quintic of amp in t. */
@@ -126,10 +136,33 @@ static double u_req_v(const range_move_t *m, const range_plant_t *p)
     return peak;
 }
 
+/* Every move is judged after the same 2 s at rest: a single move gets its
+ * time plus 2 s; the multi-segment move (segments commanded at 0, 2, 4.5,
+ * 5.5 s, sim.c) the end of its last segment plus 2 s. (6 T + 3 s, used
+ * before, left 0.3 s after the last segment at T = 0.5 s and ended inside
+ * the third segment's rest below T = 0.45 s: a heavy load was judged while
+ * still settling.) A sine runs three periods. */
+static double run_duration_s(const range_move_t *m)
+{
+    if (m->traj == SIM_TRAJ_SINE) {
+        return 3.0 * m->time_s;
+    }
+    if (m->traj == SIM_TRAJ_MOVE) {
+        return m->time_s + 2.0;
+    }
+    const double start[] = {0.0, 2.0, 4.5, 5.5};
+    const double dur[] = {1.0, 1.5, 0.6, 0.4};
+    double end = 0.0;
+    for (int i = 0; i < 4; ++i) {
+        end = fmax(end, start[i] + dur[i] * m->time_s);
+    }
+    return end + 2.0;
+}
+
 int main(int argc, char **argv)
 {
     if (argc < 2) {
-        fprintf(stderr, "usage: %s COUNTS_PER_REV [float|fixed]\n", argv[0]);
+        fprintf(stderr, "usage: %s COUNTS_PER_REV [float|fixed] [SEEDS [SEED_BASE]]\n", argv[0]);
         return 2;
     }
     const unsigned cpr = (unsigned)strtoul(argv[1], NULL, 10);
@@ -146,14 +179,25 @@ int main(int argc, char **argv)
     const double count_rad = 2.0 * RANGE_PI / (double)cpr;
     const sim_arith_t arith =
         (argc > 2 && strcmp(argv[2], "fixed") == 0) ? SIM_ARITH_FIXED : SIM_ARITH_FLOAT;
+    /* Noise seeds per run (default RANGE_SEEDS) and the first seed: other
+     * values sample seeds no test uses (the bounds are asserted anyway). */
+    const unsigned nseeds = (argc > 3) ? (unsigned)strtoul(argv[3], NULL, 10) : RANGE_SEEDS;
+    const uint64_t seed_base = (argc > 4) ? strtoull(argv[4], NULL, 10) : 1000u;
+    if (nseeds == 0u || nseeds > 1000u) {
+        fprintf(stderr, "SEEDS must be 1..1000\n");
+        return 2;
+    }
     unsigned feasible = 0u;
     unsigned pass = 0u;
     int fails = 0;
     double worst_e = 0.0;
     double worst_fin = 0.0;
     double worst_ch = 0.0;
-    printf("robust mode off the model, %u counts/rev, 1 count RMS noise, arith %s\n", cpr,
-           sim_arith_name(arith));
+    unsigned runs = 0u;
+    unsigned fin_miss = 0u;
+    printf("robust mode off the model, %u counts/rev, 1 count RMS noise, arith %s, %u noise "
+           "seeds per run\n",
+           cpr, sim_arith_name(arith), nseeds);
     for (size_t ip = 0; ip < sizeof plants / sizeof plants[0]; ++ip) {
         for (size_t im = 0; im < sizeof moves / sizeof moves[0]; ++im) {
             const range_plant_t *p = &plants[ip];
@@ -162,51 +206,70 @@ int main(int argc, char **argv)
                 continue;
             }
             feasible++;
-            sim_opts_t o;
-            sim_opts_default(&o);
-            o.controller = 1; /* robust */
-            o.arith = arith;
-            o.trajectory = m->traj;
-            o.amplitude_rad = m->amp_rad;
-            o.move_s = m->time_s;
-            o.duration_s = (m->traj == SIM_TRAJ_MULTI) ? 6.0 * m->time_s + 3.0
-                           : (m->traj == SIM_TRAJ_SINE) ? 3.0 * m->time_s
-                                                         : m->time_s + 2.0;
-            o.counts_per_rev = cpr;
-            o.noise_counts = 1.0;
-            o.noise_seed = 1000u + 17u * ip + im;
-            o.plant_j_scale = p->j;
-            o.plant_v_scale = p->v;
-            o.plant_xi_scale = p->xi;
-            o.plant_k_scale = p->k;
-            sim_result_t r;
-            char err[160];
-            if (sim_run(&o, &r, NULL, err, sizeof err) != 0) {
-                fprintf(stderr, "%s\n", err);
-                return 1;
-            }
-            const double max_counts = r.max_error_pct / 100.0 * m->amp_rad / count_rad;
+            /* The run's goal must hold on every noise seed: its worst
+             * figures over the seeds decide. */
             const bool sine = m->traj == SIM_TRAJ_SINE;
-            const bool e_ok = r.max_error_pct <= 1.0 || max_counts <= 10.0;
-            const bool f_ok = sine || r.final_error_counts <= 2.0;
-            const bool bounded = r.stable || (sine && !r.nonfinite);
-            worst_e = fmax(worst_e, r.max_error_pct);
-            worst_fin = sine ? worst_fin : fmax(worst_fin, r.final_error_counts);
-            worst_ch = fmax(worst_ch, r.chatter_rms_v);
+            double row_e = 0.0;
+            double row_fin = 0.0;
+            double row_ch = 0.0;
+            double row_fin_lo = 1e9;
+            bool bounded = true;
+            for (unsigned ks = 0u; ks < nseeds; ++ks) {
+                sim_opts_t o;
+                sim_opts_default(&o);
+                o.controller = 1; /* robust */
+                o.arith = arith;
+                o.trajectory = m->traj;
+                o.amplitude_rad = m->amp_rad;
+                o.move_s = m->time_s;
+                o.duration_s = run_duration_s(m);
+                o.counts_per_rev = cpr;
+                o.noise_counts = 1.0;
+                o.noise_seed = seed_base + 17u * ip + im + 7919u * ks;
+                o.plant_j_scale = p->j;
+                o.plant_v_scale = p->v;
+                o.plant_xi_scale = p->xi;
+                o.plant_k_scale = p->k;
+                sim_result_t r;
+                char err[160];
+                if (sim_run(&o, &r, NULL, err, sizeof err) != 0) {
+                    fprintf(stderr, "%s\n", err);
+                    return 1;
+                }
+                row_e = fmax(row_e, r.max_error_pct);
+                row_ch = fmax(row_ch, r.chatter_rms_v);
+                runs++;
+                if (!sine) {
+                    fin_miss += (r.final_error_counts > 2.0) ? 1u : 0u;
+                    row_fin = fmax(row_fin, r.final_error_counts);
+                    row_fin_lo = fmin(row_fin_lo, r.final_error_counts);
+                }
+                bounded = bounded && (r.stable || (sine && !r.nonfinite));
+            }
+            const double max_counts = row_e / 100.0 * m->amp_rad / count_rad;
+            const bool e_ok = row_e <= 1.0 || max_counts <= 10.0;
+            const bool f_ok = sine || row_fin <= 2.0;
+            worst_e = fmax(worst_e, row_e);
+            worst_fin = fmax(worst_fin, row_fin);
+            worst_ch = fmax(worst_ch, row_ch);
             if (!bounded) {
                 fails++;
             }
             if (e_ok && f_ok && bounded) {
                 pass++;
             } else {
-                printf("  %-22s %-5s %.2f rad %.1f s: E%% %.3f (%.1f counts) final %.2f "
-                       "chatter %.3f V%s\n",
-                       p->name, sim_traj_name(m->traj), m->amp_rad, m->time_s, r.max_error_pct,
-                       max_counts, r.final_error_counts, r.chatter_rms_v,
-                       bounded ? "" : "  NOT STABLE");
+                printf("  %-22s %-5s %.2f rad %.1f s: E%% %.3f (%.1f counts) final %.2f",
+                       p->name, sim_traj_name(m->traj), m->amp_rad, m->time_s, row_e, max_counts,
+                       row_fin);
+                if (!sine) {
+                    printf(" (best seed %.2f)", row_fin_lo);
+                }
+                printf(" chatter %.3f V%s\n", row_ch, bounded ? "" : "  NOT STABLE");
             }
         }
     }
+    printf("final error above 2 counts in %u of %u runs (%u noise seeds each)\n", fin_miss, runs,
+           nseeds);
     printf("goal met in %u of %u feasible runs; worst E%% %.3f, final %.2f counts, chatter "
            "%.3f V\n",
            pass, feasible, worst_e, worst_fin, worst_ch);
