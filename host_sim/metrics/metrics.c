@@ -21,25 +21,31 @@ void metrics_init(metrics_t *m, const metrics_cfg_t *c)
 void metrics_tick(metrics_t *m, double ref_rad, double theta_rad, double theta_meas_rad,
                   double omega_rad_s, double u_v)
 {
+    /* Fewer instructions per tick than the plain statement of the rules
+     * (host_sim's cost, tools/bench_sim.sh), the same figures to the bit:
+     * a new |theta| peak is the only tick at which the bound can newly be
+     * crossed; the ring starts at zeros and x - 0.0 is x, so the window sum
+     * needs no warm-up branch. */
     const double e = fabs(ref_rad - theta_rad);
+    const double at = fabs(theta_rad);
     if (!isfinite(theta_rad) || !isfinite(omega_rad_s) || !isfinite(u_v)) {
         m->nonfinite = true;
         m->bounded = false;
     }
-    if (fabs(theta_rad) > m->max_abs_theta_rad) {
-        m->max_abs_theta_rad = fabs(theta_rad);
-    }
-    if (fabs(theta_rad) > m->bound_rad) {
-        m->bounded = false;
+    if (at > m->max_abs_theta_rad) {
+        m->max_abs_theta_rad = at;
+        if (at > m->bound_rad) {
+            m->bounded = false;
+        }
     }
     if (e > m->max_err_rad) {
         m->max_err_rad = e;
     }
-    if (fabs(u_v) > m->u_max_v) {
-        m->u_max_v = fabs(u_v);
+    const double au = fabs(u_v);
+    if (au > m->u_max_v) {
+        m->u_max_v = au;
     }
-    /* Counters instead of k mod N: the same ticks, fewer instructions per
-     * tick (host_sim's cost, tools/bench_sim.sh). */
+    /* Counters instead of k mod N: the same ticks. */
     const uint32_t k = m->k;
     if (k + METRICS_FINAL_TICKS >= m->c.ticks) { /* c.ticks may be set late (hil) */
         m->final_acc_rad += fabs(ref_rad - theta_meas_rad);
@@ -59,11 +65,7 @@ void metrics_tick(metrics_t *m, double ref_rad, double theta_rad, double theta_m
     }
     /* Chatter, in the very order of metrics_chatter_rms_v's sums. */
     const uint32_t slot = m->slot;
-    if (k < METRICS_CHATTER_WIN) {
-        m->win_sum += u_v;
-    } else {
-        m->win_sum += u_v - m->ring[slot];
-    }
+    m->win_sum += u_v - m->ring[slot];
     m->ring[slot] = u_v;
     m->slot = (slot + 1u == METRICS_CHATTER_WIN) ? 0u : slot + 1u;
     if (k + 1u >= METRICS_CHATTER_WIN) {
@@ -73,7 +75,6 @@ void metrics_tick(metrics_t *m, double ref_rad, double theta_rad, double theta_m
                                                                  : mid_at];
         const double d = mid - m->win_sum / (double)METRICS_CHATTER_WIN;
         m->chat_acc += d * d;
-        m->chat_n++;
     }
     m->k = k + 1u;
 }
@@ -85,7 +86,9 @@ void metrics_finish(const metrics_t *m, metrics_result_t *r)
     const uint32_t nf = m->final_n > 0u ? m->final_n : 1u;
     r->final_error_counts = (m->final_acc_rad / (double)nf) / m->c.rad_per_count;
     r->u_max_abs_v = m->u_max_v;
-    r->chatter_rms_v = m->chat_n > 0u ? sqrt(m->chat_acc / (double)m->chat_n) : 0.0;
+    /* one chatter sample per tick with a full window: ticks 20, 21, ... */
+    const uint32_t chat_n = m->k >= METRICS_CHATTER_WIN ? m->k - (METRICS_CHATTER_WIN - 1u) : 0u;
+    r->chatter_rms_v = chat_n > 0u ? sqrt(m->chat_acc / (double)chat_n) : 0.0;
     r->max_abs_theta_rad = m->max_abs_theta_rad;
     r->bounded = m->bounded;
     r->nonfinite = m->nonfinite;

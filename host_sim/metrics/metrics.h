@@ -67,8 +67,7 @@ typedef struct {
     uint32_t slot;          /* k mod 21, kept as a wrapping counter */
     uint32_t per_left;      /* sine: ticks left in the current period */
     double win_sum;
-    double chat_acc;
-    uint32_t chat_n;
+    double chat_acc;        /* its samples: one per tick from tick 20 (k - 20 of them) */
 } metrics_t;
 
 typedef struct {

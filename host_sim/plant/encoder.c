@@ -38,7 +38,7 @@ int encoder_init(encoder_t *enc, uint32_t counts_per_rev, double noise_rms_count
     return 0;
 }
 
-int32_t encoder_read(encoder_t *enc, double theta_rad)
+int32_t encoder_read_any(encoder_t *enc, double theta_rad)
 {
     double c = theta_rad / enc->rad_per_count;
     if (enc->noise_rms_counts > 0.0) {

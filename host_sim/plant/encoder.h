@@ -22,7 +22,22 @@ typedef struct {
 int encoder_init(encoder_t *enc, uint32_t counts_per_rev, double noise_rms_counts,
                  uint64_t seed);
 
-int32_t encoder_read(encoder_t *enc, double theta_rad);
+/* The general reading (noise, any range; NaN as floor gives it). */
+int32_t encoder_read_any(encoder_t *enc, double theta_rad);
+
+/* counts at theta_rad, saturated to the int32 range. Inline for the noise-
+ * free reading inside the int32 range, the harness's every tick: there
+ * the truncation towards zero fits int32 and one step down for negative
+ * non-integers is floor exactly, so the value is encoder_read_any's. */
+static inline int32_t encoder_read(encoder_t *enc, double theta_rad)
+{
+    const double c = theta_rad / enc->rad_per_count;
+    if (!(enc->noise_rms_counts > 0.0) && c > -2147483648.0 && c < 2147483648.0) {
+        const int32_t t = (int32_t)c; /* towards zero, |t| < 2^31 */
+        return ((double)t > c) ? t - 1 : t;
+    }
+    return encoder_read_any(enc, theta_rad);
+}
 
 /* Standard normal deviate from the encoder's generator (exposed for tests
  * and for other seeded draws in the harness). */

@@ -80,6 +80,7 @@ int plant_init(plant_t *pl, const plant_params_t *p)
     pl->memo_a = 0.0; /* a > 0 always: the first call fills the memo */
     pl->memo_h = 0.0;
     pl->memo_decay = 0.0;
+    pl->memo_keep = 1.0;
     derive(pl);
     return 0;
 }
@@ -120,6 +121,7 @@ static void linear_segment(double *th, double *w, double a, double c, double h, 
             pl->memo_a = a;
             pl->memo_h = h;
             pl->memo_decay = decay;
+            pl->memo_keep = 1.0 - decay;
         }
     }
     *th += w_inf * h + (*w - w_inf) * decay / a;
@@ -170,13 +172,6 @@ static void advance_fr(double *th, double *wp, double a, double bu, double mu_mo
         }
         left = 0.0;
     }
-}
-
-static void advance(plant_t *pl, double u_v, double dt_s)
-{
-    const double bu = pl->p.k_nm_per_v * u_v / pl->jn; /* drive acceleration */
-    const double mu = pl->mu_rad_s2;                    /* friction acceleration */
-    advance_fr(&pl->theta_rad, &pl->omega_rad_s, pl->a_1_s, bu, mu, mu, dt_s, pl);
 }
 
 double plant_friction_nm(const plant_params_t *p, double w_rad_s)
@@ -268,6 +263,106 @@ static void advance_real(plant_t *pl, double u_v, double h, double e)
     }
 }
 
+/* 1 - e^{-ah} from pl's memo (the key is the exact pair (a, h), so the
+ * value is the one expm1 returns), and its complement. */
+static inline double memo_decay(plant_t *pl, double a, double h, double *keep)
+{
+    if (!(a == pl->memo_a && h == pl->memo_h)) {
+        pl->memo_a = a;
+        pl->memo_h = h;
+        pl->memo_decay = -expm1(-a * h);
+        pl->memo_keep = 1.0 - pl->memo_decay;
+    }
+    *keep = pl->memo_keep;
+    return pl->memo_decay;
+}
+
+/* advance_fr for the ideal plant (mu_move = mu_stick = xi/(J n)), written
+ * out for its one friction level with the state in registers: the same
+ * operations on the same values in the same order as advance_fr and
+ * linear_segment (c = bu -/+ mu is bu - mu sgn(w) exactly, c sgn(w) < 0
+ * is c < 0 or c > 0), so the same bits at half the instructions (host_sim's
+ * cost, tools/bench_sim.sh). */
+static inline void advance_ideal(plant_t *pl, double u_v, double h)
+{
+    const double a = pl->a_1_s;
+    const double mu = pl->mu_rad_s2;
+    const double bu = pl->p.k_nm_per_v * u_v / pl->jn; /* drive acceleration */
+    double th = pl->theta_rad;
+    double w = pl->omega_rad_s;
+    double left = h;
+    bool pos = false;
+    double c = 0.0;
+    if (!(left > 0.0)) {
+        return; /* advance_fr does nothing either */
+    }
+    if (w > 0.0 || w < 0.0) { /* NaN counts as at rest, as sgn makes it */
+        pos = w > 0.0;
+        c = pos ? bu - mu : bu + mu;
+        if (pos ? (c < 0.0) : (c > 0.0)) {
+            /* decelerating: advance_fr's zero-velocity time and log1p bound */
+            const double w_inf = c / a;
+            const double x = -w / w_inf; /* > 0 */
+            const bool stops_later = x / (1.0 + x) > a * left * (1.0 + 1.0e-6);
+            const double t0 = stops_later ? left : log1p(x) / a;
+            if (!stops_later && t0 <= left) {
+                double w_stop = w;
+                linear_segment(&th, &w_stop, a, c, t0, NULL);
+                w = 0.0;
+                left -= t0;
+                if (!(left > 0.0)) {
+                    pl->theta_rad = th;
+                    pl->omega_rad_s = w;
+                    return;
+                }
+            }
+        }
+    }
+    if (!(w > 0.0 || w < 0.0)) {
+        /* at rest: stuck while the drive torque does not exceed xi, else a
+         * breakaway in the direction of u (it cannot reverse within u) */
+        if (fabs(bu) <= mu) {
+            pl->theta_rad = th;
+            pl->omega_rad_s = w;
+            return;
+        }
+        pos = bu > 0.0;
+        c = pos ? bu - mu : bu + mu;
+    }
+    double keep;
+    const double decay = memo_decay(pl, a, left, &keep);
+    const double w_inf = c / a;
+    th += w_inf * left + (w - w_inf) * decay / a;
+    w = w_inf + (w - w_inf) * keep;
+    if (pos ? (w < 0.0) : (w > 0.0)) {
+        w = 0.0; /* rounding at t0 ~ left: no sign flip */
+    }
+    pl->theta_rad = th;
+    pl->omega_rad_s = w;
+}
+
+/* The realistic plant's sub-steps (out of line: the ideal step stays short). */
+static void step_realistic(plant_t *pl, double u, double dt_s)
+{
+    uint32_t ns = (uint32_t)ceil(dt_s / PLANT_REAL_STEP_S);
+    ns = ns > pl->p.substeps ? ns : pl->p.substeps;
+    ns = ns > 0u ? ns : 1u;
+    const double hr = dt_s / (double)ns;
+    const double e = pl->p.amp_tau_s > 0.0 ? exp(-hr / pl->p.amp_tau_s) : 0.0;
+    for (uint32_t i = 0; i < ns; ++i) {
+        advance_real(pl, u, hr, e);
+    }
+}
+
+/* The ideal plant in several sub-steps (out of line, as above). */
+static void step_substeps(plant_t *pl, double u, double dt_s)
+{
+    const double h = dt_s / (double)pl->p.substeps;
+    for (uint32_t i = 0; i < pl->p.substeps; ++i) {
+        advance_ideal(pl, u, h);
+    }
+}
+
 void plant_step(plant_t *pl, double u_v, double dt_s)
 {
     double u = u_v;
@@ -280,23 +375,13 @@ void plant_step(plant_t *pl, double u_v, double dt_s)
         u = -pl->p.u_sat_v;
     }
     if (pl->realistic) {
-        uint32_t ns = (uint32_t)ceil(dt_s / PLANT_REAL_STEP_S);
-        ns = ns > pl->p.substeps ? ns : pl->p.substeps;
-        ns = ns > 0u ? ns : 1u;
-        const double hr = dt_s / (double)ns;
-        const double e = pl->p.amp_tau_s > 0.0 ? exp(-hr / pl->p.amp_tau_s) : 0.0;
-        for (uint32_t i = 0; i < ns; ++i) {
-            advance_real(pl, u, hr, e);
-        }
+        step_realistic(pl, u, dt_s);
         return;
     }
     if (pl->p.substeps == 1u) {
-        advance(pl, u, dt_s); /* dt_s / 1 is dt_s: the same step, no division */
+        advance_ideal(pl, u, dt_s); /* dt_s / 1 is dt_s: the same step, no division */
     } else {
-        const double h = dt_s / (double)pl->p.substeps;
-        for (uint32_t i = 0; i < pl->p.substeps; ++i) {
-            advance(pl, u, h);
-        }
+        step_substeps(pl, u, dt_s);
     }
     pl->theta_motor_rad = pl->theta_rad;
     pl->omega_motor_rad_s = pl->omega_rad_s;

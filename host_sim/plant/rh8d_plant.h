@@ -79,6 +79,7 @@ typedef struct {
     double memo_a;
     double memo_h;
     double memo_decay;
+    double memo_keep;       /* 1 - memo_decay */
     /* The ideal plant's per-step constants, derived from p by plant_init
      * and plant_set_inertia with the very operations plant_step used to
      * do each step (so the values, and the trajectories, are the same to
