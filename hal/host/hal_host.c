@@ -142,6 +142,17 @@ void hal_host_advance_us(uint32_t dt_us)
     hw.now_us += dt_us;
 }
 
+bool hal_host_tick_io(int32_t counts, uint32_t dt_us, uint16_t *dac_code)
+{
+    hw.enc_counts = counts;
+    if (hw.tick_fn != NULL) {
+        hw.tick_fn(hw.tick_ctx);
+    }
+    hw.now_us += dt_us;
+    *dac_code = hw.dac_code;
+    return hw.amp_on;
+}
+
 uint16_t hal_host_dac_code(void)
 {
     return hw.dac_code;

@@ -31,6 +31,12 @@ bool hal_host_fire_tick(void);
 /* Advance the time base; the simulator calls it once per period. */
 void hal_host_advance_us(uint32_t dt_us);
 
+/* One whole tick as the simulator's plain loop plays it, in one call (its
+ * cost per tick, tools/bench_sim.sh): the encoder reads counts, the tick
+ * fires, the time base advances dt_us. Returns whether the amplifier is
+ * enabled and, in *dac_code, the code the tick wrote. */
+bool hal_host_tick_io(int32_t counts, uint32_t dt_us, uint16_t *dac_code);
+
 /* Count a tick overrun, as a port's timer ISR would. */
 void hal_host_note_overrun(void);
 

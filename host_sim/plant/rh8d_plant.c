@@ -7,6 +7,14 @@
 #include <stdbool.h>
 #include <stddef.h>
 
+/* Kept out of line: the rare paths inlined into plant_step would make the
+ * ideal step save and restore registers it does not use. */
+#if defined(__GNUC__)
+#define PLANT_COLD __attribute__((noinline, cold))
+#else
+#define PLANT_COLD
+#endif
+
 void plant_params_default(plant_params_t *p)
 {
     p->j_kg_m2 = 6.87e-5;
@@ -342,7 +350,7 @@ static inline void advance_ideal(plant_t *pl, double u_v, double h)
 }
 
 /* The realistic plant's sub-steps (out of line: the ideal step stays short). */
-static void step_realistic(plant_t *pl, double u, double dt_s)
+PLANT_COLD static void step_realistic(plant_t *pl, double u, double dt_s)
 {
     uint32_t ns = (uint32_t)ceil(dt_s / PLANT_REAL_STEP_S);
     ns = ns > pl->p.substeps ? ns : pl->p.substeps;
@@ -355,7 +363,7 @@ static void step_realistic(plant_t *pl, double u, double dt_s)
 }
 
 /* The ideal plant in several sub-steps (out of line, as above). */
-static void step_substeps(plant_t *pl, double u, double dt_s)
+PLANT_COLD static void step_substeps(plant_t *pl, double u, double dt_s)
 {
     const double h = dt_s / (double)pl->p.substeps;
     for (uint32_t i = 0; i < pl->p.substeps; ++i) {

@@ -128,8 +128,33 @@ static int run_loop(const sim_opts_t *o, sim_result_t *r, sim_lockstep_t *ls, FI
     double delay_line[SIM_MAX_DELAY_TICKS] = {0.0};
     uint32_t delay_at = 0u;
 
+    /* The plain run (no faults, lockstep, CSV, multi-segment command or
+     * output delay: what bench, sweep and montecarlo run) has a loop of
+     * its own without the per-tick checks of those: the same steps in the
+     * same order, so the same bits (host_sim's cost, tools/bench_sim.sh).
+     * The harness's clamp to u_sat_v is the plant's own here (clamping
+     * twice is clamping once); the time base advances right after the
+     * tick, which nothing in between reads. */
+    const bool plain = ls == NULL && csv == NULL && fl == NULL && delay == 0u &&
+                       o->trajectory != SIM_TRAJ_MULTI;
+    const double rpc = enc.rad_per_count;
+    for (uint32_t k = 0; plain && k < n; ++k) {
+        const double theta = plant.theta_rad;
+        const int32_t counts = encoder_read(&enc, plant.theta_motor_rad);
+        sim_drive_set_host_alive(&drive, true);
+        const bool cmd_same = sim_cmd_same(&cmd, &drive);
+        uint16_t code;
+        const bool amp_on = hal_host_tick_io(counts, MC_TICK_US, &code);
+        sim_tel_t t;
+        sim_drive_tel_core(&drive, &t);
+        const double ref = sim_cmd_follow(&cmd, &drive, cmd_same);
+        metrics_tick(&met, ref, theta, (double)t.enc_counts * rpc, plant.omega_rad_s, t.u_v);
+        est_nonfinite = est_nonfinite || !isfinite(t.omega_est_rad_s);
+        plant_step(&plant, amp_on ? (double)mc_out_dac_volts(code) : 0.0, SIM_TICK_S);
+    }
+
     size_t next_seg = 0u;
-    for (uint32_t k = 0; k < n; ++k) {
+    for (uint32_t k = 0; !plain && k < n; ++k) {
         if (o->trajectory == SIM_TRAJ_MULTI &&
             next_seg < SIM_MULTI_SEGMENTS &&
             sim_multi_segments[next_seg].start_tick == k) {

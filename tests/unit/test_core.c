@@ -241,6 +241,36 @@ static void test_out_clamp_and_dac_coding(void **state)
     }
 }
 
+/* The DAC coding rounds as lroundf does (it no longer calls it): checked at
+ * every code's half-way point and the few floats either side of it, where
+ * a rounding shortcut would go wrong. */
+static uint16_t dac_code_lroundf(float u_v)
+{
+    const float c = u_v * (65536.0f / 20.0f) + 32768.0f;
+    if (isnan(c) || c <= 0.0f) {
+        return isnan(c) ? 0x8000u : 0u;
+    }
+    return (c >= 65535.0f) ? 65535u : (uint16_t)lroundf(c);
+}
+
+static void test_out_dac_code_rounds_as_lroundf(void **state)
+{
+    (void)state;
+    unsigned long checked = 0;
+    for (uint32_t k = 0; k < 65535u; ++k) {
+        float u = ((float)k + 0.5f - 32768.0f) / (65536.0f / 20.0f);
+        for (int i = 0; i < 3; ++i) {
+            u = nextafterf(u, -INFINITY);
+        }
+        for (int i = 0; i < 7; ++i) {
+            assert_int_equal(mc_out_dac_code(u), dac_code_lroundf(u));
+            u = nextafterf(u, INFINITY);
+            checked++;
+        }
+    }
+    assert_true(checked == 7ul * 65535ul);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -253,6 +283,7 @@ int main(void)
         cmocka_unit_test(test_traj_move_endpoints_and_derivatives),
         cmocka_unit_test(test_traj_sine_and_rejects),
         cmocka_unit_test(test_out_clamp_and_dac_coding),
+        cmocka_unit_test(test_out_dac_code_rounds_as_lroundf),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
