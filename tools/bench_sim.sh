@@ -4,8 +4,9 @@
 # units: instructions per simulated millisecond (valgrind callgrind), for the
 # closed loop `host_sim bench` times (paper mode, float path, sine of period
 # 2 s, delta 1, supervisor in the tick), split into the firmware under test
-# (mc_drive_tick and what it calls), the plant (plant_step, encoder_read) and
-# the harness (everything else per tick: the loop, metrics, logging).
+# (mc_drive_tick and what it calls), the plant (plant_step; the encoder
+# reading is inline in the harness's loop since issue 14.3, so it counts
+# there) and the harness (everything else per tick: the loop, metrics).
 #
 # Two runs of different length are measured and subtracted, so set-up and
 # output cost nothing: figure = (Ir(long) - Ir(short)) / (ticks(long) -
@@ -64,11 +65,11 @@ plant = per("plant_step") + per("encoder_read")
 print(f"bench_sim: {total:.0f} instructions per simulated ms (callgrind, closed-loop paper mode, "
       f"sine, delta 1; goal 550: {'met' if total <= 550 else 'NOT met'})")
 print(f"    firmware tick (mc_drive_tick incl.) {fw:7.1f}")
-print(f"    plant (plant_step + encoder_read)   {plant:7.1f}")
+print(f"    plant (plant_step)                  {plant:7.1f}")
 print(f"    harness (the rest)                  {total - fw - plant:7.1f}")
 rows = sorted(((per(n), n) for n in f1), reverse=True)
 print("    top inclusive per simulated ms:")
-for v, n in rows[:14]:
+for v, n in rows[:20]:
     if v >= 2.0:
         print(f"      {v:8.1f}  {n}")
 PY

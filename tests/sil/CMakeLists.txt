@@ -136,3 +136,9 @@ add_test(NAME sil.cmd_reference
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_cmd_reference.py
                  $<TARGET_FILE:host_sim>)
 set_tests_properties(sil.cmd_reference PROPERTIES LABELS "sil;fault")
+
+# The plain run's own loop (issue 14.3) gives what the general loop gives.
+add_test(NAME sil.plain_loop
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_plain_loop.py
+                 $<TARGET_FILE:host_sim>)
+set_tests_properties(sil.plain_loop PROPERTIES LABELS "sil")

@@ -1,0 +1,39 @@
+#!/usr/bin/python3
+# SPDX-License-Identifier: MIT
+"""host_sim's plain run has a loop of its own (issue 14.3: no per-tick checks
+of faults, lockstep, CSV, multi-segment command or delay). A run with --csv
+takes the general loop: both must give the same result, field for field, over
+controllers, arithmetics, trajectories, plants, noise and inertia ratios.
+usage: test_plain_loop.py HOST_SIM"""
+import json
+import os
+import subprocess
+import sys
+import tempfile
+
+sim = sys.argv[1]
+cases = []
+for ctl in ("paper", "robust", "pid"):
+    for arith in ("float", "fixed"):
+        for traj, extra in (("sine", []), ("move", ["--plant-model", "realistic"]),
+                            ("move", ["--noise-counts", "1.3", "--noise-seed", "11",
+                                      "--delta", "1/7", "--vary", "payload"]),
+                            ("sine", ["--substeps", "4", "--plant-breakaway", "1.5",
+                                      "--amplitude", "-0.4"])):
+            cases.append(["--controller", ctl, "--arith", arith, "--trajectory", traj,
+                          "--duration", "3", "--unchecked"] + extra)
+bad = 0
+with tempfile.TemporaryDirectory() as d:
+    csv = os.path.join(d, "t.csv")
+    for c in cases:
+        plain = subprocess.run([sim, "run", "--json"] + c, capture_output=True, text=True,
+                               check=True).stdout
+        general = subprocess.run([sim, "run", "--json", "--csv", csv] + c,
+                                 capture_output=True, text=True, check=True).stdout
+        if json.loads(plain) != json.loads(general):
+            bad += 1
+            print("differs:", " ".join(c))
+            print("  plain:  ", plain.strip())
+            print("  general:", general.strip())
+print(f"test_plain_loop: {len(cases) - bad}/{len(cases)} cases agree")
+sys.exit(1 if bad else 0)
