@@ -11,8 +11,10 @@
  * ideal step save and restore registers it does not use. */
 #if defined(__GNUC__)
 #define PLANT_COLD __attribute__((noinline, cold))
+#define PLANT_INLINE __attribute__((always_inline))
 #else
 #define PLANT_COLD
+#define PLANT_INLINE
 #endif
 
 void plant_params_default(plant_params_t *p)
@@ -288,10 +290,9 @@ static inline double memo_decay(plant_t *pl, double a, double h, double *keep)
 /* advance_fr for the ideal plant (mu_move = mu_stick = xi/(J n)), written
  * out for its one friction level with the state in registers: the same
  * operations on the same values in the same order as advance_fr and
- * linear_segment (c = bu -/+ mu is bu - mu sgn(w) exactly, c sgn(w) < 0
- * is c < 0 or c > 0), so the same bits at half the instructions (host_sim's
- * cost, tools/bench_sim.sh). */
-static inline void advance_ideal(plant_t *pl, double u_v, double h)
+ * linear_segment, so the same bits at a fraction of the instructions
+ * (host_sim's cost, tools/bench_sim.sh). */
+PLANT_INLINE static inline void advance_ideal(plant_t *pl, double u_v, double h)
 {
     const double a = pl->a_1_s;
     const double mu = pl->mu_rad_s2;
@@ -299,50 +300,47 @@ static inline void advance_ideal(plant_t *pl, double u_v, double h)
     double th = pl->theta_rad;
     double w = pl->omega_rad_s;
     double left = h;
-    bool pos = false;
-    double c = 0.0;
+    double dir;
     if (!(left > 0.0)) {
         return; /* advance_fr does nothing either */
     }
-    if (w > 0.0 || w < 0.0) { /* NaN counts as at rest, as sgn makes it */
-        pos = w > 0.0;
-        c = pos ? bu - mu : bu + mu;
-        if (pos ? (c < 0.0) : (c > 0.0)) {
-            /* decelerating: advance_fr's zero-velocity time and log1p bound */
-            const double w_inf = c / a;
-            const double x = -w / w_inf; /* > 0 */
-            const bool stops_later = x / (1.0 + x) > a * left * (1.0 + 1.0e-6);
-            const double t0 = stops_later ? left : log1p(x) / a;
-            if (!stops_later && t0 <= left) {
-                double w_stop = w;
-                linear_segment(&th, &w_stop, a, c, t0, NULL);
-                w = 0.0;
-                left -= t0;
-                if (!(left > 0.0)) {
-                    pl->theta_rad = th;
-                    pl->omega_rad_s = w;
-                    return;
-                }
-            }
-        }
-    }
-    if (!(w > 0.0 || w < 0.0)) {
-        /* at rest: stuck while the drive torque does not exceed xi, else a
-         * breakaway in the direction of u (it cannot reverse within u) */
+    if (w > 0.0 || w < 0.0) {
+        dir = (w > 0.0) ? 1.0 : -1.0;
+    } else {
+        /* at rest (NaN too, as sgn makes it): stuck while the drive torque
+         * does not exceed xi, else a breakaway in the direction of u */
         if (fabs(bu) <= mu) {
-            pl->theta_rad = th;
-            pl->omega_rad_s = w;
             return;
         }
-        pos = bu > 0.0;
-        c = pos ? bu - mu : bu + mu;
+        dir = (bu > 0.0) ? 1.0 : -1.0;
+    }
+    double c = bu - mu * dir;
+    if (w != 0.0 && c * dir < 0.0) {
+        /* decelerating: advance_fr's zero-velocity time and log1p bound */
+        const double w_inf = c / a;
+        const double x = -w / w_inf; /* > 0 */
+        const bool stops_later = x / (1.0 + x) > a * left * (1.0 + 1.0e-6);
+        const double t0 = stops_later ? left : log1p(x) / a;
+        if (!stops_later && t0 <= left) {
+            double w_stop = w;
+            linear_segment(&th, &w_stop, a, c, t0, NULL);
+            w = 0.0;
+            left -= t0;
+            if (!(left > 0.0) || fabs(bu) <= mu) {
+                pl->theta_rad = th; /* stopped, and stuck for the rest */
+                pl->omega_rad_s = w;
+                return;
+            }
+            dir = (bu > 0.0) ? 1.0 : -1.0; /* a breakaway cannot reverse within u */
+            c = bu - mu * dir;
+        }
     }
     double keep;
     const double decay = memo_decay(pl, a, left, &keep);
     const double w_inf = c / a;
     th += w_inf * left + (w - w_inf) * decay / a;
     w = w_inf + (w - w_inf) * keep;
-    if (pos ? (w < 0.0) : (w > 0.0)) {
+    if (w * dir < 0.0) {
         w = 0.0; /* rounding at t0 ~ left: no sign flip */
     }
     pl->theta_rad = th;
