@@ -18,67 +18,6 @@ void metrics_init(metrics_t *m, const metrics_cfg_t *c)
     m->per_left = c->sine_period_ticks;
 }
 
-void metrics_tick(metrics_t *m, double ref_rad, double theta_rad, double theta_meas_rad,
-                  double omega_rad_s, double u_v)
-{
-    /* Fewer instructions per tick than the plain statement of the rules
-     * (host_sim's cost, tools/bench_sim.sh), the same figures to the bit:
-     * a new |theta| peak is the only tick at which the bound can newly be
-     * crossed; the ring starts at zeros and x - 0.0 is x, so the window sum
-     * needs no warm-up branch. */
-    const double e = fabs(ref_rad - theta_rad);
-    const double at = fabs(theta_rad);
-    if (!isfinite(theta_rad) || !isfinite(omega_rad_s) || !isfinite(u_v)) {
-        m->nonfinite = true;
-        m->bounded = false;
-    }
-    if (at > m->max_abs_theta_rad) {
-        m->max_abs_theta_rad = at;
-        if (at > m->bound_rad) {
-            m->bounded = false;
-        }
-    }
-    if (e > m->max_err_rad) {
-        m->max_err_rad = e;
-    }
-    const double au = fabs(u_v);
-    if (au > m->u_max_v) {
-        m->u_max_v = au;
-    }
-    /* Counters instead of k mod N: the same ticks. */
-    const uint32_t k = m->k;
-    if (k + METRICS_FINAL_TICKS >= m->c.ticks) { /* c.ticks may be set late (hil) */
-        m->final_acc_rad += fabs(ref_rad - theta_meas_rad);
-        m->final_n++;
-        /* NaN compares false: a non-finite tail is caught by bounded */
-        m->final_max_true_rad = e > m->final_max_true_rad ? e : m->final_max_true_rad;
-    }
-    if (m->c.sine_period_ticks > 0u) {
-        m->per_cur_rad = e > m->per_cur_rad ? e : m->per_cur_rad;
-        if (--m->per_left == 0u) {
-            m->per_left = m->c.sine_period_ticks;
-            m->per_prev_rad = m->per_last_rad;
-            m->per_last_rad = m->per_cur_rad;
-            m->per_cur_rad = 0.0;
-            m->periods_done++;
-        }
-    }
-    /* Chatter, in the very order of metrics_chatter_rms_v's sums. */
-    const uint32_t slot = m->slot;
-    m->win_sum += u_v - m->ring[slot];
-    m->ring[slot] = u_v;
-    m->slot = (slot + 1u == METRICS_CHATTER_WIN) ? 0u : slot + 1u;
-    if (k + 1u >= METRICS_CHATTER_WIN) {
-        /* (k - 10) mod 21 = (slot + 11) mod 21 */
-        const uint32_t mid_at = slot + (METRICS_CHATTER_WIN - METRICS_CHATTER_HALF);
-        const double mid = m->ring[mid_at >= METRICS_CHATTER_WIN ? mid_at - METRICS_CHATTER_WIN
-                                                                 : mid_at];
-        const double d = mid - m->win_sum / (double)METRICS_CHATTER_WIN;
-        m->chat_acc += d * d;
-    }
-    m->k = k + 1u;
-}
-
 void metrics_finish(const metrics_t *m, metrics_result_t *r)
 {
     memset(r, 0, sizeof *r);

@@ -22,18 +22,21 @@
  *                       (J n a* + v n w* + xi sign(w*)) / k on the REAL plant
  *   feasible            u_req_max_v <= 0.8 u_sat
  *
- * The accumulator is streaming (a 21-sample ring for the chatter), so its
+ * The accumulator is streaming (a 32-sample ring for the chatter), so its
  * memory does not grow with the run length.
  */
 #ifndef METRICS_H
 #define METRICS_H
 
+#include <math.h>
 #include <stdbool.h>
 #include <stdint.h>
 
 #define METRICS_FINAL_TICKS 100u
 #define METRICS_CHATTER_HALF 10u
 #define METRICS_CHATTER_WIN (2u * METRICS_CHATTER_HALF + 1u)
+#define METRICS_RING 32u    /* a power of two >= METRICS_CHATTER_WIN + 1 */
+#define METRICS_RING_MASK (METRICS_RING - 1u)
 #define METRICS_SETTLE_COUNTS 10.0
 #define METRICS_SETTLE_FRAC 0.005
 #define METRICS_FEASIBLE_FRAC 0.8
@@ -62,9 +65,8 @@ typedef struct {
     /* sine: max |e| of the current and the previous full period */
     double per_cur_rad, per_prev_rad, per_last_rad;
     uint32_t periods_done;
-    /* chatter: ring of the last 21 u, running window sum */
-    double ring[METRICS_CHATTER_WIN];
-    uint32_t slot;          /* k mod 21, kept as a wrapping counter */
+    /* chatter: ring of the last 32 u (index k mod 32), running window sum */
+    double ring[METRICS_RING];
     uint32_t per_left;      /* sine: ticks left in the current period */
     double win_sum;
     double chat_acc;        /* its samples: one per tick from tick 20 (k - 20 of them) */
@@ -84,9 +86,63 @@ typedef struct {
 void metrics_init(metrics_t *m, const metrics_cfg_t *c);
 
 /* One tick: commanded reference, true and measured angle, plant velocity,
- * controller output (volts). */
-void metrics_tick(metrics_t *m, double ref_rad, double theta_rad, double theta_meas_rad,
-                  double omega_rad_s, double u_v);
+ * controller output (volts). Inline (host_sim's cost per tick,
+ * tools/bench_sim.sh), and with fewer instructions than the plain
+ * statement of the rules, the same figures to the bit: a new |theta| peak
+ * is the only tick at which the bound can newly be crossed; the chatter
+ * ring holds the last 32 u (zeros at first, and x - 0.0 is x, so the
+ * window sum needs no warm-up branch). */
+static inline void metrics_tick(metrics_t *m, double ref_rad, double theta_rad,
+                                double theta_meas_rad, double omega_rad_s, double u_v)
+{
+    const double e = fabs(ref_rad - theta_rad);
+    const double at = fabs(theta_rad);
+    if (!isfinite(theta_rad) || !isfinite(omega_rad_s) || !isfinite(u_v)) {
+        m->nonfinite = true;
+        m->bounded = false;
+    }
+    if (at > m->max_abs_theta_rad) {
+        m->max_abs_theta_rad = at;
+        if (at > m->bound_rad) {
+            m->bounded = false;
+        }
+    }
+    if (e > m->max_err_rad) {
+        m->max_err_rad = e;
+    }
+    const double au = fabs(u_v);
+    if (au > m->u_max_v) {
+        m->u_max_v = au;
+    }
+    /* Counters instead of k mod N: the same ticks. */
+    const uint32_t k = m->k;
+    if (k + METRICS_FINAL_TICKS >= m->c.ticks) { /* c.ticks may be set late (hil) */
+        m->final_acc_rad += fabs(ref_rad - theta_meas_rad);
+        m->final_n++;
+        /* NaN compares false: a non-finite tail is caught by bounded */
+        m->final_max_true_rad = e > m->final_max_true_rad ? e : m->final_max_true_rad;
+    }
+    if (m->c.sine_period_ticks > 0u) {
+        m->per_cur_rad = e > m->per_cur_rad ? e : m->per_cur_rad;
+        if (--m->per_left == 0u) {
+            m->per_left = m->c.sine_period_ticks;
+            m->per_prev_rad = m->per_last_rad;
+            m->per_last_rad = m->per_cur_rad;
+            m->per_cur_rad = 0.0;
+            m->periods_done++;
+        }
+    }
+    /* Chatter, in the very order of metrics_chatter_rms_v's sums: u_{k-21}
+     * leaves the window (still 0 while k < 21), u_{k-10} is its centre. */
+    m->win_sum += u_v - m->ring[(k - METRICS_CHATTER_WIN) & METRICS_RING_MASK];
+    m->ring[k & METRICS_RING_MASK] = u_v;
+    if (k + 1u >= METRICS_CHATTER_WIN) {
+        const double mid = m->ring[(k - METRICS_CHATTER_HALF) & METRICS_RING_MASK];
+        const double d = mid - m->win_sum / (double)METRICS_CHATTER_WIN;
+        m->chat_acc += d * d;
+    }
+    m->k = k + 1u;
+}
 
 /* Scores so far (normally after the last tick). */
 void metrics_finish(const metrics_t *m, metrics_result_t *r);

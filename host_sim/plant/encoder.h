@@ -9,6 +9,7 @@
 #ifndef ENCODER_H
 #define ENCODER_H
 
+#include <math.h>
 #include <stdint.h>
 
 typedef struct {
@@ -32,7 +33,7 @@ int32_t encoder_read_any(encoder_t *enc, double theta_rad);
 static inline int32_t encoder_read(encoder_t *enc, double theta_rad)
 {
     const double c = theta_rad / enc->rad_per_count;
-    if (!(enc->noise_rms_counts > 0.0) && c > -2147483648.0 && c < 2147483648.0) {
+    if (!(enc->noise_rms_counts > 0.0) && fabs(c) < 2147483648.0) {
         const int32_t t = (int32_t)c; /* towards zero, |t| < 2^31 */
         return ((double)t > c) ? t - 1 : t;
     }

@@ -149,7 +149,9 @@ static int run_loop(const sim_opts_t *o, sim_result_t *r, sim_lockstep_t *ls, FI
         sim_drive_tel_core(&drive, &t);
         const double ref = sim_cmd_follow(&cmd, &drive, cmd_same);
         metrics_tick(&met, ref, theta, (double)t.enc_counts * rpc, plant.omega_rad_s, t.u_v);
-        est_nonfinite = est_nonfinite || !isfinite(t.omega_est_rad_s);
+        if (!isfinite(t.omega_est_rad_s)) {
+            est_nonfinite = true;
+        }
         plant_step(&plant, amp_on ? (double)mc_out_dac_volts(code) : 0.0, SIM_TICK_S);
     }
 
