@@ -200,6 +200,21 @@ static void test_encoder_quantisation_and_noise(void **state)
     assert_int_equal(encoder_read(&e, 1.01 * q), 1);
     assert_int_equal(encoder_read(&e, -0.01 * q), -1);
     assert_int_equal(encoder_read(&e, 1.0), (int32_t)floor(1.0 / q));
+    /* The inline reading (|c| < 2^31) and the general one agree on both
+     * sides of the int32 range, and both saturate beyond it. */
+    const double rpc = e.rad_per_count;
+    const double cs[] = {2147483646.5, 2147483647.25, -2147483647.5, -2147483646.75, -0.5, 3.0e9,
+                         -3.0e9, 12345.999, -12345.001};
+    for (unsigned i = 0; i < sizeof cs / sizeof cs[0]; ++i) {
+        const double th = cs[i] * rpc;
+        const double c = th / rpc;
+        const double fl = floor(c);
+        const int32_t want = fl > 2147483647.0    ? INT32_MAX
+                             : fl < -2147483648.0 ? INT32_MIN
+                                                  : (int32_t)fl;
+        assert_int_equal(encoder_read(&e, th), want);
+        assert_int_equal(encoder_read_any(&e, th), want);
+    }
     assert_int_equal(encoder_init(&e, 2u, 0.0, 1u), -1);
     assert_int_equal(encoder_init(&e, 1000u, -1.0, 1u), -1);
 
