@@ -190,6 +190,10 @@ void mcq_rsmc_reset(mcq_rsmc_t *c)
     c->guard_trips = 0u;
     c->rest_ticks = 0u;
     c->primed = false;
+    /* No ratio is 0: the first step derives all three gain sets. */
+    c->jr_done_q40 = 0;
+    c->cr_done_q40 = 0;
+    c->fr_done_q40 = 0;
 }
 
 /* a + b saturated to +/-(2^63 - 1). */
@@ -221,13 +225,15 @@ static uint64_t mag64(int64_t x)
  * g = gain T/(2 u0) per V (Q40); step (Q40, so its rounding, 2^-41 per
  * tick, stays far below the double reference's) clamped to +/-max T;
  * x (1 - step) clamped to [lo, hi]. r and q are clamped to +/-256 V
- * first, so q^2 (V^2 Q32, < 2^48) and r g (< 2^57 in Q40) fit. */
+ * first, so q^2 (V^2 Q32, < 2^48) and r g (< 2^57 in Q40) fit; qsq_q32
+ * is sq_v2(q), formed by the caller (the other estimates' normalisations
+ * need it too). */
 /* Always inlined: as a call its 88 B frame stacked on the step's and the
  * 64-bit product's put the Cortex-M0 tick over its 512 B stack budget
  * (556 B, tools/check.d/20-mcu.sh); inlined the path is 104 B shorter. */
 __attribute__((always_inline)) static inline int64_t adapt_ratio(
-    const mcq_rsmc_t *c, int64_t x, int64_t g_q40, int64_t r, int64_t q, int64_t base_q32,
-    int64_t lo, int64_t hi)
+    const mcq_rsmc_t *c, int64_t x, int64_t g_q40, int64_t r, int64_t q, int64_t qsq_q32,
+    int64_t base_q32, int64_t lo, int64_t hi)
 {
     const int64_t lim = 3 * c->step_max_q40; /* one estimate per tick, in turn: 3 x the step */
     const int64_t em = MCQ_RSMC_EST_MAX_Q32;
@@ -235,7 +241,7 @@ __attribute__((always_inline)) static inline int64_t adapt_ratio(
     const int64_t rc = clamp64(r, -em, em);
     const uint64_t qm = mag64(qc);
     const uint64_t num = (uint64_t)mcq_mul_s64_s64_rshift(c->two_u0_q32, (int64_t)qm, 32);
-    const uint64_t den = (uint64_t)base_q32 + (uint64_t)mcq_mul_s64_s64_rshift(qc, qc, 32);
+    const uint64_t den = (uint64_t)base_q32 + (uint64_t)qsq_q32;
     const uint32_t hm = mcq_div_q30((num < den) ? num : den, den);
     const int32_t hn_q30 = (qc < 0) ? -(int32_t)hm : (int32_t)hm;
     const int64_t rg_q40 = mcq_mul_s64_s64_rshift(rc, g_q40, 32);
@@ -251,6 +257,68 @@ static int64_t sq_v2(int64_t q)
     return mcq_mul_s64_s64_rshift(qc, qc, 32);
 }
 
+/* The quantities that depend on one ratio only, formed when it changed
+ * (the estimator steps one ratio per moving tick, in turn; at rest none
+ * changes): exactly the integers the step formed every tick before, so the
+ * output is bit-identical. Always inlined at the top of the step, where
+ * only c and in are live: as calls their frames would stack on the step's
+ * in the Cortex-M0 tick stack (444 of 448 B, tools/check.d/20-mcu.sh). */
+
+/* From jr: 1/jr for the model b^ = b_a/jr, a^ = a_a/jr (mu^ = kx b^), to
+ * 2^-55: a 1/jr error eps biases the predicted acceleration by eps b^ u,
+ * and d^ (which drives the adaptation) absorbs it. jr = m 2^(bl-41) with m
+ * in [1, 2); x0 = 2^(bl-1)/jr_q40 in (1/2, 1] by mcq_div_q30 (30 bits),
+ * then one Newton step x1 = x0 + x0 (1 - m x0) in Q62 (60 bits), kept in
+ * Q56: 1/jr = x1 2^(41-bl), i.e. a product shift of bl + 15. Also kj_a jr
+ * (Q48, saturating) and the output filter's alpha = T/(T + tau), tau =
+ * tau_per_J (J^/J_ref - 1) clamped to [0, tau_max] (us Q16; alpha Q30 by
+ * mcq_div_q30). */
+__attribute__((always_inline)) static inline void mcq_rsmc_derive_j(mcq_rsmc_t *c)
+{
+    const int64_t jr = c->jr_q40;
+    const unsigned bl = mcq_bit_length_u64((uint64_t)jr); /* 35..46 */
+    const unsigned bl_m1 = bl - 1u;
+    const unsigned up = 63u - bl;
+    const uint32_t x0 = mcq_div_q30(1ULL << bl_m1, (uint64_t)jr);
+    /* jr > 0: a shift, not a 64x64 multiply (a runtime call on ARMv6-M);
+     * through a named uint64_t (MISRA 10.8) */
+    const uint64_t m_u_q62 = (uint64_t)jr << up; /* [2^62, 2^63) */
+    const int64_t m_q62 = (int64_t)m_u_q62;
+    const int64_t x0_q62 = (int64_t)x0 * 4294967296LL;
+    const int64_t err_q62 = MCQ_RSMC_ONE_Q62 - mcq_mul_s64_s32_rshift(m_q62, (int32_t)x0, 30);
+    c->inv_jr_q56 =
+        mcq_rshift_round_s64(x0_q62 + mcq_mul_s64_s64_rshift(x0_q62, err_q62, 62), 6);
+    c->inv_jr_sh = bl + 15u;
+    c->kjj_q48 = mcq_mul_s64_s64_rshift(c->kj_q48, jr, 40);
+    const int64_t excess = mcq_mul_s64_s64_rshift(jr, c->ja_over_jref_q32, 32) -
+                           MCQ_RSMC_ONE_Q40;
+    const int64_t tau_q16 =
+        (excess > 0) ? clamp64(mcq_mul_s64_s32_rshift(excess, c->tau_per_j_us, 24), 0,
+                               c->tau_max_q16)
+                     : 0;
+    const uint64_t t_q16 = 1000ULL << 16;
+    c->alpha_q30 = mcq_div_q30(t_q16, t_q16 + (uint64_t)tau_q16);
+    c->jr_done_q40 = jr;
+}
+
+/* From cr: c^ per count = cr kv (Q48) and a^ = cr a_a (Q32), saturating. */
+__attribute__((always_inline)) static inline void mcq_rsmc_derive_c(mcq_rsmc_t *c)
+{
+    c->kvc_q48 = mcq_mul_s64_s64_rshift(c->kv_q48, c->cr_q40, 40);
+    c->ac_q32 = mcq_mul_s64_s64_rshift(c->a_q32, c->cr_q40, 40);
+    c->cr_done_q40 = c->cr_q40;
+}
+
+/* From fr: f^ = fr xi/k (V Q24; fr <= 3.3 and kx <= 100 V, so < 2^33) and
+ * the square of the estimator's friction term q3 = +/-f^ (V Q32), which
+ * does not depend on the sign. */
+__attribute__((always_inline)) static inline void mcq_rsmc_derive_f(mcq_rsmc_t *c)
+{
+    c->kxf_q24 = mcq_mul_s64_s32_rshift(c->fr_q40, c->kx_q24, 40); /* kx is int32 */
+    c->sq_f_q32 = sq_v2(c->kxf_q24 * 256);
+    c->fr_done_q40 = c->fr_q40;
+}
+
 mcq_ctrl_out_t mcq_rsmc_step(mcq_rsmc_t *c, const mcq_ctrl_in_t *in)
 {
     if (!c->primed) {
@@ -258,25 +326,17 @@ mcq_ctrl_out_t mcq_rsmc_step(mcq_rsmc_t *c, const mcq_ctrl_in_t *in)
         c->theta_prev_counts = in->theta_meas_counts;
         c->primed = true;
     }
-    /* 1/jr for the model b^ = b_a/jr, a^ = a_a/jr (mu^ = kx b^), to 2^-55:
-     * a 1/jr error eps biases the predicted acceleration by eps b^ u, and
-     * d^ (which drives the adaptation) absorbs it. jr = m 2^(bl-41) with
-     * m in [1, 2); x0 = 2^(bl-1)/jr_q40 in (1/2, 1] by mcq_div_q30 (30
-     * bits), then one Newton step x1 = x0 + x0 (1 - m x0) in Q62 (60 bits),
-     * kept in Q56: 1/jr = x1 2^(41-bl), i.e. a product shift of bl + 15. */
-    const unsigned bl = mcq_bit_length_u64((uint64_t)c->jr_q40); /* 35..46 */
-    const unsigned bl_m1 = bl - 1u;
-    const unsigned up = 63u - bl;
-    const uint32_t x0 = mcq_div_q30(1ULL << bl_m1, (uint64_t)c->jr_q40);
-    /* jr > 0: a shift, not a 64x64 multiply (a runtime call on ARMv6-M);
-     * through a named uint64_t (MISRA 10.8) */
-    const uint64_t m_u_q62 = (uint64_t)c->jr_q40 << up; /* [2^62, 2^63) */
-    const int64_t m_q62 = (int64_t)m_u_q62;
-    const int64_t x0_q62 = (int64_t)x0 * 4294967296LL;
-    const int64_t err_q62 = MCQ_RSMC_ONE_Q62 - mcq_mul_s64_s32_rshift(m_q62, (int32_t)x0, 30);
-    const int64_t inv_q56 =
-        mcq_rshift_round_s64(x0_q62 + mcq_mul_s64_s64_rshift(x0_q62, err_q62, 62), 6);
-    const unsigned inv_sh = bl + 15u;
+    /* The gains of the ratios the last step changed (the guard's halving
+     * of J^ included), before anything reads them. */
+    if (c->jr_q40 != c->jr_done_q40) {
+        mcq_rsmc_derive_j(c);
+    }
+    if (c->cr_q40 != c->cr_done_q40) {
+        mcq_rsmc_derive_c(c);
+    }
+    if (c->fr_q40 != c->fr_done_q40) {
+        mcq_rsmc_derive_f(c);
+    }
 
     /* Observer correction (residual form: res = theta^ - theta_meas). */
     const uint32_t dcu = (uint32_t)in->theta_meas_counts - (uint32_t)c->theta_prev_counts;
@@ -330,17 +390,13 @@ mcq_ctrl_out_t mcq_rsmc_step(mcq_rsmc_t *c, const mcq_ctrl_in_t *in)
     const uint32_t rm =
         mcq_div_q30(wm, wm + (uint64_t)(rest ? c->eps_rest_q16 : c->eps_q16));
     const int32_t r_q30 = (w < 0) ? -(int32_t)rm : (int32_t)rm;
-    /* Friction and viscous gains of this tick: f^ = fr xi/k (V Q24),
-     * c^ per count = cr kv (Q48), a^ = cr a_a (Q32). */
-    const int64_t kxf_q24 = mcq_mul_s64_s32_rshift(c->fr_q40, c->kx_q24, 40); /* kx is int32 */
-    const int64_t kvc_q48 = mcq_mul_s64_s64_rshift(c->kv_q48, c->cr_q40, 40);
-    const int64_t ac_q32 = mcq_mul_s64_s64_rshift(c->a_q32, c->cr_q40, 40);
-    const int64_t u_x = mcq_mul_s64_s32_rshift(kxf_q24, r_q30, 22); /* V Q32 */
+    /* Friction and viscous gains of this tick (derived above): f^ = fr
+     * xi/k (V Q24), c^ per count = cr kv (Q48), a^ = cr a_a (Q32). */
+    const int64_t u_x = mcq_mul_s64_s32_rshift(c->kxf_q24, r_q30, 22); /* V Q32 */
     /* u = kj_a jr (a_cmd - d^) + kv omega^ + kx r, each term V Q32 (the
      * observer is driven with this resolution, the output rounded to Q24). */
-    const int64_t kjj_q48 = mcq_mul_s64_s64_rshift(c->kj_q48, c->jr_q40, 40);
-    const int64_t u_j = mcq_mul_s64_s64_rshift(kjj_q48, add_sat(a_cmd, -c->d_q16), 32);
-    const int64_t u_v = mcq_mul_s64_s64_rshift(kvc_q48, c->omega_q16, 32);
+    const int64_t u_j = mcq_mul_s64_s64_rshift(c->kjj_q48, add_sat(a_cmd, -c->d_q16), 32);
+    const int64_t u_v = mcq_mul_s64_s64_rshift(c->kvc_q48, c->omega_q16, 32);
     /* Standstill integral (mc_rsmc.c): reference at rest, |e| beyond a
      * count; restarts on a sign change of e, leaks within a count. f^ Q32
      * < 2^39 (fr <= 3.3, xi/k <= 100 V), so the step and cap fit. */
@@ -349,7 +405,7 @@ mcq_ctrl_out_t mcq_rsmc_step(mcq_rsmc_t *c, const mcq_ctrl_in_t *in)
             c->u_hold_q32 = 0;
         }
         if (!inside) {
-            const int64_t f32 = kxf_q24 * 256;
+            const int64_t f32 = c->kxf_q24 * 256;
             const int64_t step = mcq_mul_s64_s32_rshift(f32, MCQ_RSMC_HOLD_STEP_Q30, 30);
             const int64_t cap = f32 / 2;
             c->u_hold_q32 = clamp64(c->u_hold_q32 + ((e_raw > 0) ? -step : step), -cap, cap);
@@ -362,18 +418,11 @@ mcq_ctrl_out_t mcq_rsmc_step(mcq_rsmc_t *c, const mcq_ctrl_in_t *in)
     const int64_t tm = MCQ_RSMC_TERM_MAX_Q32;
     const int64_t u_raw = clamp64(u_j, -tm, tm) + clamp64(u_v, -tm, tm) + u_x + c->u_hold_q32;
 
-    /* Output low-pass scheduled on J^/J_ref, then clamp. */
-    const int64_t excess = mcq_mul_s64_s64_rshift(c->jr_q40, c->ja_over_jref_q32, 32) -
-                           MCQ_RSMC_ONE_Q40;
-    const int64_t tau_q16 =
-        (excess > 0) ? clamp64(mcq_mul_s64_s32_rshift(excess, c->tau_per_j_us, 24), 0,
-                               c->tau_max_q16)
-                     : 0;
-    const uint64_t t_q16 = 1000ULL << 16;
-    const uint32_t alpha_q30 = mcq_div_q30(t_q16, t_q16 + (uint64_t)tau_q16);
+    /* Output low-pass scheduled on J^/J_ref (alpha derived above), then
+     * clamp. */
     const int64_t lim = (int64_t)c->u_limit_q24 * 256;
     c->u_filt_q32 = clamp64(
-        c->u_filt_q32 + mcq_mul_s64_s32_rshift(u_raw - c->u_filt_q32, (int32_t)alpha_q30, 30),
+        c->u_filt_q32 + mcq_mul_s64_s32_rshift(u_raw - c->u_filt_q32, (int32_t)c->alpha_q30, 30),
         -lim, lim);
     mcq_ctrl_out_t out;
     out.u_q24 = (int32_t)mcq_rshift_round_s64(c->u_filt_q32, 8);
@@ -404,29 +453,31 @@ mcq_ctrl_out_t mcq_rsmc_step(mcq_rsmc_t *c, const mcq_ctrl_in_t *in)
     const bool moving = (((om > 0) && (wr > 0)) || ((om < 0) && (wr < 0))) &&
                         (mag64(om) > (uint64_t)c->adapt_min_q16);
     if (moving) {
-        const int64_t rv = mcq_mul_s64_s64_rshift(kjj_q48, c->d_q16, 32);
-        const int64_t q1 = mcq_mul_s64_s64_rshift(kjj_q48, c->acc_f_q16, 32);
-        const int64_t q2 = mcq_mul_s64_s32_rshift(kvc_q48, in->omega_ref_q8, 24);
-        int64_t q3 = kxf_q24 * 256;
+        const int64_t rv = mcq_mul_s64_s64_rshift(c->kjj_q48, c->d_q16, 32);
+        const int64_t q1 = mcq_mul_s64_s64_rshift(c->kjj_q48, c->acc_f_q16, 32);
+        const int64_t q2 = mcq_mul_s64_s32_rshift(c->kvc_q48, in->omega_ref_q8, 24);
+        int64_t q3 = c->kxf_q24 * 256;
         if (wr < 0) {
             q3 = -q3;
         }
         /* One estimate per tick, in turn, with three times the gain and
          * step limit (mc_rsmc.c): one normalisation per tick, which needs
-         * the squares of the other two terms only. */
+         * all three squares (q3^2 depends on fr only: derived). */
+        const int64_t sq1 = sq_v2(q1);
+        const int64_t sq2 = sq_v2(q2);
+        const int64_t sq3 = c->sq_f_q32;
         if (c->est_phase == 0u) {
             const int64_t base_j =
-                c->u02_q32 +
-                mcq_mul_s64_s32_rshift(sq_v2(q2) + sq_v2(q3), MCQ_RSMC_JNORM_FRIC_Q30, 30);
-            c->jr_q40 = adapt_ratio(c, c->jr_q40, 3 * c->g_q40, rv, q1, base_j, c->jr_min_q40,
-                                    c->jr_max_q40);
+                c->u02_q32 + mcq_mul_s64_s32_rshift(sq2 + sq3, MCQ_RSMC_JNORM_FRIC_Q30, 30);
+            c->jr_q40 = adapt_ratio(c, c->jr_q40, 3 * c->g_q40, rv, q1, sq1, base_j,
+                                    c->jr_min_q40, c->jr_max_q40);
         } else if (c->est_phase == 1u) {
-            c->cr_q40 = adapt_ratio(c, c->cr_q40, 3 * c->gf_q40, rv, q2,
-                                    c->u02_q32 + sq_v2(q1) + sq_v2(q3), MCQ_RSMC_FR_MIN_Q40,
+            c->cr_q40 = adapt_ratio(c, c->cr_q40, 3 * c->gf_q40, rv, q2, sq2,
+                                    c->u02_q32 + sq1 + sq3, MCQ_RSMC_FR_MIN_Q40,
                                     MCQ_RSMC_FR_MAX_Q40);
         } else {
-            c->fr_q40 = adapt_ratio(c, c->fr_q40, 3 * c->gf_q40, rv, q3,
-                                    c->u02_q32 + sq_v2(q1) + sq_v2(q2), MCQ_RSMC_FR_MIN_Q40,
+            c->fr_q40 = adapt_ratio(c, c->fr_q40, 3 * c->gf_q40, rv, q3, sq3,
+                                    c->u02_q32 + sq1 + sq2, MCQ_RSMC_FR_MIN_Q40,
                                     MCQ_RSMC_FR_MAX_Q40);
         }
     }
@@ -436,9 +487,9 @@ mcq_ctrl_out_t mcq_rsmc_step(mcq_rsmc_t *c, const mcq_ctrl_in_t *in)
      * acc = (b_a (u - fr kx r) - cr a_a omega^)/jr + d^. */
     const int64_t ub = (c->u_filt_q32 - c->u_hold_q32) - u_x; /* V Q32, |.| < 2^41 */
     const int64_t bu = mcq_mul_s64_s64_rshift(c->b_q32, ub, 48);
-    const int64_t aw = mcq_mul_s64_s64_rshift(ac_q32, c->omega_q16, 32);
+    const int64_t aw = mcq_mul_s64_s64_rshift(c->ac_q32, c->omega_q16, 32);
     const int64_t acc = add_sat(
-        mcq_mul_s64_s64_rshift(add_sat(bu, -aw), inv_q56, inv_sh), c->d_q16);
+        mcq_mul_s64_s64_rshift(add_sat(bu, -aw), c->inv_jr_q56, c->inv_jr_sh), c->d_q16);
     res = add_sat(res, mcq_mul_s64_s64_rshift(c->omega_q16, MCQ_RSMC_T_Q60, 44));
     c->res_q32 = add_sat(res, mcq_mul_s64_s64_rshift(acc, MCQ_RSMC_HALF_T2_Q70, 54));
     c->theta_prev_counts = in->theta_meas_counts;
