@@ -172,6 +172,9 @@ mc_status_t mcq_rsmc_init(mcq_rsmc_t *c, const mcq_config_t *cfg)
     return MC_OK;
 }
 
+static inline void mcq_rsmc_derive_inv(mcq_rsmc_t *c);
+static inline void mcq_rsmc_derive_f(mcq_rsmc_t *c);
+
 void mcq_rsmc_reset(mcq_rsmc_t *c)
 {
     c->res_q32 = 0;
@@ -190,10 +193,12 @@ void mcq_rsmc_reset(mcq_rsmc_t *c)
     c->guard_trips = 0u;
     c->rest_ticks = 0u;
     c->primed = false;
-    /* No ratio is 0: the first step derives all three gain sets. */
+    /* No ratio is 0: the first step derives the gains of jr and cr; those
+     * the step derives at its end (1/jr, fr's) are formed here. */
     c->jr_done_q40 = 0;
     c->cr_done_q40 = 0;
-    c->fr_done_q40 = 0;
+    mcq_rsmc_derive_inv(c);
+    mcq_rsmc_derive_f(c);
 }
 
 /* a + b saturated to +/-(2^63 - 1). */
@@ -264,16 +269,17 @@ static int64_t sq_v2(int64_t q)
  * only c and in are live: as calls their frames would stack on the step's
  * in the Cortex-M0 tick stack (444 of 448 B, tools/check.d/20-mcu.sh). */
 
-/* From jr: 1/jr for the model b^ = b_a/jr, a^ = a_a/jr (mu^ = kx b^), to
- * 2^-55: a 1/jr error eps biases the predicted acceleration by eps b^ u,
- * and d^ (which drives the adaptation) absorbs it. jr = m 2^(bl-41) with m
- * in [1, 2); x0 = 2^(bl-1)/jr_q40 in (1/2, 1] by mcq_div_q30 (30 bits),
- * then one Newton step x1 = x0 + x0 (1 - m x0) in Q62 (60 bits), kept in
- * Q56: 1/jr = x1 2^(41-bl), i.e. a product shift of bl + 15. Also kj_a jr
- * (Q48, saturating) and the output filter's alpha = T/(T + tau), tau =
- * tau_per_J (J^/J_ref - 1) clamped to [0, tau_max] (us Q16; alpha Q30 by
- * mcq_div_q30). */
-__attribute__((always_inline)) static inline void mcq_rsmc_derive_j(mcq_rsmc_t *c)
+/* From jr, the observer's half: 1/jr for the model b^ = b_a/jr, a^ =
+ * a_a/jr (mu^ = kx b^), to 2^-55: a 1/jr error eps biases the predicted
+ * acceleration by eps b^ u, and d^ (which drives the adaptation) absorbs
+ * it. jr = m 2^(bl-41) with m in [1, 2); x0 = 2^(bl-1)/jr_q40 in (1/2, 1]
+ * by mcq_div_q30 (30 bits), then one Newton step x1 = x0 + x0 (1 - m x0)
+ * in Q62 (60 bits), kept in Q56: 1/jr = x1 2^(41-bl), i.e. a product
+ * shift of bl + 15. Formed at the end of the step that changed jr (after
+ * its own prediction, which still needs the old 1/jr) and by reset: the
+ * law's half (mcq_rsmc_derive_j) is then formed at the top of the next
+ * step, so the two divisions of a change of J^ fall on two ticks. */
+__attribute__((always_inline)) static inline void mcq_rsmc_derive_inv(mcq_rsmc_t *c)
 {
     const int64_t jr = c->jr_q40;
     const unsigned bl = mcq_bit_length_u64((uint64_t)jr); /* 35..46 */
@@ -289,6 +295,15 @@ __attribute__((always_inline)) static inline void mcq_rsmc_derive_j(mcq_rsmc_t *
     c->inv_jr_q56 =
         mcq_rshift_round_s64(x0_q62 + mcq_mul_s64_s64_rshift(x0_q62, err_q62, 62), 6);
     c->inv_jr_sh = bl + 15u;
+    c->jr_inv_done_q40 = jr;
+}
+
+/* From jr, the law's half: kj_a jr (Q48, saturating) and the output
+ * filter's alpha = T/(T + tau), tau = tau_per_J (J^/J_ref - 1) clamped to
+ * [0, tau_max] (us Q16; alpha Q30 by mcq_div_q30). */
+__attribute__((always_inline)) static inline void mcq_rsmc_derive_j(mcq_rsmc_t *c)
+{
+    const int64_t jr = c->jr_q40;
     c->kjj_q48 = mcq_mul_s64_s64_rshift(c->kj_q48, jr, 40);
     const int64_t excess = mcq_mul_s64_s64_rshift(jr, c->ja_over_jref_q32, 32) -
                            MCQ_RSMC_ONE_Q40;
@@ -326,16 +341,14 @@ mcq_ctrl_out_t mcq_rsmc_step(mcq_rsmc_t *c, const mcq_ctrl_in_t *in)
         c->theta_prev_counts = in->theta_meas_counts;
         c->primed = true;
     }
-    /* The gains of the ratios the last step changed (the guard's halving
-     * of J^ included), before anything reads them. */
+    /* The law's gains of the ratios the last step changed (the guard's
+     * halving of J^ included), before anything reads them (1/jr and fr's
+     * gains were formed at the end of that step). */
     if (c->jr_q40 != c->jr_done_q40) {
         mcq_rsmc_derive_j(c);
     }
     if (c->cr_q40 != c->cr_done_q40) {
         mcq_rsmc_derive_c(c);
-    }
-    if (c->fr_q40 != c->fr_done_q40) {
-        mcq_rsmc_derive_f(c);
     }
 
     /* Observer correction (residual form: res = theta^ - theta_meas). */
@@ -496,5 +509,14 @@ mcq_ctrl_out_t mcq_rsmc_step(mcq_rsmc_t *c, const mcq_ctrl_in_t *in)
     c->omega_q16 = add_sat(c->omega_q16, mcq_mul_s64_s64_rshift(acc, MCQ_RSMC_T_Q60, 60));
     c->acc_f_q16 = add_sat(c->acc_f_q16, mcq_mul_s64_s32_rshift(add_sat(acc, -c->acc_f_q16),
                                                                 MCQ_RSMC_ACC_ALPHA_Q30, 30));
+    /* 1/jr and the friction gains for the next step, if the estimator or
+     * the guard changed jr or fr (the estimator changes one ratio per
+     * tick: spread so, each tick forms at most about one ratio's worth). */
+    if (c->jr_q40 != c->jr_inv_done_q40) {
+        mcq_rsmc_derive_inv(c);
+    }
+    if (c->fr_q40 != c->fr_done_q40) {
+        mcq_rsmc_derive_f(c);
+    }
     return out;
 }

@@ -125,18 +125,20 @@ typedef struct {
     uint32_t rest_ticks;    /* ticks with the reference at rest, saturating at 100 */
     bool primed;
     /* Derived from one ratio each, formed only when that ratio changed
-     * (mcq_rsmc_derive_j/_c/_f in mcq_rsmc.c): the same integers as
-     * forming them every tick. *_done_q40 is the ratio they belong to, 0
-     * (no ratio is 0) after reset. */
-    int64_t jr_done_q40;
+     * (mcq_rsmc_derive_inv/_j/_c/_f in mcq_rsmc.c): the same integers as
+     * forming them every tick. *_done_q40 is the ratio they belong to;
+     * jr_done and cr_done are 0 (no ratio is 0) after reset. */
+    int64_t jr_inv_done_q40; /* 1/jr: formed at the end of the step that
+                              * changed jr, and by reset */
     int64_t inv_jr_q56;     /* 1/jr mantissa, Q56 in (1/2, 1] */
     uint32_t inv_jr_sh;     /* its product shift, bl(jr) + 15 */
+    int64_t jr_done_q40;
     uint32_t alpha_q30;     /* output filter T/(T + tau(J^)) */
     int64_t kjj_q48;        /* kj_a jr */
     int64_t cr_done_q40;
     int64_t kvc_q48;        /* kv cr */
     int64_t ac_q32;         /* a_a cr */
-    int64_t fr_done_q40;
+    int64_t fr_done_q40;    /* formed at the end of the step that changed fr */
     int64_t kxf_q24;        /* fr kx, V Q24 */
     int64_t sq_f_q32;       /* (fr kx)^2 clamped, V^2 Q32: the estimator's q3^2 */
 } mcq_rsmc_t;
