@@ -274,8 +274,7 @@ static int64_t sq_v2(int64_t q)
  * acceleration by eps b^ u, and d^ (which drives the adaptation) absorbs
  * it. jr = m 2^(bl-41) with m in [1, 2); x0 = 2^(bl-1)/jr_q40 in (1/2, 1]
  * by mcq_div_q30 (30 bits), then one Newton step x1 = x0 + x0 (1 - m x0)
- * in Q62 (60 bits), kept in Q56: 1/jr = x1 2^(41-bl), i.e. a product
- * shift of bl + 15. Formed at the end of the step that changed jr (after
+ * in Q62 (60 bits); 1/jr = x1 2^(41-bl), kept in Q56. Formed at the end of the step that changed jr (after
  * its own prediction, which still needs the old 1/jr) and by reset: the
  * law's half (mcq_rsmc_derive_j) is then formed at the top of the next
  * step, so the two divisions of a change of J^ fall on two ticks. */
@@ -292,9 +291,12 @@ __attribute__((always_inline)) static inline void mcq_rsmc_derive_inv(mcq_rsmc_t
     const int64_t m_q62 = (int64_t)m_u_q62;
     const int64_t x0_q62 = (int64_t)x0 * 4294967296LL;
     const int64_t err_q62 = MCQ_RSMC_ONE_Q62 - mcq_mul_s64_s32_rshift(m_q62, (int32_t)x0, 30);
-    c->inv_jr_q56 =
-        mcq_rshift_round_s64(x0_q62 + mcq_mul_s64_s64_rshift(x0_q62, err_q62, 62), 6);
-    c->inv_jr_sh = bl + 15u;
+    const int64_t x1_q62 = x0_q62 + mcq_mul_s64_s64_rshift(x0_q62, err_q62, 62);
+    /* 1/jr = x1 2^(41-bl) in a fixed Q56 (<= 50 2^56 < 2^62; at jr = 50
+     * still 50 bits): the prediction's product then has a constant shift
+     * (a variable one cost the M3 about 50 instructions per tick). */
+    const unsigned to_q56 = bl - 35u; /* 0..11 */
+    c->inv_jr_q56 = (to_q56 == 0u) ? x1_q62 : mcq_rshift_round_s64(x1_q62, to_q56);
     c->jr_inv_done_q40 = jr;
 }
 
@@ -502,7 +504,7 @@ mcq_ctrl_out_t mcq_rsmc_step(mcq_rsmc_t *c, const mcq_ctrl_in_t *in)
     const int64_t bu = mcq_mul_s64_s64_rshift(c->b_q32, ub, 48);
     const int64_t aw = mcq_mul_s64_s64_rshift(c->ac_q32, c->omega_q16, 32);
     const int64_t acc = add_sat(
-        mcq_mul_s64_s64_rshift(add_sat(bu, -aw), c->inv_jr_q56, c->inv_jr_sh), c->d_q16);
+        mcq_mul_s64_s64_rshift(add_sat(bu, -aw), c->inv_jr_q56, 56), c->d_q16);
     res = add_sat(res, mcq_mul_s64_s64_rshift(c->omega_q16, MCQ_RSMC_T_Q60, 44));
     c->res_q32 = add_sat(res, mcq_mul_s64_s64_rshift(acc, MCQ_RSMC_HALF_T2_Q70, 54));
     c->theta_prev_counts = in->theta_meas_counts;

@@ -28,9 +28,9 @@
  *   s, w      counts/s Q16, int64
  *   jr        J^/J_a Q40, int64, kept in [1/50, 50] (2^40/50 .. 50 2^40)
  *   cr, fr    c^/c_a, f^/f_a Q40, int64, kept in [0.3, 3.3]
- *   1/jr      normalised mantissa in (1/2, 1], Q56, and a shift: a 30-bit
- *             mcq_div_q30 quotient refined by one Newton step (relative
- *             error ~2^-55), see mcq_rsmc_step
+ *   1/jr      Q56, int64: a 30-bit mcq_div_q30 quotient of the normalised
+ *             jr refined by one Newton step (relative error ~2^-55 at jr
+ *             <= 1, 2^-51 at jr = 50), see mcq_rsmc_derive_inv
  *   lambda, K 1/s Q20, uint32
  *   l1 T      3 wo T, Q30; l2 T = 3 wo^2 T, 1/s Q20; l3 T = wo^3 T, 1/s^2 Q12
  *   kj_a      J_a n/(k c), V per count/s^2, Q48, int64 (times jr: Q48)
@@ -130,8 +130,7 @@ typedef struct {
      * jr_done and cr_done are 0 (no ratio is 0) after reset. */
     int64_t jr_inv_done_q40; /* 1/jr: formed at the end of the step that
                               * changed jr, and by reset */
-    int64_t inv_jr_q56;     /* 1/jr mantissa, Q56 in (1/2, 1] */
-    uint32_t inv_jr_sh;     /* its product shift, bl(jr) + 15 */
+    int64_t inv_jr_q56;     /* 1/jr, Q56 (in [1/50, 50]) */
     int64_t jr_done_q40;
     uint32_t alpha_q30;     /* output filter T/(T + tau(J^)) */
     int64_t kjj_q48;        /* kj_a jr */
