@@ -17,7 +17,7 @@
  *     u = kj_a jr (a_cmd - d^) + cr kv omega^ + fr kx r
  * The observer model needs b^ = b_a/jr, a^ = cr a_a/jr:
  *     acc = (1/jr) (b_a (u - fr kx r) - cr a_a omega^) + d^
- * with one bounded-cost division per tick for 1/jr (mcq_div_q30).
+ * with one bounded-cost division (mcq_div_q30) for 1/jr when jr changes.
  *
  * Formats (quantity, unit, Q, storage):
  *   res       theta^ - theta_meas, counts Q32, int64 (saturating)
@@ -63,10 +63,13 @@
  * per estimator step, mcq_div_q30's 2^-29 relative error plus 2^-41:
  * measured 1.4e-6 relative over 3 s (test_mcq_rsmc), far below the float
  * path's (float32 theta, 24-bit ratios).
- * Cost: four bounded mcq_div_q30 per tick while moving (1/jr, r, the
- * output filter's alpha, and one estimate's normalisation: the three
- * estimates step in turn, one per tick, with 3x gain), three at
- * standstill; no division helper.
+ * Cost: the quantities that depend on one ratio only (1/jr, kj_a jr and
+ * the filter's alpha; kv cr and a_a cr; f^ and its square) are kept in the
+ * instance and formed when their ratio changed, the same integers as
+ * forming them every tick. mcq_div_q30 per tick: r always; while moving
+ * one estimate's normalisation (the three estimates step in turn, one per
+ * tick, with 3x gain), and after a J^ step 1/jr (at the end of that tick)
+ * and alpha (at the top of the next). No division helper.
  */
 #ifndef MCQ_RSMC_H
 #define MCQ_RSMC_H
