@@ -268,12 +268,102 @@ static void test_rsmc_saturates(void **state)
     assert_false(r.primed);
 }
 
+/* The ratio-dependent gains are kept in the instance and formed only when
+ * their ratio changed (mcq_rsmc.c). Checks, tick by tick through a move on
+ * a plant of 5 J (the estimator moves all three ratios) and then wild
+ * inputs (saturation, guard trips): (1) a twin whose law gains are forced
+ * to be formed afresh before every step gives the same output and state,
+ * so no change of a ratio is missed; (2) after every step the gains formed
+ * at its end belong to the current ratios: kv/kj/fr products exact, 1/jr
+ * (Q56) within 2^-50 of the double value, alpha within its rounding. */
+static void check_cached_gains(const mcq_rsmc_t *r)
+{
+    assert_true(r->jr_inv_done_q40 == r->jr_q40);
+    assert_true(r->fr_done_q40 == r->fr_q40);
+    const double inv = (double)r->inv_jr_q56 / 0x1p56;
+    const double jr = (double)r->jr_q40 / 0x1p40;
+    assert_true(fabs(inv * jr - 1.0) < 0x1p-50);
+    assert_true(r->kxf_q24 == mcq_mul_s64_s32_rshift(r->fr_q40, r->kx_q24, 40));
+    const int64_t q3 = r->kxf_q24 * 256;
+    assert_true(r->sq_f_q32 == mcq_mul_s64_s64_rshift(q3, q3, 32)); /* |q3| < 2^40 */
+    if (r->jr_done_q40 == 0) {
+        return; /* before the first step: the law's gains are formed by it */
+    }
+    assert_true(r->kjj_q48 == mcq_mul_s64_s64_rshift(r->kj_q48, r->jr_done_q40, 40));
+    assert_true(r->kvc_q48 == mcq_mul_s64_s64_rshift(r->kv_q48, r->cr_done_q40, 40));
+    assert_true(r->ac_q32 == mcq_mul_s64_s64_rshift(r->a_q32, r->cr_done_q40, 40));
+    const double excess = (double)r->jr_done_q40 / 0x1p40 * (double)r->ja_over_jref_q32 / 0x1p32 - 1.0;
+    const double tau = fmin(fmax(excess * r->tau_per_j_us, 0.0), (double)r->tau_max_q16 / 65536.0);
+    /* mcq_div_q30 (2^-29) and tau's Q16 us (d alpha/d tau ~ 1e-3 per us) */
+    assert_true(fabs((double)r->alpha_q30 / 0x1p30 - 1000.0 / (1000.0 + tau)) <
+                0x1p-29 + 1e-3 * 0x1p-17);
+}
+
+static void test_rsmc_cached_gains(void **state)
+{
+    (void)state;
+    mcq_config_t c;
+    mcq_config_default(&c);
+    c.ctrl_mode = MC_CTRL_ROBUST;
+    mcq_rsmc_t r;
+    mcq_rsmc_t fresh;
+    mcq_traj_t tr;
+    assert_int_equal(mcq_rsmc_init(&r, &c), MC_OK);
+    assert_int_equal(mcq_rsmc_init(&fresh, &c), MC_OK);
+    assert_int_equal(mcq_traj_init(&tr, &c, 0), MC_OK);
+    check_cached_gains(&r);
+    const double rpc = 2.0 * TEST_PI / c.enc_counts_per_rev;
+    const double jp = 6.87e-5 * 5.0, b = 0.21 / (jp * 50.0), a = 1.041e-3 / jp;
+    double th = 0.0, om = 0.0;
+    uint32_t moved[3] = {0u, 0u, 0u};
+    const int32_t wild[] = {0, INT32_MAX, INT32_MIN, 0, INT32_MAX, -5, 7};
+    for (uint32_t k = 0; k < 1700u; ++k) {
+        mcq_ctrl_in_t in;
+        if (k < 1500u) {
+            const mcq_ref_t ref = mcq_traj_step(&tr);
+            const mcq_ctrl_in_t mv = {ref.theta_q16, ref.omega_q8, ref.alpha_q4,
+                                      (int32_t)lround(th / rpc), 0};
+            in = mv;
+        } else {
+            const uint32_t w = k - 1500u;
+            const mcq_ctrl_in_t wi = {(w & 1u) ? (1ll << 47) : -(1ll << 47),
+                                      (w & 2u) ? INT32_MAX : INT32_MIN,
+                                      (w & 4u) ? INT32_MAX : INT32_MIN,
+                                      wild[w % (sizeof wild / sizeof wild[0])], 0};
+            in = wi;
+        }
+        const int64_t jr0 = r.jr_q40, cr0 = r.cr_q40, fr0 = r.fr_q40;
+        fresh.jr_done_q40 = 0; /* forces the law's gains to be formed afresh */
+        fresh.cr_done_q40 = 0;
+        const mcq_ctrl_out_t out = mcq_rsmc_step(&r, &in);
+        const mcq_ctrl_out_t out_f = mcq_rsmc_step(&fresh, &in);
+        assert_int_equal(out.u_q24, out_f.u_q24);
+        assert_true(out.s_q16 == out_f.s_q16);
+        assert_true(r.jr_q40 == fresh.jr_q40 && r.cr_q40 == fresh.cr_q40 &&
+                    r.fr_q40 == fresh.fr_q40 && r.d_q16 == fresh.d_q16 &&
+                    r.omega_q16 == fresh.omega_q16 && r.res_q32 == fresh.res_q32 &&
+                    r.u_filt_q32 == fresh.u_filt_q32 && r.guard_trips == fresh.guard_trips);
+        check_cached_gains(&r);
+        moved[0] += (r.jr_q40 != jr0) ? 1u : 0u;
+        moved[1] += (r.cr_q40 != cr0) ? 1u : 0u;
+        moved[2] += (r.fr_q40 != fr0) ? 1u : 0u;
+        const double uq = out.u_q24 / 16777216.0;
+        const double ea = exp(-a * 1e-3), w_inf = b * uq / a;
+        th += w_inf * 1e-3 + (om - w_inf) * (1.0 - ea) / a;
+        om = w_inf + (om - w_inf) * ea;
+    }
+    print_message("ratio changes: jr %u, cr %u, fr %u; guard trips %u\n", moved[0], moved[1],
+                  moved[2], r.guard_trips);
+    /* the check means something only if every ratio moved */
+    assert_true(moved[0] > 50u && moved[1] > 50u && moved[2] > 50u);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_mul_s64_s64),       cmocka_unit_test(test_config_robust_ranges),
         cmocka_unit_test(test_rsmc_gains),        cmocka_unit_test(test_rsmc_vs_double),
-        cmocka_unit_test(test_rsmc_saturates),
+        cmocka_unit_test(test_rsmc_saturates),    cmocka_unit_test(test_rsmc_cached_gains),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
