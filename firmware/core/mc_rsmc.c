@@ -23,6 +23,11 @@
 #define MC_RSMC_FRIC_RATE 0.3f
 #define MC_RSMC_JNORM_FRIC 0.1f
 #define MC_RSMC_ACC_ALPHA 0.05f
+/* Inertia step (see there): the plant's inertial voltage replaces the
+ * model's beyond (1 + DEAD) times it plus f^/32, by its excess over DEAD
+ * times it plus f^/32 (a shift in mcq_rsmc.c). */
+#define MC_RSMC_JPLANT_DEAD 2.0f
+#define MC_RSMC_JPLANT_FDEAD 0.03125f
 /* Friction-direction smoothing in encoder counts of lambda e. */
 #define MC_RSMC_EPS_COUNTS 1.5f
 /* Gain guard (see mc_rsmc.h): reversals beyond 15 % of the limit, score
@@ -112,6 +117,7 @@ void mc_rsmc_reset(mc_rsmc_t *c)
     c->cr = 1.0f;
     c->fr = 1.0f;
     c->acc_f_rad_s2 = 0.0f;
+    c->u_net_f_v = 0.0f;
     c->est_phase = 0u;
     c->u_filt_v = 0.0f;
     c->u_hold_v = 0.0f;
@@ -214,6 +220,11 @@ mc_ctrl_out_t mc_rsmc_step(mc_rsmc_t *c, const mc_ctrl_in_t *in)
     c->u_filt_v += (t_s / (t_s + tau)) * (u_raw - c->u_filt_v);
     c->u_filt_v = clampf(c->u_filt_v, -c->u_limit_v, c->u_limit_v);
     out.u_v = c->u_filt_v;
+    /* u_net = u - c^ omega^ - f^ sigma: the voltage the model's input puts
+     * into acceleration, low-passed as acc_f (the inertia step, below). */
+    const float u_net =
+        ((out.u_v - c->u_hold_v) - (c_hat * c->omega_hat_rad_s)) - (f_hat * sig);
+    c->u_net_f_v += MC_RSMC_ACC_ALPHA * (u_net - c->u_net_f_v);
 
     /* Gain guard: large reversals score, the score leaks, past the
      * threshold J^ is halved. Harmless when the loop is healthy: it never
@@ -249,7 +260,24 @@ mc_ctrl_out_t mc_rsmc_step(mc_rsmc_t *c, const mc_ctrl_in_t *in)
         const float base_f = u02 + (q1 * q1);
         const float g_f = MC_RSMC_FRIC_RATE * g_t;
         if (c->est_phase == 0u) {
-            c->jr = adapt_ratio(c->jr, 3.0f * g_t, r, q1, u02 + (MC_RSMC_JNORM_FRIC * qf2),
+            /* The regressor (docs/robust_control.md §7): q1 = m^ a_f is
+             * m^/m times the true inertial voltage, so a J^ seeded 20x low
+             * stepped 400x too slowly against the normaliser's friction
+             * share. u_net_f is the true one whatever J^ is (plus the
+             * friction error): where it exceeds 3 |q1| + f^/32 with q1's
+             * sign, the step uses its excess over 2 |q1| + f^/32
+             * (continuous there); else q1, so friction error and noise do
+             * not ratchet J^ up on light loads. Only while J^ < J_ref: to
+             * climb from a low configured J_a; above J_ref (a heavy load,
+             * where a compliant gear's lag inflates u_net_f) J^ adapts on
+             * q1 alone, as it did. */
+            const float q1p = c->u_net_f_v;
+            const float q1x = (fabsf(q1p) - (MC_RSMC_JPLANT_DEAD * fabsf(q1))) -
+                              (MC_RSMC_JPLANT_FDEAD * f_hat);
+            const float qj = ((excess < 0.0f) && ((q1p * q1) > 0.0f) && (q1x > fabsf(q1)))
+                                 ? copysignf(q1x, q1)
+                                 : q1;
+            c->jr = adapt_ratio(c->jr, 3.0f * g_t, r, qj, u02 + (MC_RSMC_JNORM_FRIC * qf2),
                                 3.0f * lim, MC_RSMC_JR_MIN, MC_RSMC_JR_MAX);
         } else if (c->est_phase == 1u) {
             c->cr = adapt_ratio(c->cr, 3.0f * g_f, r, q2, base_f + (q3 * q3), 3.0f * lim,
@@ -263,9 +291,7 @@ mc_ctrl_out_t mc_rsmc_step(mc_rsmc_t *c, const mc_ctrl_in_t *in)
 
     /* Observer prediction with the voltage actually applied, on the model
      * of this tick (b^ = 1/m^). */
-    const float acc =
-        ((((out.u_v - c->u_hold_v) - (c_hat * c->omega_hat_rad_s)) - (f_hat * sig)) / m_hat) +
-        c->d_hat_rad_s2;
+    const float acc = (u_net / m_hat) + c->d_hat_rad_s2;
     c->res_rad = (res + (t_s * c->omega_hat_rad_s)) + (0.5f * t_s * t_s * acc);
     c->theta_prev_rad = in->theta_meas_rad;
     c->omega_hat_rad_s += t_s * acc;

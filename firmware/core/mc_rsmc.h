@@ -99,6 +99,7 @@ typedef struct {
     float cr;               /* c^/c_a */
     float fr;               /* f^/f_a */
     float acc_f_rad_s2;     /* observed acceleration, low-passed */
+    float u_net_f_v;        /* u - c^ omega^ - f^ sigma (the model's input to m^ acc), low-passed */
     uint32_t est_phase;     /* which estimate steps this tick: 0 J, 1 c, 2 f */
     float u_filt_v;
     float u_hold_v;         /* standstill integral (volts), see mc_rsmc.c */

@@ -185,6 +185,7 @@ void mcq_rsmc_reset(mcq_rsmc_t *c)
     c->cr_q40 = MCQ_RSMC_ONE_Q40;
     c->fr_q40 = MCQ_RSMC_ONE_Q40;
     c->acc_f_q16 = 0;
+    c->u_net_f_q32 = 0;
     c->est_phase = 0u;
     c->u_filt_q32 = 0;
     c->u_hold_q32 = 0;
@@ -315,6 +316,7 @@ __attribute__((always_inline)) static inline void mcq_rsmc_derive_j(mcq_rsmc_t *
                      : 0;
     const uint64_t t_q16 = 1000ULL << 16;
     c->alpha_q30 = mcq_div_q30(t_q16, t_q16 + (uint64_t)tau_q16);
+    c->j_low = (excess < 0) ? 1u : 0u;
     c->jr_done_q40 = jr;
 }
 
@@ -448,6 +450,15 @@ mcq_ctrl_out_t mcq_rsmc_step(mcq_rsmc_t *c, const mcq_ctrl_in_t *in)
     c->u_filt_q32 = clamp64(
         c->u_filt_q32 + mcq_mul_s64_s32_rshift(u_raw - c->u_filt_q32, (int32_t)c->alpha_q30, 30),
         -lim, lim);
+    /* u_net = u - c^ omega^ - f^ sigma, V Q32 (saturating), low-passed as
+     * acc_f: the voltage the model's input puts into acceleration, for the
+     * inertia step below (mc_rsmc.c). Formed here, where u_v is still
+     * live, so that the step's frame does not grow. */
+    c->u_net_f_q32 = add_sat(
+        c->u_net_f_q32,
+        mcq_mul_s64_s32_rshift(add_sat(add_sat((c->u_filt_q32 - c->u_hold_q32) - u_x, -u_v),
+                                       -c->u_net_f_q32),
+                               MCQ_RSMC_ACC_ALPHA_Q30, 30));
     mcq_ctrl_out_t out;
     out.u_q24 = (int32_t)mcq_rshift_round_s64(c->u_filt_q32, 8);
     out.s_q16 = s;
@@ -491,9 +502,24 @@ mcq_ctrl_out_t mcq_rsmc_step(mcq_rsmc_t *c, const mcq_ctrl_in_t *in)
         const int64_t sq2 = sq_v2(q2);
         const int64_t sq3 = c->sq_f_q32;
         if (c->est_phase == 0u) {
+            /* The plant's inertial voltage u_net_f beyond 3 |q1| plus
+             * f^/32, by its excess over 2 |q1| + f^/32 (mc_rsmc.c). Both
+             * clamped to +/-256 V (V Q32 <= 2^40) and f^/32 = kxf 2^3
+             * (V Q32, f^ <= 3.3 x 100 V), so the sums fit in 2^43; f^/32
+             * is exact, as in the float path. Only while J^ < J_ref
+             * (j_low, derived with the filter's excess). */
+            const int64_t em = MCQ_RSMC_EST_MAX_Q32;
+            const int64_t q1c = clamp64(q1, -em, em);
+            const int64_t q1p = clamp64(c->u_net_f_q32, -em, em);
+            const int64_t q1m = (int64_t)mag64(q1c);
+            const int64_t q1x = ((int64_t)mag64(q1p) - (2 * q1m)) - (c->kxf_q24 * 8);
+            int64_t qj = q1c;
+            if ((c->j_low != 0u) && ((q1c ^ q1p) >= 0) && (q1c != 0) && (q1x > q1m)) {
+                qj = (q1c > 0) ? q1x : -q1x;
+            }
             const int64_t base_j =
                 c->u02_q32 + mcq_mul_s64_s32_rshift(sq2 + sq3, MCQ_RSMC_JNORM_FRIC_Q30, 30);
-            c->jr_q40 = adapt_ratio(c, c->jr_q40, 3 * c->g_q40, rv, q1, sq1, base_j,
+            c->jr_q40 = adapt_ratio(c, c->jr_q40, 3 * c->g_q40, rv, qj, sq_v2(qj), base_j,
                                     c->jr_min_q40, c->jr_max_q40);
         } else if (c->est_phase == 1u) {
             c->cr_q40 = adapt_ratio(c, c->cr_q40, 3 * c->gf_q40, rv, q2, sq2,

@@ -23,6 +23,7 @@
  *   res       theta^ - theta_meas, counts Q32, int64 (saturating)
  *   omega^    counts/s Q16, int64
  *   d^, acc, a_cmd, acc_f   counts/s^2 Q16, int64
+ *   u_net_f   u - c^ omega^ - f^ sigma low-passed, V Q32, int64 (saturating)
  *   e         theta_meas - theta* + res, counts Q32, int64 (|e| clamped
  *             to 2^30 counts); it enters as lambda e only, rounded to Q16
  *   s, w      counts/s Q16, int64
@@ -119,6 +120,8 @@ typedef struct {
     int64_t cr_q40;         /* c^/c_a */
     int64_t fr_q40;         /* f^/f_a */
     int64_t acc_f_q16;      /* observed acceleration, low-passed, counts/s^2 Q16 */
+    int64_t u_net_f_q32;    /* u - c^ omega^ - f^ sigma, low-passed, V Q32 (saturating) */
+    uint32_t j_low;         /* J^ < J_ref (derived with alpha): the inertia step may use u_net_f */
     uint32_t est_phase;     /* which estimate steps this tick: 0 J, 1 c, 2 f */
     int64_t u_filt_q32;
     int64_t u_hold_q32;     /* standstill integral, V Q32, |.| <= 1.5 f^ */

@@ -97,6 +97,8 @@ double rsmc_ref_step(rsmc_ref_t *m, double theta, double th_ref, double w_ref, d
     const double tau = clampd(m->tpj * (m->jr / m->jref - 1.0), 0.0, m->tmax);
     m->uf = clampd(m->uf + (t / (t + tau)) * (u_raw - m->uf), -m->ulim, m->ulim);
     const double u = m->uf, big = 0.15 * m->ulim;
+    const double u_net = u - m->hold - ch * m->om - fh * sig; /* as mc_rsmc.c */
+    m->unf += 0.05 * (u_net - m->unf);
     if ((u > big && m->up < -big) || (u < -big && m->up > big)) {
         m->score += 1.0;
     }
@@ -112,8 +114,10 @@ double rsmc_ref_step(rsmc_ref_t *m, double theta, double th_ref, double w_ref, d
     if (m->om * w_ref > 0.0 && fabs(m->om) > 0.02) {
         const double r = mh * m->d, gt = m->rate * t, u02 = m->u0 * m->u0, lim = m->gmax * t;
         const double q1 = mh * m->af, q2 = ch * w_ref, q3 = w_ref > 0.0 ? fh : -fh;
-        if (m->phase == 0) {
-            m->jr = adapt(m->jr, 3.0 * gt, r, q1, u02 + 0.1 * (q2 * q2 + q3 * q3), 3.0 * lim,
+        if (m->phase == 0) { /* the plant's inertial voltage beyond 3 |q1| + f^/32, as mc_rsmc.c */
+            const double q1p = m->unf, q1x = fabs(q1p) - 2.0 * fabs(q1) - 0.03125 * fh;
+            const double qj = (m->jr < m->jref && q1p * q1 > 0.0 && q1x > fabs(q1)) ? copysign(q1x, q1) : q1;
+            m->jr = adapt(m->jr, 3.0 * gt, r, qj, u02 + 0.1 * (q2 * q2 + q3 * q3), 3.0 * lim,
                           0.02, 50.0);
         } else if (m->phase == 1) {
             m->cr = adapt(m->cr, 0.9 * gt, r, q2, u02 + q1 * q1 + q3 * q3, 3.0 * lim, 0.3, 3.3);
@@ -122,7 +126,7 @@ double rsmc_ref_step(rsmc_ref_t *m, double theta, double th_ref, double w_ref, d
         }
     }
     m->phase = m->phase >= 2 ? 0 : m->phase + 1;
-    const double acc = (u - m->hold - ch * m->om - fh * sig) / mh + m->d;
+    const double acc = u_net / mh + m->d;
     m->res = res + t * m->om + 0.5 * t * t * acc;
     m->prev = theta;
     m->om += t * acc;
