@@ -23,10 +23,10 @@
 #define MC_RSMC_FRIC_RATE 0.3f
 #define MC_RSMC_JNORM_FRIC 0.1f
 #define MC_RSMC_ACC_ALPHA 0.05f
-/* Inertia step (see there): the plant's inertial voltage replaces the
- * model's beyond (1 + DEAD) times it plus f^/32, by its excess over DEAD
- * times it plus f^/32 (a shift in mcq_rsmc.c). */
-#define MC_RSMC_JPLANT_DEAD 2.0f
+/* Inertia step (see there): the plant's inertial voltage u_net_f replaces
+ * the model's q1 beyond NDEAD q1 plus f^/32 (a shift in mcq_rsmc.c), by
+ * its excess over (NDEAD - 1) q1 + f^/32, continuous at the edge. */
+#define MC_RSMC_JPLANT_NDEAD 3.0f
 #define MC_RSMC_JPLANT_FDEAD 0.03125f
 /* Friction-direction smoothing in encoder counts of lambda e. */
 #define MC_RSMC_EPS_COUNTS 1.5f
@@ -258,34 +258,41 @@ mc_ctrl_out_t mc_rsmc_step(mc_rsmc_t *c, const mc_ctrl_in_t *in)
         /* One estimate per tick, in turn, with three times the step:
          * one normalisation (division) per tick instead of three. */
         const float base_f = u02 + (q1 * q1);
-        const float g_f = MC_RSMC_FRIC_RATE * g_t;
+        /* The step's arguments by phase, one (inlined) adapt_ratio: flash. */
+        float *x = &c->fr;
+        float g = MC_RSMC_FRIC_RATE * g_t;
+        float q = q3;
+        float base = base_f + (q2 * q2);
+        float lo = MC_RSMC_FR_MIN;
+        float hi = MC_RSMC_FR_MAX;
         if (c->est_phase == 0u) {
             /* The regressor (docs/robust_control.md §7): q1 = m^ a_f is
              * m^/m times the true inertial voltage, so a J^ seeded 20x low
              * stepped 400x too slowly against the normaliser's friction
              * share. u_net_f is the true one whatever J^ is (plus the
-             * friction error): where it exceeds 3 |q1| + f^/32 with q1's
-             * sign, the step uses its excess over 2 |q1| + f^/32
-             * (continuous there); else q1, so friction error and noise do
-             * not ratchet J^ up on light loads. Only while J^ < J_ref: to
-             * climb from a low configured J_a; above J_ref (a heavy load,
-             * where a compliant gear's lag inflates u_net_f) J^ adapts on
-             * q1 alone, as it did. */
-            const float q1p = c->u_net_f_v;
-            const float q1x = (fabsf(q1p) - (MC_RSMC_JPLANT_DEAD * fabsf(q1))) -
-                              (MC_RSMC_JPLANT_FDEAD * f_hat);
-            const float qj = ((excess < 0.0f) && ((q1p * q1) > 0.0f) && (q1x > fabsf(q1)))
-                                 ? copysignf(q1x, q1)
-                                 : q1;
-            c->jr = adapt_ratio(c->jr, 3.0f * g_t, r, qj, u02 + (MC_RSMC_JNORM_FRIC * qf2),
-                                3.0f * lim, MC_RSMC_JR_MIN, MC_RSMC_JR_MAX);
+             * friction error): where it exceeds 3 q1 + f^/32 with q1's
+             * sign (xs q1 > 0), the step uses its excess over 2 q1 + f^/32
+             * (xs + q1, continuous there); else q1, so friction error and
+             * noise do not ratchet J^ up on light loads. Only while
+             * J^ < J_ref: to climb from a low configured J_a; above J_ref
+             * (a heavy load, where a compliant gear's lag inflates
+             * u_net_f) J^ adapts on q1 alone, as it did. */
+            const float fd = copysignf(MC_RSMC_JPLANT_FDEAD * f_hat, q1);
+            const float xs = (c->u_net_f_v - (MC_RSMC_JPLANT_NDEAD * q1)) - fd;
+            x = &c->jr;
+            g = g_t;
+            q = ((excess < 0.0f) && ((q1 * q3) > 0.0f) && ((xs * q1) > 0.0f)) ? (xs + q1) : q1;
+            base = u02 + (MC_RSMC_JNORM_FRIC * qf2);
+            lo = MC_RSMC_JR_MIN;
+            hi = MC_RSMC_JR_MAX;
         } else if (c->est_phase == 1u) {
-            c->cr = adapt_ratio(c->cr, 3.0f * g_f, r, q2, base_f + (q3 * q3), 3.0f * lim,
-                                MC_RSMC_FR_MIN, MC_RSMC_FR_MAX);
+            x = &c->cr;
+            q = q2;
+            base = base_f + (q3 * q3);
         } else {
-            c->fr = adapt_ratio(c->fr, 3.0f * g_f, r, q3, base_f + (q2 * q2), 3.0f * lim,
-                                MC_RSMC_FR_MIN, MC_RSMC_FR_MAX);
+            /* f^: the defaults above. */
         }
+        *x = adapt_ratio(*x, 3.0f * g, r, q, base, 3.0f * lim, lo, hi);
     }
     c->est_phase = (c->est_phase >= 2u) ? 0u : (c->est_phase + 1u);
 

@@ -514,7 +514,8 @@ mcq_ctrl_out_t mcq_rsmc_step(mcq_rsmc_t *c, const mcq_ctrl_in_t *in)
             const int64_t q1m = (int64_t)mag64(q1c);
             const int64_t q1x = ((int64_t)mag64(q1p) - (2 * q1m)) - (c->kxf_q24 * 8);
             int64_t qj = q1c;
-            if ((c->j_low != 0u) && ((q1c ^ q1p) >= 0) && (q1c != 0) && (q1x > q1m)) {
+            if ((c->j_low != 0u) && ((q1c ^ q1p) >= 0) && ((q1c ^ q3) >= 0) && (q1c != 0) &&
+                (q1x > q1m)) {
                 qj = (q1c > 0) ? q1x : -q1x;
             }
             const int64_t base_j =

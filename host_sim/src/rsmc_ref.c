@@ -116,7 +116,7 @@ double rsmc_ref_step(rsmc_ref_t *m, double theta, double th_ref, double w_ref, d
         const double q1 = mh * m->af, q2 = ch * w_ref, q3 = w_ref > 0.0 ? fh : -fh;
         if (m->phase == 0) { /* the plant's inertial voltage beyond 3 |q1| + f^/32, as mc_rsmc.c */
             const double q1p = m->unf, q1x = fabs(q1p) - 2.0 * fabs(q1) - 0.03125 * fh;
-            const double qj = (m->jr < m->jref && q1p * q1 > 0.0 && q1x > fabs(q1)) ? copysign(q1x, q1) : q1;
+            const double qj = (m->jr < m->jref && q1 * q3 > 0.0 && q1p * q1 > 0.0 && q1x > fabs(q1)) ? copysign(q1x, q1) : q1;
             m->jr = adapt(m->jr, 3.0 * gt, r, qj, u02 + 0.1 * (q2 * q2 + q3 * q3), 3.0 * lim,
                           0.02, 50.0);
         } else if (m->phase == 1) {
