@@ -316,7 +316,7 @@ __attribute__((always_inline)) static inline void mcq_rsmc_derive_j(mcq_rsmc_t *
                      : 0;
     const uint64_t t_q16 = 1000ULL << 16;
     c->alpha_q30 = mcq_div_q30(t_q16, t_q16 + (uint64_t)tau_q16);
-    c->j_low = (excess < 0) ? 1u : 0u;
+    c->j_low = (excess < 0);
     c->jr_done_q40 = jr;
 }
 
@@ -514,7 +514,7 @@ mcq_ctrl_out_t mcq_rsmc_step(mcq_rsmc_t *c, const mcq_ctrl_in_t *in)
             const int64_t q1m = (int64_t)mag64(q1c);
             const int64_t q1x = ((int64_t)mag64(q1p) - (2 * q1m)) - (c->kxf_q24 * 8);
             int64_t qj = q1c;
-            if ((c->j_low != 0u) && ((q1c ^ q1p) >= 0) && ((q1c ^ q3) >= 0) && (q1c != 0) &&
+            if (c->j_low && ((q1c ^ q1p) >= 0) && ((q1c ^ q3) >= 0) && (q1c != 0) &&
                 (q1x > q1m)) {
                 qj = (q1c > 0) ? q1x : -q1x;
             }

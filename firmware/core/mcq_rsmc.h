@@ -121,7 +121,7 @@ typedef struct {
     int64_t fr_q40;         /* f^/f_a */
     int64_t acc_f_q16;      /* observed acceleration, low-passed, counts/s^2 Q16 */
     int64_t u_net_f_q32;    /* u - c^ omega^ - f^ sigma, low-passed, V Q32 (saturating) */
-    uint32_t j_low;         /* J^ < J_ref (derived with alpha): the inertia step may use u_net_f */
+    bool j_low;             /* J^ < J_ref (derived with alpha): the inertia step may use u_net_f */
     uint32_t est_phase;     /* which estimate steps this tick: 0 J, 1 c, 2 f */
     int64_t u_filt_q32;
     int64_t u_hold_q32;     /* standstill integral, V Q32, |.| <= 1.5 f^ */
