@@ -281,8 +281,10 @@ mc_ctrl_out_t mc_rsmc_step(mc_rsmc_t *c, const mc_ctrl_in_t *in)
             const float xs = (c->u_net_f_v - (MC_RSMC_JPLANT_NDEAD * q1)) - fd;
             x = &c->jr;
             g = g_t;
-            const bool climb = ((excess < 0.0f) && ((q1 * q3) > 0.0f)) && ((xs * q1) > 0.0f);
-            q = climb ? (xs + q1) : q1;
+            q = q1;
+            if (((excess < 0.0f) && ((q1 * q3) > 0.0f)) && ((xs * q1) > 0.0f)) {
+                q = xs + q1;
+            }
             base = u02 + (MC_RSMC_JNORM_FRIC * qf2);
             lo = MC_RSMC_JR_MIN;
             hi = MC_RSMC_JR_MAX;
