@@ -47,6 +47,27 @@
  * smoothing at mc_rsmc_eps_rest_milli/1000 times its floor. */
 #define MC_RSMC_WO_REST 0.6f
 #define MC_RSMC_REST_TICKS 100u
+/* Load-mode damping (mc_rsmc_damp): the motor's admittance to the
+ * unexpected gear torque (rad/s per V), the offset's leak in motion and at
+ * rest (1/s), the torque estimate's low-pass weight per tick (0.1: a
+ * 105 rad/s pole), the inertia band over which the gain ramps in, from
+ * J^ = 2 J_ref (a payload of one J_ref: with the catalogue stiffness its
+ * mode is at ~44 rad/s, at the loop's 40 rad/s poles) to 4 J_ref
+ * (~25 rad/s), and the move's peak reference speed at which it is whole.
+ * Measured (docs/robust_control.md §8): a ramp from 1.2 J_ref settles more
+ * realistic-plant runs (90 % instead of 86 %) but a friction error then
+ * lifts J^ past it on light loads and small moves lag; without the speed
+ * ramp 0.05 rad moves at 20 J lag (the friction error is the same for any
+ * move, the load mode's excitation scales with the move). The offset is
+ * bounded (a safety net: the gear's windup at full torque is ~0.2 rad). */
+#define MC_RSMC_DAMP_GAIN 0.1f
+#define MC_RSMC_DAMP_LEAK 3.0f
+#define MC_RSMC_DAMP_LEAK_REST 30.0f
+#define MC_RSMC_DAMP_ALPHA 0.1f
+#define MC_RSMC_DAMP_J_LO 2.0f
+#define MC_RSMC_DAMP_J_SPAN 2.0f
+#define MC_RSMC_DAMP_W_FULL_RAD_S 1.0f
+#define MC_RSMC_DAMP_MAX_RAD 0.1f
 
 mc_status_t mc_rsmc_init(mc_rsmc_t *c, const mc_config_t *cfg)
 {
@@ -93,6 +114,7 @@ mc_status_t mc_rsmc_init(mc_rsmc_t *c, const mc_config_t *cfg)
     c->tau_max_s = cfg->rob_tau_max_s;
     c->u_limit_v = cfg->u_limit_v;
     c->count_rad = 6.2831853f / (float)cfg->enc_counts_per_rev;
+    c->m_m_v_s2_rad = (cfg->rob_j_ref_kg_m2 * cfg->gear_ratio) / cfg->k_nm_per_v;
     mc_rsmc_reset(c);
     return MC_OK;
 }
@@ -114,6 +136,10 @@ void mc_rsmc_reset(mc_rsmc_t *c)
     c->guard_score = 0.0f;
     c->guard_trips = 0u;
     c->rest_ticks = 0u;
+    c->damp_tau_v = 0.0f;
+    c->damp_pos_rad = 0.0f;
+    c->damp_vel_rad_s = 0.0f;
+    c->damp_wpk_rad_s = 0.0f;
     c->primed = 0;
 }
 
@@ -130,6 +156,48 @@ static float adapt_ratio(float x, float g_t, float r, float q, float base, float
 {
     const float step = clampf((g_t * r * q) / (base + (q * q)), -lim, lim);
     return clampf(x * (1.0f - step), lo, hi);
+}
+
+/* Load-mode damping. A heavy payload behind the gear's torsional
+ * compliance rings at sqrt(K/J_L), 2-5 Hz, below the loop's poles; the
+ * observer cancels the spring torque as a disturbance, so the motor holds
+ * like a position source and the load keeps only the gear's hysteresis as
+ * damping (docs/robust_control.md §8). The gear torque the model does not
+ * expect is the voltage the motor spends beyond its own inertia and
+ * friction, num_v - m_m a^ (num_v = u - c^ w^ - f^ sig, the observer's
+ * drive), minus what the rest of the inertia needs to follow the
+ * reference rigidly, (m^ - m_m) theta*''. The reference's acceleration,
+ * not the motor's: with the motor's the offset feeds back on itself
+ * through the load's inertia and grows. It moves the motor's reference by
+ * delta, delta' = -g tau - leak delta: the motor yields to the spring
+ * like a damper (zeta ~ g K/(2 w_a) for a stiff position loop). The gain
+ * ramps in with J^ and with the move's peak reference speed (below it a
+ * friction error, which also shows in tau, would make the move lag more
+ * than its small excitation of the load mode is worth). Only while the
+ * reference moves: at rest friction holds the motor and the torque is not
+ * observable; there the faster leak returns delta to 0. Used from the
+ * next tick. */
+static void mc_rsmc_damp(mc_rsmc_t *c, float num_v, float m_hat, float acc_rad_s2,
+                         const mc_ctrl_in_t *in, bool rest)
+{
+    const float jx = c->jr * c->ja_over_jref;
+    const float wa = fabsf(in->omega_ref_rad_s);
+    c->damp_wpk_rad_s = rest ? 0.0f : ((wa > c->damp_wpk_rad_s) ? wa : c->damp_wpk_rad_s);
+    const float ramp = clampf((jx - MC_RSMC_DAMP_J_LO) / MC_RSMC_DAMP_J_SPAN, 0.0f, 1.0f) *
+                       clampf(c->damp_wpk_rad_s / MC_RSMC_DAMP_W_FULL_RAD_S, 0.0f, 1.0f);
+    const float m_l = (m_hat > c->m_m_v_s2_rad) ? (m_hat - c->m_m_v_s2_rad) : 0.0f;
+    const float tau =
+        (num_v - (c->m_m_v_s2_rad * acc_rad_s2)) - (m_l * in->alpha_ref_rad_s2);
+    c->damp_tau_v += MC_RSMC_DAMP_ALPHA * (tau - c->damp_tau_v);
+    const float g = rest ? 0.0f : (ramp * MC_RSMC_DAMP_GAIN);
+    const float leak = rest ? MC_RSMC_DAMP_LEAK_REST : MC_RSMC_DAMP_LEAK;
+    c->damp_vel_rad_s = -(g * c->damp_tau_v) - (leak * c->damp_pos_rad);
+    const float pos = c->damp_pos_rad + (MC_TICK_S * c->damp_vel_rad_s);
+    if (fabsf(pos) > MC_RSMC_DAMP_MAX_RAD) {
+        c->damp_vel_rad_s = 0.0f; /* held at the bound */
+    } else {
+        c->damp_pos_rad = pos;
+    }
 }
 
 mc_ctrl_out_t mc_rsmc_step(mc_rsmc_t *c, const mc_ctrl_in_t *in)
@@ -167,17 +235,21 @@ mc_ctrl_out_t mc_rsmc_step(mc_rsmc_t *c, const mc_ctrl_in_t *in)
     res += t_s * (slow ? c->l1r_1_s : c->l1_1_s) * ez;
     c->omega_hat_rad_s += t_s * (slow ? c->l2r_1_s2 : c->l2_1_s2) * ez;
     c->d_hat_rad_s2 += t_s * (slow ? c->l3r_1_s3 : c->l3_1_s3) * ez;
-    const float e_raw = (in->theta_meas_rad - in->theta_ref_rad) + res;
+    /* The motor's reference: the commanded one moved by the load-mode
+     * damping's offset (mc_rsmc_damp). */
+    const float theta_ref = in->theta_ref_rad + c->damp_pos_rad;
+    const float omega_ref = in->omega_ref_rad_s + c->damp_vel_rad_s;
+    const float e_raw = (in->theta_meas_rad - theta_ref) + res;
     const bool inside = fabsf(e_raw) <= c->count_rad;
     const float e = (rest && inside) ? 0.0f : e_raw;
 
     /* Tracking sliding surface and equivalent control. */
-    const float de = c->omega_hat_rad_s - in->omega_ref_rad_s;
+    const float de = c->omega_hat_rad_s - omega_ref;
     mc_ctrl_out_t out;
     out.s_rad_s = de + (c->lambda_rad_s * e);
     const float a_cmd =
         (in->alpha_ref_rad_s2 - (c->lambda_rad_s * de)) - (c->k_rad_s * out.s_rad_s);
-    const float w = in->omega_ref_rad_s - (c->lambda_rad_s * e);
+    const float w = omega_ref - (c->lambda_rad_s * e);
     /* At rest a wider smoothing: noise of a count or two then flips less
      * of f^ (it was a third of the rest chatter at 16,384 counts/rev). */
     const float sig =
@@ -256,9 +328,9 @@ mc_ctrl_out_t mc_rsmc_step(mc_rsmc_t *c, const mc_ctrl_in_t *in)
 
     /* Observer prediction with the voltage actually applied, on the model
      * of this tick (b^ = 1/m^). */
-    const float acc =
-        ((((out.u_v - c->u_hold_v) - (c_hat * c->omega_hat_rad_s)) - (f_hat * sig)) / m_hat) +
-        c->d_hat_rad_s2;
+    const float num_v = ((out.u_v - c->u_hold_v) - (c_hat * c->omega_hat_rad_s)) - (f_hat * sig);
+    const float acc = (num_v / m_hat) + c->d_hat_rad_s2;
+    mc_rsmc_damp(c, num_v, m_hat, acc, in, rest);
     c->res_rad = (res + (t_s * c->omega_hat_rad_s)) + (0.5f * t_s * t_s * acc);
     c->theta_prev_rad = in->theta_meas_rad;
     c->omega_hat_rad_s += t_s * acc;

@@ -56,6 +56,14 @@
  *    beyond it a bounded volts integral (|.| <= f^/2, restarted when e
  *    changes sign, kept out of the observer's input) pushes a shaft that
  *    friction holds a few counts off.
+ * 7. Load-mode damping: a payload behind the gear's torsional compliance
+ *    rings at 2-5 Hz under the loop, which (through the observer) holds
+ *    the motor like a position source. The gear torque the model does not
+ *    expect, tau = (u - c^ w^ - f^ sig - m_m a^) - (m^ - m_m) theta*'',
+ *    moves the motor's reference by delta, delta' = -g tau - leak delta:
+ *    the motor yields to the spring like a damper. Ramped in with J^
+ *    and with the move's peak speed (a friction error also shows in tau
+ *    and would make a small move lag); at rest delta returns to 0.
  * Everything is a fixed number of operations per tick.
  */
 #ifndef MC_RSMC_H
@@ -105,6 +113,13 @@ typedef struct {
     float guard_score;
     uint32_t guard_trips;   /* times the gain guard halved J^ */
     uint32_t rest_ticks;    /* ticks with the reference at rest, saturating */
+    /* Load-mode damping (mc_rsmc.c, mc_rsmc_damp): fixed after init ... */
+    float m_m_v_s2_rad;     /* the actuator's own inertia J_ref n/k */
+    /* ... and state. */
+    float damp_tau_v;       /* unexpected gear torque, low-passed */
+    float damp_wpk_rad_s;   /* the peak reference speed of this move */
+    float damp_pos_rad;     /* the motor reference's offset delta */
+    float damp_vel_rad_s;   /* its rate */
     int primed;
 } mc_rsmc_t;
 

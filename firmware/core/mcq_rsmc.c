@@ -33,6 +33,14 @@
 #define MCQ_RSMC_HOLD_LEAK_Q30 1063004406  /* round(0.99 2^30) */
 #define MCQ_RSMC_COUNT_Q32 4294967296LL    /* 2^32 */
 #define MCQ_RSMC_TERM_MAX_Q32 288230376151711744LL /* 2^58 = 6.7e7 V: far beyond any limit */
+/* Load-mode damping (mc_rsmc.c): torque low-pass 0.1 per tick, the ramp
+ * from J^ = 2 J_ref over 2 J_ref (as 1/2), leak 3/s in motion, 30/s at
+ * rest. */
+#define MCQ_RSMC_DAMP_ALPHA_Q30 107374182  /* round(0.1 2^30) */
+#define MCQ_RSMC_DAMP_J_LO_Q40 2199023255552LL /* 2 2^40 */
+#define MCQ_RSMC_DAMP_J_INV_Q30 536870912  /* 2^30 / 2 */
+#define MCQ_RSMC_DAMP_LEAK_1_S 3
+#define MCQ_RSMC_DAMP_LEAK_REST_1_S 30
 
 /* X n / k per count, Q48, for X = J_a (1e-9 kg m^2) or v (1e-9 N m s):
  * X_n n_m 2 pi 2^48 / (k_u cpr 1e6), in two exactly rounded steps (the
@@ -97,6 +105,11 @@ mc_status_t mcq_rsmc_init(mcq_rsmc_t *c, const mcq_config_t *cfg)
     uint64_t l1r;
     uint64_t l2r;
     uint64_t l3r;
+    uint64_t kjm;
+    uint64_t dg;
+    uint64_t dmax;
+    uint64_t dwf;
+    uint64_t dwi;
     bool ok =
         /* kj_a = J_a n/(k c), kv = v n/(k c). */
         per_count_q48(cfg->design_j_nkgm2, cfg->gear_ratio_milli, cfg->k_unm_per_v, cpr, &kj) &&
@@ -128,7 +141,18 @@ mc_status_t mcq_rsmc_init(mcq_rsmc_t *c, const mcq_config_t *cfg)
         mcq_muldiv_u64(wo * wo * wo, 1ULL << 12, 1000000000000ULL, INT32_MAX, &l3) &&
         mcq_muldiv_u64(3u * wr, 1ULL << 30, 1000000u, INT32_MAX, &l1r) &&
         mcq_muldiv_u64(3u * wr * wr, 1ULL << 20, 1000000000u, INT32_MAX, &l2r) &&
-        mcq_muldiv_u64(wr * wr * wr, 1ULL << 12, 1000000000000ULL, INT32_MAX, &l3r);
+        mcq_muldiv_u64(wr * wr * wr, 1ULL << 12, 1000000000000ULL, INT32_MAX, &l3r) &&
+        /* Load-mode damping: m_m = J_ref n/k per count (Q48); the gain
+         * 0.1 rad/s per V as cpr 2^16/(10 2 pi) counts/s per V (Q16); the
+         * bound 0.1 rad as cpr 2^32/(10 2 pi) counts (Q32). */
+        per_count_q48(cfg->rob_j_ref_nkgm2, cfg->gear_ratio_milli, cfg->k_unm_per_v, cpr,
+                      &kjm) &&
+        mcq_muldiv_u64(cpr << 16, 1ULL << 40, 10u * MCQ_TWO_PI_Q40, 1ULL << 62, &dg) &&
+        mcq_muldiv_u64(cpr << 32, 1ULL << 40, 10u * MCQ_TWO_PI_Q40, 1ULL << 62, &dmax) &&
+        /* 1 rad/s as cpr 2^8/(2 pi) counts/s Q8 (>= 163 for cpr >= 4), and
+         * its inverse 2^56/that (< 2^49). */
+        mcq_muldiv_u64(cpr << 8, 1ULL << 40, MCQ_TWO_PI_Q40, 1ULL << 40, &dwf) && (dwf > 0u) &&
+        mcq_muldiv_u64(1ULL << 56, 1u, dwf, 1ULL << 62, &dwi);
     if (!ok) {
         return MC_ERR_RANGE;
     }
@@ -167,6 +191,11 @@ mc_status_t mcq_rsmc_init(mcq_rsmc_t *c, const mcq_config_t *cfg)
     g.tau_max_q16 = (int64_t)cfg->rob_tau_max_us * 65536;
     g.u_limit_q24 = mcq_mv_to_q24(cfg->u_limit_mv);
     g.guard_q24 = (int32_t)((((int64_t)g.u_limit_q24 * 3) + 10) / 20); /* 0.15 limit */
+    g.kjm_q48 = (int64_t)kjm;
+    g.damp_g_q16 = (int64_t)dg;
+    g.damp_max_q32 = (int64_t)dmax;
+    g.damp_wfull_q8 = (int64_t)dwf;
+    g.damp_winv_q56 = (int64_t)dwi;
     *c = g;
     mcq_rsmc_reset(c);
     return MC_OK;
@@ -189,6 +218,11 @@ void mcq_rsmc_reset(mcq_rsmc_t *c)
     c->guard_score_q30 = 0;
     c->guard_trips = 0u;
     c->rest_ticks = 0u;
+    c->damp_num_q32 = 0;
+    c->damp_tau_q32 = 0;
+    c->damp_pos_q32 = 0;
+    c->damp_vel_q16 = 0;
+    c->damp_wpk_q8 = 0;
     c->primed = false;
 }
 
@@ -251,6 +285,47 @@ static int64_t sq_v2(int64_t q)
     return mcq_mul_s64_s64_rshift(qc, qc, 32);
 }
 
+/* Load-mode damping, mc_rsmc.c's mc_rsmc_damp in counts: tau = num -
+ * m_m a^ - (m^ - m_m) theta*'' (V Q32: kjm acc Q48+16-32, m_L alpha* Q4
+ * Q48+4-20; clamped to +/-256 V), low-passed; the offset's rate
+ * vel = -g ramp tau - leak pos (counts/s Q16: g Q16 tau Q32 >> 32, ramp
+ * Q30, pos Q32 >> 16), pos += T vel (Q16 T Q60 >> 44 = Q32), held at the
+ * bound (|pos| <= 0.1 rad < 2^43 counts Q32, so nothing here can
+ * overflow). jx = J^/J_ref in Q40 (as the output filter's); the speed
+ * ramp min(peak, 1 rad/s) 2^56/(1 rad/s) >> 26 is Q30 and <= 2^30,
+ * without a division. */
+static void mcq_rsmc_damp(mcq_rsmc_t *c, int64_t kjj_q48, int64_t acc_q16, const mcq_ctrl_in_t *in)
+{
+    const bool rest = c->rest_ticks > 0u;
+    const int64_t wa = (in->omega_ref_q8 < 0) ? -(int64_t)in->omega_ref_q8 : in->omega_ref_q8;
+    c->damp_wpk_q8 = rest ? 0 : ((wa > c->damp_wpk_q8) ? wa : c->damp_wpk_q8);
+    const int64_t wc = (c->damp_wpk_q8 < c->damp_wfull_q8) ? c->damp_wpk_q8 : c->damp_wfull_q8;
+    const int64_t wr_q30 = mcq_mul_s64_s64_rshift(wc, c->damp_winv_q56, 26);
+    const int64_t jx_q40 = mcq_mul_s64_s64_rshift(c->jr_q40, c->ja_over_jref_q32, 32);
+    const int64_t x_q30 = mcq_rshift_round_s64(jx_q40 - MCQ_RSMC_DAMP_J_LO_Q40, 10);
+    const int64_t rj_q30 =
+        clamp64(mcq_mul_s64_s32_rshift(x_q30, MCQ_RSMC_DAMP_J_INV_Q30, 30), 0, MCQ_ONE_Q30);
+    const int64_t ramp_q30 = mcq_mul_s64_s64_rshift(rj_q30, clamp64(wr_q30, 0, MCQ_ONE_Q30), 30);
+    const int64_t ml_q48 = (kjj_q48 > c->kjm_q48) ? (kjj_q48 - c->kjm_q48) : 0;
+    const int64_t em = MCQ_RSMC_EST_MAX_Q32;
+    const int64_t tau = clamp64((c->damp_num_q32 - mcq_mul_s64_s64_rshift(c->kjm_q48, acc_q16, 32)) -
+                                    mcq_mul_s64_s32_rshift(ml_q48, in->alpha_ref_q4, 20),
+                                -em, em);
+    c->damp_tau_q32 += mcq_mul_s64_s32_rshift(tau - c->damp_tau_q32, MCQ_RSMC_DAMP_ALPHA_Q30, 30);
+    const int64_t g_q16 =
+        rest ? 0 : mcq_mul_s64_s32_rshift(c->damp_g_q16, (int32_t)ramp_q30, 30);
+    const int32_t leak = rest ? MCQ_RSMC_DAMP_LEAK_REST_1_S : MCQ_RSMC_DAMP_LEAK_1_S;
+    c->damp_vel_q16 = -mcq_mul_s64_s64_rshift(g_q16, c->damp_tau_q32, 32) -
+                      mcq_mul_s64_s32_rshift(c->damp_pos_q32, leak, 16);
+    const int64_t pos =
+        c->damp_pos_q32 + mcq_mul_s64_s64_rshift(c->damp_vel_q16, MCQ_RSMC_T_Q60, 44);
+    if (mag64(pos) > (uint64_t)c->damp_max_q32) {
+        c->damp_vel_q16 = 0; /* held at the bound */
+    } else {
+        c->damp_pos_q32 = pos;
+    }
+}
+
 mcq_ctrl_out_t mcq_rsmc_step(mcq_rsmc_t *c, const mcq_ctrl_in_t *in)
 {
     if (!c->primed) {
@@ -311,12 +386,14 @@ mcq_ctrl_out_t mcq_rsmc_step(mcq_rsmc_t *c, const mcq_ctrl_in_t *in)
      * acts on errors of thousands of turns). */
     const int64_t e16 = clamp64(((int64_t)in->theta_meas_counts * 65536) - in->theta_ref_q16,
                                 -MCQ_RSMC_E_MAX_Q16, MCQ_RSMC_E_MAX_Q16);
-    const int64_t e_raw = add_sat(e16 * 65536, res); /* counts Q32 */
+    /* Against the motor's reference: the commanded one moved by the
+     * load-mode damping's offset (mcq_rsmc_damp). */
+    const int64_t e_raw = add_sat(add_sat(e16 * 65536, res), -c->damp_pos_q32); /* counts Q32 */
     /* At rest within one count the loop holds, e taken as 0 (mc_rsmc.c). */
     const bool rest = c->rest_ticks > 0u;
     const bool inside = mag64(e_raw) <= (uint64_t)MCQ_RSMC_COUNT_Q32;
     const int64_t e = (rest && inside) ? 0 : e_raw;
-    const int64_t de = c->omega_q16 - (int64_t)in->omega_ref_q8 * 256;
+    const int64_t de = c->omega_q16 - (((int64_t)in->omega_ref_q8 * 256) + c->damp_vel_q16);
     const int64_t le = mcq_mul_s64_s32_rshift(e, (int32_t)c->lambda_q20, 36);
     const int64_t s = add_sat(de, le);
     const int64_t a_cmd =
@@ -324,7 +401,7 @@ mcq_ctrl_out_t mcq_rsmc_step(mcq_rsmc_t *c, const mcq_ctrl_in_t *in)
                         -mcq_mul_s64_s32_rshift(de, (int32_t)c->lambda_q20, 20)),
                 -mcq_mul_s64_s32_rshift(s, (int32_t)c->k_q20, 20));
     /* Friction feed-forward toward omega* - lambda e: r = w/(|w| + eps). */
-    const int64_t w = add_sat((int64_t)in->omega_ref_q8 * 256, -le);
+    const int64_t w = add_sat(((int64_t)in->omega_ref_q8 * 256) + c->damp_vel_q16, -le);
     const uint64_t wm = mag64(w);
     /* A wider eps at rest on coarse encoders (mc_rsmc.c). */
     const uint32_t rm =
@@ -341,6 +418,7 @@ mcq_ctrl_out_t mcq_rsmc_step(mcq_rsmc_t *c, const mcq_ctrl_in_t *in)
     const int64_t kjj_q48 = mcq_mul_s64_s64_rshift(c->kj_q48, c->jr_q40, 40);
     const int64_t u_j = mcq_mul_s64_s64_rshift(kjj_q48, add_sat(a_cmd, -c->d_q16), 32);
     const int64_t u_v = mcq_mul_s64_s64_rshift(kvc_q48, c->omega_q16, 32);
+    c->damp_num_q32 = -u_v; /* completed below with the applied voltage */
     /* Standstill integral (mc_rsmc.c): reference at rest, |e| beyond a
      * count; restarts on a sign change of e, leaks within a count. f^ Q32
      * < 2^39 (fr <= 3.3, xi/k <= 100 V), so the step and cap fit. */
@@ -439,6 +517,8 @@ mcq_ctrl_out_t mcq_rsmc_step(mcq_rsmc_t *c, const mcq_ctrl_in_t *in)
     const int64_t aw = mcq_mul_s64_s64_rshift(ac_q32, c->omega_q16, 32);
     const int64_t acc = add_sat(
         mcq_mul_s64_s64_rshift(add_sat(bu, -aw), inv_q56, inv_sh), c->d_q16);
+    c->damp_num_q32 += ub;
+    mcq_rsmc_damp(c, kjj_q48, acc, in);
     res = add_sat(res, mcq_mul_s64_s64_rshift(c->omega_q16, MCQ_RSMC_T_Q60, 44));
     c->res_q32 = add_sat(res, mcq_mul_s64_s64_rshift(acc, MCQ_RSMC_HALF_T2_Q70, 54));
     c->theta_prev_counts = in->theta_meas_counts;

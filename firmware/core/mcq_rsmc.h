@@ -123,6 +123,20 @@ typedef struct {
     int64_t guard_score_q30;
     uint32_t guard_trips;
     uint32_t rest_ticks;    /* ticks with the reference at rest, saturating at 100 */
+    /* Load-mode damping (mcq_rsmc.c, mcq_rsmc_damp; mc_rsmc.c's): fixed
+     * after init ... */
+    int64_t kjm_q48;        /* the actuator's own inertia J_ref n/k, V per count/s^2, Q48 */
+    int64_t damp_g_q16;     /* the yield gain, counts/s per V, Q16 */
+    int64_t damp_max_q32;   /* the offset's bound, counts Q32 */
+    int64_t damp_wfull_q8;  /* the peak reference speed of a whole gain, counts/s Q8 */
+    int64_t damp_winv_q56;  /* 2^56 / damp_wfull_q8 */
+    /* ... and state, kept here (not in the step's frame: the Cortex-M0
+     * tick stack has no margin). */
+    int64_t damp_num_q32;   /* this tick's observer drive u - c^ w^ - f^ sig, V Q32 */
+    int64_t damp_tau_q32;   /* unexpected gear torque, low-passed, V Q32 */
+    int64_t damp_pos_q32;   /* the motor reference's offset, counts Q32 */
+    int64_t damp_vel_q16;   /* its rate, counts/s Q16 */
+    int64_t damp_wpk_q8;    /* the peak reference speed of this move, counts/s Q8 */
     bool primed;
 } mcq_rsmc_t;
 

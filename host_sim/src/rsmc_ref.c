@@ -42,6 +42,7 @@ void rsmc_ref_init(rsmc_ref_t *m, const mcq_config_t *q)
     m->tmax = q->rob_tau_max_us * 1e-6;
     m->ulim = q->u_limit_mv * 1e-3;
     m->count = 2.0 * 3.14159265358979 / q->enc_counts_per_rev;
+    m->mm = q->rob_j_ref_nkgm2 * 1e-9 * n / k;
 }
 
 static double clampd(double x, double lo, double hi)
@@ -72,13 +73,13 @@ double rsmc_ref_step(rsmc_ref_t *m, double theta, double th_ref, double w_ref, d
     res += t * (slow ? m->l1r : m->l1) * ez;
     m->om += t * (slow ? m->l2r : m->l2) * ez;
     m->d += t * (slow ? m->l3r : m->l3) * ez;
-    const double e_raw = (theta - th_ref) + res;
+    const double e_raw = (theta - (th_ref + m->dpos)) + res; /* reference moved by the damping */
     const int inside = fabs(e_raw) <= m->count;
     const double e = (rest && inside) ? 0.0 : e_raw; /* at rest within a count: hold */
-    const double de = m->om - w_ref;
+    const double de = m->om - (w_ref + m->dvel);
     const double s = de + m->lambda * e;
     const double a_cmd = a_ref - m->lambda * de - m->kk * s;
-    const double w = w_ref - m->lambda * e;
+    const double w = (w_ref + m->dvel) - m->lambda * e;
     const double sig = w / (fabs(w) + (rest ? m->eps_rest : m->eps));
     if (rest) { /* standstill integral, as mc_rsmc.c */
         if (e_raw * m->hold > 0.0) {
@@ -121,7 +122,21 @@ double rsmc_ref_step(rsmc_ref_t *m, double theta, double th_ref, double w_ref, d
         }
     }
     m->phase = m->phase >= 2 ? 0 : m->phase + 1;
-    const double acc = (u - m->hold - ch * m->om - fh * sig) / mh + m->d;
+    const double num = u - m->hold - ch * m->om - fh * sig;
+    const double acc = num / mh + m->d;
+    { /* load-mode damping, as mc_rsmc.c's mc_rsmc_damp */
+        m->dwpk = rest ? 0.0 : fmax(m->dwpk, fabs(w_ref));
+        const double ramp = clampd((m->jr / m->jref - 2.0) / 2.0, 0.0, 1.0) * fmin(m->dwpk, 1.0);
+        const double ml = mh > m->mm ? mh - m->mm : 0.0;
+        m->dtau += 0.1 * ((num - m->mm * acc - ml * a_ref) - m->dtau);
+        m->dvel = -(rest ? 0.0 : 0.1 * ramp) * m->dtau - (rest ? 30.0 : 3.0) * m->dpos;
+        const double pos = m->dpos + t * m->dvel;
+        if (fabs(pos) > 0.1) {
+            m->dvel = 0.0;
+        } else {
+            m->dpos = pos;
+        }
+    }
     m->res = res + t * m->om + 0.5 * t * t * acc;
     m->prev = theta;
     m->om += t * acc;
