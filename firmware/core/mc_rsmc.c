@@ -68,6 +68,16 @@
 #define MC_RSMC_DAMP_J_SPAN 2.0f
 #define MC_RSMC_DAMP_W_FULL_RAD_S 1.0f
 #define MC_RSMC_DAMP_MAX_RAD 0.1f
+/* The inertia the ramp sees is at least this share of the move's peak J^:
+ * on a compliant heavy load J^ climbs early in a move, then the ringing
+ * load's voltage reversals trip the gain guard and the mode no longer
+ * correlates with the motor's acceleration, so J^ falls to a fraction of
+ * the real inertia (Monte Carlo, realistic plant: 412 of 1,030 heavy runs
+ * tripped the guard, 26 on the ideal plant) and the damping let go exactly
+ * where it was needed. 0.7 stays below one halving, so a light plant's
+ * breakaway burst (J^ briefly above 2 J_ref, then halved) does not hold it
+ * on; 0.8 lost a range-grid run at 16,384 counts/rev (docs §8). */
+#define MC_RSMC_DAMP_J_PEAK 0.7f
 
 mc_status_t mc_rsmc_init(mc_rsmc_t *c, const mc_config_t *cfg)
 {
@@ -140,6 +150,7 @@ void mc_rsmc_reset(mc_rsmc_t *c)
     c->damp_pos_rad = 0.0f;
     c->damp_vel_rad_s = 0.0f;
     c->damp_wpk_rad_s = 0.0f;
+    c->damp_jpk = 0.0f;
     c->primed = 0;
 }
 
@@ -171,7 +182,8 @@ static float adapt_ratio(float x, float g_t, float r, float q, float base, float
  * through the load's inertia and grows. It moves the motor's reference by
  * delta, delta' = -g tau - leak delta: the motor yields to the spring
  * like a damper (zeta ~ g K/(2 w_a) for a stiff position loop). The gain
- * ramps in with J^ and with the move's peak reference speed (below it a
+ * ramps in with J^ (at least 0.7 of its peak in this move, see
+ * MC_RSMC_DAMP_J_PEAK) and with the move's peak reference speed (below it a
  * friction error, which also shows in tau, would make the move lag more
  * than its small excitation of the load mode is worth). Only while the
  * reference moves: at rest friction holds the motor and the torque is not
@@ -180,7 +192,10 @@ static float adapt_ratio(float x, float g_t, float r, float q, float base, float
 static void mc_rsmc_damp(mc_rsmc_t *c, float num_v, float m_hat, float acc_rad_s2,
                          const mc_ctrl_in_t *in, bool rest)
 {
-    const float jx = c->jr * c->ja_over_jref;
+    const float jn = c->jr * c->ja_over_jref;
+    c->damp_jpk = rest ? jn : ((jn > c->damp_jpk) ? jn : c->damp_jpk);
+    const float jh = MC_RSMC_DAMP_J_PEAK * c->damp_jpk;
+    const float jx = (jh > jn) ? jh : jn;
     const float wa = fabsf(in->omega_ref_rad_s);
     c->damp_wpk_rad_s = rest ? 0.0f : ((wa > c->damp_wpk_rad_s) ? wa : c->damp_wpk_rad_s);
     const float ramp = clampf((jx - MC_RSMC_DAMP_J_LO) / MC_RSMC_DAMP_J_SPAN, 0.0f, 1.0f) *

@@ -118,6 +118,7 @@ typedef struct {
     /* ... and state. */
     float damp_tau_v;       /* unexpected gear torque, low-passed */
     float damp_wpk_rad_s;   /* the peak reference speed of this move */
+    float damp_jpk;         /* the peak J^/J_ref of this move */
     float damp_pos_rad;     /* the motor reference's offset delta */
     float damp_vel_rad_s;   /* its rate */
     int primed;

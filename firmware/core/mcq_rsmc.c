@@ -41,6 +41,7 @@
 #define MCQ_RSMC_DAMP_J_INV_Q30 536870912  /* 2^30 / 2 */
 #define MCQ_RSMC_DAMP_LEAK_1_S 3
 #define MCQ_RSMC_DAMP_LEAK_REST_1_S 30
+#define MCQ_RSMC_DAMP_J_PEAK_Q30 751619277 /* round(0.7 2^30): the share of the move's peak J^ */
 
 /* X n / k per count, Q48, for X = J_a (1e-9 kg m^2) or v (1e-9 N m s):
  * X_n n_m 2 pi 2^48 / (k_u cpr 1e6), in two exactly rounded steps (the
@@ -223,6 +224,7 @@ void mcq_rsmc_reset(mcq_rsmc_t *c)
     c->damp_pos_q32 = 0;
     c->damp_vel_q16 = 0;
     c->damp_wpk_q8 = 0;
+    c->damp_jpk_q40 = 0;
     c->primed = false;
 }
 
@@ -301,7 +303,12 @@ static void mcq_rsmc_damp(mcq_rsmc_t *c, int64_t kjj_q48, int64_t acc_q16, const
     c->damp_wpk_q8 = rest ? 0 : ((wa > c->damp_wpk_q8) ? wa : c->damp_wpk_q8);
     const int64_t wc = (c->damp_wpk_q8 < c->damp_wfull_q8) ? c->damp_wpk_q8 : c->damp_wfull_q8;
     const int64_t wr_q30 = mcq_mul_s64_s64_rshift(wc, c->damp_winv_q56, 26);
-    const int64_t jx_q40 = mcq_mul_s64_s64_rshift(c->jr_q40, c->ja_over_jref_q32, 32);
+    /* J^/J_ref, at least 0.7 of its peak in this move (mc_rsmc.c,
+     * MC_RSMC_DAMP_J_PEAK); 0.7 Q30 times the peak is exact and below it. */
+    const int64_t jn_q40 = mcq_mul_s64_s64_rshift(c->jr_q40, c->ja_over_jref_q32, 32);
+    c->damp_jpk_q40 = rest ? jn_q40 : ((jn_q40 > c->damp_jpk_q40) ? jn_q40 : c->damp_jpk_q40);
+    const int64_t jh_q40 = mcq_mul_s64_s32_rshift(c->damp_jpk_q40, MCQ_RSMC_DAMP_J_PEAK_Q30, 30);
+    const int64_t jx_q40 = (jh_q40 > jn_q40) ? jh_q40 : jn_q40;
     const int64_t x_q30 = mcq_rshift_round_s64(jx_q40 - MCQ_RSMC_DAMP_J_LO_Q40, 10);
     const int64_t rj_q30 =
         clamp64(mcq_mul_s64_s32_rshift(x_q30, MCQ_RSMC_DAMP_J_INV_Q30, 30), 0, MCQ_ONE_Q30);

@@ -137,6 +137,7 @@ typedef struct {
     int64_t damp_pos_q32;   /* the motor reference's offset, counts Q32 */
     int64_t damp_vel_q16;   /* its rate, counts/s Q16 */
     int64_t damp_wpk_q8;    /* the peak reference speed of this move, counts/s Q8 */
+    int64_t damp_jpk_q40;   /* the peak J^/J_ref of this move, Q40 */
     bool primed;
 } mcq_rsmc_t;
 

@@ -126,7 +126,9 @@ double rsmc_ref_step(rsmc_ref_t *m, double theta, double th_ref, double w_ref, d
     const double acc = num / mh + m->d;
     { /* load-mode damping, as mc_rsmc.c's mc_rsmc_damp */
         m->dwpk = rest ? 0.0 : fmax(m->dwpk, fabs(w_ref));
-        const double ramp = clampd((m->jr / m->jref - 2.0) / 2.0, 0.0, 1.0) * fmin(m->dwpk, 1.0);
+        const double jn = m->jr / m->jref;
+        m->djpk = rest ? jn : fmax(m->djpk, jn);
+        const double ramp = clampd((fmax(jn, 0.7 * m->djpk) - 2.0) / 2.0, 0.0, 1.0) * fmin(m->dwpk, 1.0);
         const double ml = mh > m->mm ? mh - m->mm : 0.0;
         m->dtau += 0.1 * ((num - m->mm * acc - ml * a_ref) - m->dtau);
         m->dvel = -(rest ? 0.0 : 0.1 * ramp) * m->dtau - (rest ? 30.0 : 3.0) * m->dpos;
