@@ -9,7 +9,14 @@ list(TRANSFORM STM32F4_PORT_SOURCES PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/)
 set(STM32F4_PORT_SOURCES ${STM32F4_PORT_SOURCES} PARENT_SCOPE)
 add_library(hal_port STATIC ${STM32F4_PORT_SOURCES} vectors_stm32f446.c)
 # Cold: the parameter store runs on SAVE and at boot only (firmware/CMakeLists.txt).
-set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/flash_store.c PROPERTIES COMPILE_OPTIONS "-Os")
+# hal_stm32f4.c is mostly cold too (clock tree, pin and peripheral set-up,
+# the boot report's text: 2.3 KB of its 4.3 KB at -O2); its tick-path
+# functions are single register accesses and the TIM6 wrapper, where -Os
+# changes little. -Os there saves 1.2 KB of the 32 KiB image (the robust
+# mode's load-mode damping needs ~0.5 KB).
+set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/flash_store.c
+                            ${CMAKE_CURRENT_SOURCE_DIR}/hal_stm32f4.c
+                            PROPERTIES COMPILE_OPTIONS "-Os")
 target_include_directories(hal_port PUBLIC . PRIVATE ${PROJECT_SOURCE_DIR}/hal/cortex_m)
 # hal_boot_frame: the boot frame of the boot report (hal/ includes nothing
 # from firmware/can: tests/arrows).
