@@ -17,7 +17,7 @@
  *     u = kj_a jr (a_cmd - d^) + cr kv omega^ + fr kx r
  * The observer model needs b^ = b_a/jr, a^ = cr a_a/jr:
  *     acc = (1/jr) (b_a (u - fr kx r) - cr a_a omega^) + d^
- * with one bounded-cost division per tick for 1/jr (mcq_div_q30).
+ * with one bounded-cost division (mcq_div_q30) for 1/jr when jr changes.
  *
  * Formats (quantity, unit, Q, storage):
  *   res       theta^ - theta_meas, counts Q32, int64 (saturating)
@@ -28,9 +28,9 @@
  *   s, w      counts/s Q16, int64
  *   jr        J^/J_a Q40, int64, kept in [1/50, 50] (2^40/50 .. 50 2^40)
  *   cr, fr    c^/c_a, f^/f_a Q40, int64, kept in [0.3, 3.3]
- *   1/jr      normalised mantissa in (1/2, 1], Q56, and a shift: a 30-bit
- *             mcq_div_q30 quotient refined by one Newton step (relative
- *             error ~2^-55), see mcq_rsmc_step
+ *   1/jr      Q56, int64: a 30-bit mcq_div_q30 quotient of the normalised
+ *             jr refined by one Newton step (relative error ~2^-55 at jr
+ *             <= 1, 2^-51 at jr = 50), see mcq_rsmc_derive_inv
  *   lambda, K 1/s Q20, uint32
  *   l1 T      3 wo T, Q30; l2 T = 3 wo^2 T, 1/s Q20; l3 T = wo^3 T, 1/s^2 Q12
  *   kj_a      J_a n/(k c), V per count/s^2, Q48, int64 (times jr: Q48)
@@ -63,10 +63,13 @@
  * per estimator step, mcq_div_q30's 2^-29 relative error plus 2^-41:
  * measured 1.4e-6 relative over 3 s (test_mcq_rsmc), far below the float
  * path's (float32 theta, 24-bit ratios).
- * Cost: four bounded mcq_div_q30 per tick while moving (1/jr, r, the
- * output filter's alpha, and one estimate's normalisation: the three
- * estimates step in turn, one per tick, with 3x gain), three at
- * standstill; no division helper.
+ * Cost: the quantities that depend on one ratio only (1/jr, kj_a jr and
+ * the filter's alpha; kv cr and a_a cr; f^ and its square) are kept in the
+ * instance and formed when their ratio changed, the same integers as
+ * forming them every tick. mcq_div_q30 per tick: r always; while moving
+ * one estimate's normalisation (the three estimates step in turn, one per
+ * tick, with 3x gain), and after a J^ step 1/jr (at the end of that tick)
+ * and alpha (at the top of the next). No division helper.
  */
 #ifndef MCQ_RSMC_H
 #define MCQ_RSMC_H
@@ -139,6 +142,22 @@ typedef struct {
     int64_t damp_wpk_q8;    /* the peak reference speed of this move, counts/s Q8 */
     int64_t damp_jpk_q40;   /* the peak J^/J_ref of this move, Q40 */
     bool primed;
+    /* Derived from one ratio each, formed only when that ratio changed
+     * (mcq_rsmc_derive_inv/_j/_c/_f in mcq_rsmc.c): the same integers as
+     * forming them every tick. *_done_q40 is the ratio they belong to;
+     * jr_done and cr_done are 0 (no ratio is 0) after reset. */
+    int64_t jr_inv_done_q40; /* 1/jr: formed at the end of the step that
+                              * changed jr, and by reset */
+    int64_t inv_jr_q56;     /* 1/jr, Q56 (in [1/50, 50]) */
+    int64_t jr_done_q40;
+    uint32_t alpha_q30;     /* output filter T/(T + tau(J^)) */
+    int64_t kjj_q48;        /* kj_a jr */
+    int64_t cr_done_q40;
+    int64_t kvc_q48;        /* kv cr */
+    int64_t ac_q32;         /* a_a cr */
+    int64_t fr_done_q40;    /* formed at the end of the step that changed fr */
+    int64_t kxf_q24;        /* fr kx, V Q24 */
+    int64_t sq_f_q32;       /* (fr kx)^2 clamped, V^2 Q32: the estimator's q3^2 */
 } mcq_rsmc_t;
 
 /* Derive the gains in integers (mcq_muldiv_u64, configuration time only).
