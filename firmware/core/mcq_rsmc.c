@@ -228,6 +228,10 @@ void mcq_rsmc_reset(mcq_rsmc_t *c)
     c->damp_vel_q16 = 0;
     c->damp_wpk_q8 = 0;
     c->damp_jpk_q40 = 0;
+    c->damp_acc_q16 = 0;
+    c->damp_wref_q8 = 0;
+    c->damp_aref_q4 = 0;
+    c->damp_due = false;
     c->primed = false;
     /* No ratio is 0: the first step derives the gains of jr and cr; those
      * the step derives at its end (1/jr, fr's) are formed here. */
@@ -381,10 +385,18 @@ __attribute__((always_inline)) static inline void mcq_rsmc_derive_f(mcq_rsmc_t *
  * overflow). jx = J^/J_ref in Q40 (as the output filter's); the speed
  * ramp min(peak, 1 rad/s) 2^56/(1 rad/s) >> 26 is Q30 and <= 2^30,
  * without a division. */
-static void mcq_rsmc_damp(mcq_rsmc_t *c, int64_t kjj_q48, int64_t acc_q16, const mcq_ctrl_in_t *in)
+/* It runs at the top of the next step on what the tail of this one kept
+ * (the drive num, the predicted acceleration, the reference's speed and
+ * acceleration; kjj_q48 and rest_ticks not yet updated there), where only
+ * c and in are live: inlined at the tail it grew the step's frame by 16 B
+ * (Cortex-M0 tick stack 460 of 448 B). Its offset is used from that next
+ * step on, as in mc_rsmc.c. */
+__attribute__((always_inline)) static inline void mcq_rsmc_damp(mcq_rsmc_t *c)
 {
     const bool rest = c->rest_ticks > 0u;
-    const int64_t wa = (in->omega_ref_q8 < 0) ? -(int64_t)in->omega_ref_q8 : in->omega_ref_q8;
+    const int64_t kjj_q48 = c->kjj_q48;
+    const int64_t acc_q16 = c->damp_acc_q16;
+    const int64_t wa = (c->damp_wref_q8 < 0) ? -(int64_t)c->damp_wref_q8 : c->damp_wref_q8;
     c->damp_wpk_q8 = rest ? 0 : ((wa > c->damp_wpk_q8) ? wa : c->damp_wpk_q8);
     const int64_t wc = (c->damp_wpk_q8 < c->damp_wfull_q8) ? c->damp_wpk_q8 : c->damp_wfull_q8;
     const int64_t wr_q30 = mcq_mul_s64_s64_rshift(wc, c->damp_winv_q56, 26);
@@ -401,7 +413,7 @@ static void mcq_rsmc_damp(mcq_rsmc_t *c, int64_t kjj_q48, int64_t acc_q16, const
     const int64_t ml_q48 = (kjj_q48 > c->kjm_q48) ? (kjj_q48 - c->kjm_q48) : 0;
     const int64_t em = MCQ_RSMC_EST_MAX_Q32;
     const int64_t tau = clamp64((c->damp_num_q32 - mcq_mul_s64_s64_rshift(c->kjm_q48, acc_q16, 32)) -
-                                    mcq_mul_s64_s32_rshift(ml_q48, in->alpha_ref_q4, 20),
+                                    mcq_mul_s64_s32_rshift(ml_q48, c->damp_aref_q4, 20),
                                 -em, em);
     c->damp_tau_q32 += mcq_mul_s64_s32_rshift(tau - c->damp_tau_q32, MCQ_RSMC_DAMP_ALPHA_Q30, 30);
     const int64_t g_q16 =
@@ -424,6 +436,11 @@ mcq_ctrl_out_t mcq_rsmc_step(mcq_rsmc_t *c, const mcq_ctrl_in_t *in)
         c->res_q32 = 0;
         c->theta_prev_counts = in->theta_meas_counts;
         c->primed = true;
+    }
+    /* The load-mode damping of the last step (mcq_rsmc_damp), before its
+     * J^ gains are re-derived. */
+    if (c->damp_due) {
+        mcq_rsmc_damp(c);
     }
     /* The law's gains of the ratios the last step changed (the guard's
      * halving of J^ included), before anything reads them (1/jr and fr's
@@ -590,8 +607,12 @@ mcq_ctrl_out_t mcq_rsmc_step(mcq_rsmc_t *c, const mcq_ctrl_in_t *in)
     const int64_t aw = mcq_mul_s64_s64_rshift(c->ac_q32, c->omega_q16, 32);
     const int64_t acc = add_sat(
         mcq_mul_s64_s64_rshift(add_sat(bu, -aw), c->inv_jr_q56, 56), c->d_q16);
+    /* For the load-mode damping at the top of the next step. */
     c->damp_num_q32 += ub;
-    mcq_rsmc_damp(c, c->kjj_q48, acc, in);
+    c->damp_acc_q16 = acc;
+    c->damp_wref_q8 = in->omega_ref_q8;
+    c->damp_aref_q4 = in->alpha_ref_q4;
+    c->damp_due = true;
     res = add_sat(res, mcq_mul_s64_s64_rshift(c->omega_q16, MCQ_RSMC_T_Q60, 44));
     c->res_q32 = add_sat(res, mcq_mul_s64_s64_rshift(acc, MCQ_RSMC_HALF_T2_Q70, 54));
     c->theta_prev_counts = in->theta_meas_counts;

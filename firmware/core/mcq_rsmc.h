@@ -141,6 +141,10 @@ typedef struct {
     int64_t damp_vel_q16;   /* its rate, counts/s Q16 */
     int64_t damp_wpk_q8;    /* the peak reference speed of this move, counts/s Q8 */
     int64_t damp_jpk_q40;   /* the peak J^/J_ref of this move, Q40 */
+    int64_t damp_acc_q16;   /* the last step's predicted acceleration, counts/s^2 Q16 */
+    int32_t damp_wref_q8;   /* the last step's reference speed, counts/s Q8 */
+    int32_t damp_aref_q4;   /* the last step's reference acceleration, counts/s^2 Q4 */
+    bool damp_due;          /* the damping of the last step is still to run */
     bool primed;
     /* Derived from one ratio each, formed only when that ratio changed
      * (mcq_rsmc_derive_inv/_j/_c/_f in mcq_rsmc.c): the same integers as
