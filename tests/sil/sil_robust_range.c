@@ -88,11 +88,15 @@ typedef struct {
  * standstill integral's cap of 1.5 f^ and the wider rest smoothing at
  * 360,000 counts/rev: 3.05 and 2.96 counts here, 16 counts of hunting on
  * other seeds. The E% and chatter bounds carry ~5-10 % margin for the
- * fixed path and the seeds. */
+ * fixed path and the seeds. The load-mode damping (issue 11, realistic
+ * plant: 80-84 -> 87-90 % of Monte Carlo runs settled) costs two rigid
+ * 20 J (xi 1.5, v 1.5, k 0.8) runs at 90,000 counts/rev, multi and sine
+ * 1 rad: E% 1.30-1.32 against the 1.0 goal (met without it), and
+ * lifts that grid's worst chatter 0.59 -> 0.665 V: 116 -> 114 runs. */
 #define RANGE_FINAL_MAX_COUNTS 2.0
 static const bound_t bounds[] = {
     {16384u, 115u, 20.0, RANGE_FINAL_MAX_COUNTS, 0.66},
-    {90000u, 115u, 15.0, RANGE_FINAL_MAX_COUNTS, 0.66},
+    {90000u, 114u, 15.0, RANGE_FINAL_MAX_COUNTS, 0.70},
     {360000u, 117u, 12.0, RANGE_FINAL_MAX_COUNTS, 0.64},
 };
 
