@@ -418,7 +418,8 @@ __attribute__((always_inline)) static inline void mcq_rsmc_damp(mcq_rsmc_t *c)
     c->damp_tau_q32 += mcq_mul_s64_s32_rshift(tau - c->damp_tau_q32, MCQ_RSMC_DAMP_ALPHA_Q30, 30);
     const int64_t g_q16 =
         rest ? 0 : mcq_mul_s64_s32_rshift(c->damp_g_q16, (int32_t)ramp_q30, 30);
-    const int32_t leak = rest ? MCQ_RSMC_DAMP_LEAK_REST_1_S : MCQ_RSMC_DAMP_LEAK_1_S;
+    const int32_t leak =
+        rest ? (int32_t)MCQ_RSMC_DAMP_LEAK_REST_1_S : (int32_t)MCQ_RSMC_DAMP_LEAK_1_S;
     c->damp_vel_q16 = -mcq_mul_s64_s64_rshift(g_q16, c->damp_tau_q32, 32) -
                       mcq_mul_s64_s32_rshift(c->damp_pos_q32, leak, 16);
     const int64_t pos =
