@@ -39,7 +39,8 @@
 /* Standstill integral (reference at rest, |e| beyond one count): a push
  * toward the target of HOLD_RATE f^ per second times (|e| - 1 count),
  * at most 1 (noise that just crosses the count adds little; at f^/2 as
- * the cap it had not mattered), clamped to HOLD_MAX f^, restarted from zero when e changes sign and leaking within a count.
+ * the cap it had not mattered), clamped to HOLD_MAX f^, restarted from
+ * zero when e changes sign and leaking within a count.
  * It is kept out of the observer's input, so while the shaft moves the
  * observer takes it as a disturbance and cancels it: it only acts on a
  * shaft that friction holds a few counts off (light loads on a fine

@@ -315,8 +315,8 @@ static int64_t sq_v2(int64_t q)
  * acceleration by eps b^ u, and d^ (which drives the adaptation) absorbs
  * it. jr = m 2^(bl-41) with m in [1, 2); x0 = 2^(bl-1)/jr_q40 in (1/2, 1]
  * by mcq_div_q30 (30 bits), then one Newton step x1 = x0 + x0 (1 - m x0)
- * in Q62 (60 bits); 1/jr = x1 2^(41-bl), kept in Q56. Formed at the end of the step that changed jr (after
- * its own prediction, which still needs the old 1/jr) and by reset: the
+ * in Q62 (60 bits); 1/jr = x1 2^(41-bl), kept in Q56. Formed at the end
+ * of the step that changed jr (after its own prediction, which still needs the old 1/jr) and by reset: the
  * law's half (mcq_rsmc_derive_j) is then formed at the top of the next
  * step, so the two divisions of a change of J^ fall on two ticks. */
 __attribute__((always_inline)) static inline void mcq_rsmc_derive_inv(mcq_rsmc_t *c)
@@ -414,9 +414,10 @@ __attribute__((always_inline)) static inline void mcq_rsmc_damp(mcq_rsmc_t *c)
     const int64_t ramp_q30 = mcq_mul_s64_s64_rshift(rj_q30, clamp64(wr_q30, 0, MCQ_ONE_Q30), 30);
     const int64_t ml_q48 = (kjj_q48 > c->kjm_q48) ? (kjj_q48 - c->kjm_q48) : 0;
     const int64_t em = MCQ_RSMC_EST_MAX_Q32;
-    const int64_t tau = clamp64((c->damp_num_q32 - mcq_mul_s64_s64_rshift(c->kjm_q48, acc_q16, 32)) -
-                                    mcq_mul_s64_s32_rshift(ml_q48, c->damp_aref_q4, 20),
-                                -em, em);
+    const int64_t tau =
+        clamp64((c->damp_num_q32 - mcq_mul_s64_s64_rshift(c->kjm_q48, acc_q16, 32)) -
+                    mcq_mul_s64_s32_rshift(ml_q48, c->damp_aref_q4, 20),
+                -em, em);
     c->damp_tau_q32 += mcq_mul_s64_s32_rshift(tau - c->damp_tau_q32, MCQ_RSMC_DAMP_ALPHA_Q30, 30);
     const int64_t g_q16 =
         rest ? 0 : mcq_mul_s64_s32_rshift(c->damp_g_q16, (int32_t)ramp_q30, 30);
@@ -516,7 +517,6 @@ mcq_ctrl_out_t mcq_rsmc_step(mcq_rsmc_t *c, const mcq_ctrl_in_t *in)
      * observer is driven with this resolution, the output rounded to Q24). */
     const int64_t u_j = mcq_mul_s64_s64_rshift(c->kjj_q48, add_sat(a_cmd, -c->d_q16), 32);
     const int64_t u_v = mcq_mul_s64_s64_rshift(c->kvc_q48, c->omega_q16, 32);
-    c->damp_num_q32 = -u_v; /* completed below with the applied voltage */
     /* Standstill integral (mc_rsmc.c): reference at rest, |e| beyond a
      * count; restarts on a sign change of e, leaks within a count. f^ Q32
      * < 2^39 (fr <= 3.3, xi/k <= 100 V), so the step and cap (1.5 f^ <
@@ -556,12 +556,12 @@ mcq_ctrl_out_t mcq_rsmc_step(mcq_rsmc_t *c, const mcq_ctrl_in_t *in)
     /* u_net = u - c^ omega^ - f^ sigma, V Q32 (saturating), low-passed as
      * acc_f: the voltage the model's input puts into acceleration, for the
      * inertia step below (mc_rsmc.c). Formed here, where u_v is still
-     * live, so that the step's frame does not grow. */
-    c->u_net_f_q32 = add_sat(
-        c->u_net_f_q32,
-        mcq_mul_s64_s32_rshift(add_sat(add_sat((c->u_filt_q32 - c->u_hold_q32) - u_x, -u_v),
-                                       -c->u_net_f_q32),
-                               MCQ_RSMC_ACC_ALPHA_Q30, 30));
+     * live, so that the step's frame does not grow; kept unfiltered in
+     * damp_num_q32 for the load-mode damping at the top of the next step. */
+    c->damp_num_q32 = add_sat((c->u_filt_q32 - c->u_hold_q32) - u_x, -u_v);
+    c->u_net_f_q32 =
+        add_sat(c->u_net_f_q32, mcq_mul_s64_s32_rshift(add_sat(c->damp_num_q32, -c->u_net_f_q32),
+                                                       MCQ_RSMC_ACC_ALPHA_Q30, 30));
     mcq_ctrl_out_t out;
     out.u_q24 = (int32_t)mcq_rshift_round_s64(c->u_filt_q32, 8);
     out.s_q16 = s;
@@ -645,7 +645,6 @@ mcq_ctrl_out_t mcq_rsmc_step(mcq_rsmc_t *c, const mcq_ctrl_in_t *in)
     const int64_t acc = add_sat(
         mcq_mul_s64_s64_rshift(add_sat(bu, -aw), c->inv_jr_q56, 56), c->d_q16);
     /* For the load-mode damping at the top of the next step. */
-    c->damp_num_q32 += ub;
     c->damp_acc_q16 = acc;
     c->damp_wref_q8 = in->omega_ref_q8;
     c->damp_aref_q4 = in->alpha_ref_q4;
