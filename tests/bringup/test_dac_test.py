@@ -4,6 +4,10 @@
 the drive must put each step's DAC code out with the amplifier off (seen
 on the bus in its HIL_DAC frames), refuse while enabled, and end at 0 V;
 and mcdrive status --boot must decode an MCU boot frame.
+Judged by what the drive put on the bus, tick by tick: the watch lasts
+until the tool has exited and the drive has run TAIL_TICKS more ticks
+(its last 0 V frame may still be queued, or not yet sent, when the tool
+exits). Wall-clock limits are hang guards only (canbus_util.HANG_S).
 Usage: test_dac_test.py BINDIR MCDRIVE"""
 import os
 import subprocess
@@ -15,6 +19,17 @@ sys.path.insert(0, os.path.join(HERE, "..", "hil"))
 sys.path.insert(0, os.path.join(HERE, "..", "..", "tools", "pylib"))
 import canbus_util  # noqa: E402
 import mcdrive_can  # noqa: E402
+
+TAIL_TICKS = 50  # drive ticks watched after the tool exits
+
+
+def hang(what, proc):
+    """A hang guard fired: stop the tool and fail saying what never happened."""
+    if proc.poll() is None:
+        proc.kill()
+    out, err = proc.communicate(timeout=canbus_util.HANG_S)
+    raise AssertionError("%s within %.0f s (hang guard); tool output: %s%s" % (
+        what, canbus_util.HANG_S, out, err))
 
 
 def code_for(v):
@@ -34,15 +49,37 @@ def main():
         seen = []
         r = subprocess.Popen(chain.tool_cmd("dac-test", "--hold", "0.3"), stdout=subprocess.PIPE,
                              stderr=subprocess.PIPE, text=True)
-        end = time.monotonic() + 25.0
-        while r.poll() is None and time.monotonic() < end:
-            m = bus.recv(timeout=0.05)
+        end = time.monotonic() + canbus_util.HANG_S
+        exited = False
+        tail_from = None  # the first drive tick seen once the queue was caught up after the exit
+
+        def watch(m):
             d = proto.decode(m) if m is not None else None
-            if d and d[0] == "hil_dac":
-                code, amp = int(d[1]["dac_code"]), int(d[1]["amp_on"])
-                if not seen or seen[-1] != (code, amp):
-                    seen.append((code, amp))
-        out, err = r.communicate(timeout=10)
+            if not d or d[0] != "hil_dac":
+                return None
+            code, amp = int(d[1]["dac_code"]), int(d[1]["amp_on"])
+            if not seen or seen[-1] != (code, amp):
+                seen.append((code, amp))
+            return int(d[1]["tick"])
+
+        while True:
+            if time.monotonic() > end:
+                hang("dac-test did not finish (or the drive stopped ticking)", r)
+            if not exited and r.poll() is not None:
+                exited = True
+                while True:  # what queued up while the tool ran
+                    m = bus.recv(timeout=0)
+                    if m is None:
+                        break
+                    watch(m)
+            tick = watch(bus.recv(timeout=0.05))
+            if tick is None or not exited:
+                continue
+            if tail_from is None:
+                tail_from = tick
+            if ((tick - tail_from) & 0xFFFFFFFF) >= TAIL_TICKS:
+                break
+        out, err = r.communicate(timeout=canbus_util.HANG_S)
         bus.shutdown()
         assert r.returncode == 0, "dac-test failed (%d): %s%s" % (r.returncode, out, err)
         assert all(amp == 0 for _, amp in seen), "amplifier on during dac-test: %s" % seen
@@ -69,11 +106,14 @@ def main():
                               stderr=subprocess.PIPE, text=True)
         boot = proto.encode("boot", fw_major=0, fw_minor=1, fw_patch=0, reset_cause=5, clk_src=1,
                             dac_ok=1, init_fail=0, param_src=2, dac_ctrl=0x268)
-        end = time.monotonic() + 20.0
-        while st.poll() is None and time.monotonic() < end:
+        # Sent until the tool exits (it waits for one after its heartbeat).
+        end = time.monotonic() + canbus_util.HANG_S
+        while st.poll() is None:
+            if time.monotonic() > end:
+                hang("status --boot did not finish", st)
             bus.send(boot)
             time.sleep(0.2)
-        out, err = st.communicate(timeout=10)
+        out, err = st.communicate(timeout=canbus_util.HANG_S)
         bus.shutdown()
         assert st.returncode == 0, (st.returncode, out, err)
         want = ("boot: firmware 0.1.0, reset iwdg, clock hsi_pll_no_hse, init none, DAC ok (0x268), "

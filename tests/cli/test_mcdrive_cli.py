@@ -7,7 +7,10 @@ limit with a non-zero exit (never a traceback).
 
 Run by CTest (labels cli, can) with MC_BIN set to the directory of host_sim
 and virtual_drive. Drive-side timing is in drive ticks (the plant paces
-them); host-side waits are only upper bounds for something to happen.
+them; Chain.wait_ticks counts them); host-side waits are only hang guards
+for something to happen, generous (HANG_S) because a loaded machine slows
+every process, and the tools get a 30 s reply timeout for the same reason
+(canbus_util.TOOL_REPLY_S; the user's 1 s default is tested on its own).
 """
 import os
 import pty
@@ -21,7 +24,7 @@ import pytest
 
 ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
 sys.path.insert(0, os.path.join(ROOT, "tests", "hil"))
-from canbus_util import Chain, free_udp_base  # noqa: E402
+from canbus_util import HANG_S, Chain, free_udp_base  # noqa: E402
 
 BIN = os.environ.get("MC_BIN", os.path.join(ROOT, "build", "host", "bin"))
 TOOL = os.path.join(ROOT, "tools", "mcdrive")
@@ -42,7 +45,7 @@ def chain():
         c.close()
 
 
-def run(args, env=None, timeout=60):
+def run(args, env=None, timeout=HANG_S):
     e = dict(os.environ)
     e.update(env or {})
     return subprocess.run([PY, TOOL] + [str(a) for a in args], capture_output=True, text=True,
@@ -58,7 +61,7 @@ def expect(r, rc, text):
         assert len(err) == 1, r.stderr  # one line
 
 
-def wait_status(c, text, limit_s=120.0):
+def wait_status(c, text, limit_s=HANG_S):
     """Poll status until text shows. What is judged is the drive's state; the
     bound only stops a hung run (generous: the drive's ticks come from the
     HIL plant, which a loaded machine slows down)."""
@@ -78,7 +81,7 @@ def accepted(c):
     return int(out.split("accepted commands ")[1].split()[0])
 
 
-def wait_streaming(c, limit_s=120.0):
+def wait_streaming(c, limit_s=HANG_S):
     """Until the drive has taken 3 more frames than before: a host is
     streaming heartbeats, so the command timeout is armed (judged by the
     drive's own counter, never by how long a loaded machine took to start
@@ -96,11 +99,11 @@ def test_readme_commands_one_at_a_time(chain, tmp_path):
     c = chain()
     expect(c.tool("status", check=False), 0, "node 1: disabled, faults: none")
     expect(c.tool("enable", check=False), 0, "enable: ok")
-    time.sleep(2.0)  # a person reads the answer: no timer to fight
+    c.wait_ticks(2000)  # a person reads the answer (4 x cmd_timeout): no timer to fight
     expect(c.tool("status", check=False), 0, "node 1: enabled, faults: none")
     expect(c.tool("move", "1.0", "--duration", "1.0", "--wait", check=False), 0,
            "move to 1 rad in 1.000 s: accepted")
-    time.sleep(2.0)
+    c.wait_ticks(2000)
     csv_path = str(tmp_path / "run.csv")
     r = c.tool("log", "--csv", csv_path, "--seconds", "3", check=False)
     expect(r, 0, "samples written to")
@@ -131,7 +134,7 @@ def test_streaming_host_that_dies_stops_the_motor(chain):
         wait_streaming(c)  # heartbeats flow: the timeout is armed
         expect(c.tool("status", check=False), 0, "node 1: enabled, faults: none")
         ka.send_signal(signal.SIGKILL)
-        ka.wait(timeout=10)
+        ka.wait(timeout=HANG_S)
         wait_status(c, "faults: command_timeout")
     finally:
         if ka.poll() is None:
@@ -140,7 +143,7 @@ def test_streaming_host_that_dies_stops_the_motor(chain):
     # Cleared and enabled again by hand, the drive is not armed any more.
     c.tool("clear")
     c.tool("enable")
-    time.sleep(1.5)
+    c.wait_ticks(1500)  # three command timeouts of drive time
     expect(c.tool("status", check=False), 0, "node 1: enabled, faults: none")
 
 
@@ -156,7 +159,7 @@ class Pty:
     def type(self, text):
         os.write(self.fd, text.encode())
 
-    def expect(self, text, limit_s=20.0):
+    def expect(self, text, limit_s=HANG_S):
         end = time.monotonic() + limit_s
         while text.encode() not in self.buf:
             left = end - time.monotonic()
@@ -187,7 +190,7 @@ class Pty:
             pass
         os.close(self.fd)
 
-    def wait(self, limit_s=20.0):
+    def wait(self, limit_s=HANG_S):
         end = time.monotonic() + limit_s
         while time.monotonic() < end:
             pid, st = os.waitpid(self.pid, os.WNOHANG)
@@ -207,13 +210,13 @@ def test_shell_typed_on_a_terminal(chain, tmp_path):
     c = chain()
     hist = str(tmp_path / "history")
     env = dict(os.environ, MCDRIVE_HISTORY=hist, TERM="dumb")
-    sh = Pty([PY, TOOL, "--can", c.iface, "shell"], env)
+    sh = Pty([PY, TOOL] + c.tool_opts() + ["shell"], env)
     try:
         sh.expect("mcdrive[1]> ")
         sh.type("enable\r")
         sh.expect("enable: ok")
         sh.expect("mcdrive[1]> ")
-        time.sleep(1.5)  # longer than cmd_timeout (500 ms): the keepalive holds it
+        c.wait_ticks(1500)  # 3 x cmd_timeout of drive time: the keepalive holds it
         sh.type("sta\t\r")  # Tab completes the command
         out = sh.expect("mcdrive[1]> ")
         assert "node 1: enabled, faults: none" in out, out
@@ -246,7 +249,7 @@ def test_shell_typed_on_a_terminal(chain, tmp_path):
 def test_shell_killed_stops_the_motor(chain, tmp_path):
     c = chain()
     env = dict(os.environ, MCDRIVE_HISTORY=str(tmp_path / "h"), TERM="dumb")
-    sh = Pty([PY, TOOL, "--can", c.iface, "shell"], env)
+    sh = Pty([PY, TOOL] + c.tool_opts() + ["shell"], env)
     try:
         sh.expect("mcdrive[1]> ")
         sh.type("enable\r")
@@ -318,9 +321,10 @@ def test_set_node_id_follows_the_new_id(chain):
     c = chain()
     expect(c.tool("set", "node_id", "2", check=False), 0,
            "node_id = 2: the drive now answers as node 2")
-    r = run(["--can", c.iface, "--node", "2", "status"])
+    opts = c.tool_opts()
+    r = run(opts + ["--node", "2", "status"])
     expect(r, 0, "node 2: disabled, faults: none")
-    expect(run(["--can", c.iface, "--node", "2", "set", "node_id", "1"]), 0,
+    expect(run(opts + ["--node", "2", "set", "node_id", "1"]), 0,
            "the drive now answers as node 1")
     expect(c.tool("status", check=False), 0, "node 1: disabled")
 

@@ -1,7 +1,11 @@
 # SPDX-License-Identifier: MIT
 """Helpers for tests that run the virtual drive and the HIL plant on a
 private loopback bus (udp:PORT). Every process started here is stopped by
-its own handle; every wait has a timeout."""
+its own handle. What a test judges is the drive's answers and its ticks
+(wait_ticks: the HIL DAC frame of every tick); the wall-clock limits here
+are hang guards only, generous because a loaded machine slows the plant,
+the drive and every python start, and each fails with a message naming
+what did not happen."""
 import os
 import random
 import socket
@@ -9,7 +13,16 @@ import subprocess
 import sys
 import time
 
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "tools",
+                                "pylib"))
+
 SLOTS = 8
+# mcdrive's reply timeout (--timeout) for the tools a test runs: a hang guard
+# (the user's default, 1 s, is for a person at a real drive; a loaded machine
+# can take longer to schedule the plant, the drive and the tool). A test of
+# the timeout itself passes its own --timeout (given later, it wins).
+TOOL_REPLY_S = float(os.environ.get("MCDRIVE_TIMEOUT", "30"))
+HANG_S = 300.0  # wall-clock hang guard of a wait judged by the drive
 
 
 def free_udp_base(tries=50):
@@ -43,34 +56,87 @@ class Chain:
         # MC_HIL_IFACE: a SocketCAN interface (tests/socketcan runs these on vcan0).
         self.iface = iface or os.environ.get("MC_HIL_IFACE") or "udp:%d" % free_udp_base()
         self.node = node
+        # --idle-exit and --max-s only clean up a drive whose test died
+        # (close() stops it); wall time, so generous.
         drive = [os.path.join(bindir, "virtual_drive"), "--can", self.iface, "--node", str(node),
-                 "--idle-exit", "5", "--max-s", str(duration + 60)]
+                 "--idle-exit", "60", "--max-s", str(4 * duration + 600)]
         if store:
             drive += ["--store", store]
         self.drive = subprocess.Popen(drive, stderr=subprocess.PIPE, text=True)
         time.sleep(0.2)
         plant = [os.path.join(bindir, "host_sim"), "hil", "--can", self.iface, "--node", str(node),
-                 "--duration", str(duration), "--json"] + list(plant_args)
+                 "--duration", str(duration), "--json", "--start-timeout", "120"] + list(plant_args)
         self.plant = subprocess.Popen(plant, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
                                       text=True)
         self.t_start = time.monotonic()
         self.plant_out = None
         self.wait_ticking()
 
-    def wait_ticking(self, limit_s=60.0):
+    def wait_ticking(self, limit_s=HANG_S):
         """Until the drive answers (its heartbeat needs plant ticks): an
-        emulated machine starts the two processes slowly. An upper bound."""
+        emulated or loaded machine starts the two processes slowly. The
+        limit is a hang guard: past it, or if either process ended, the
+        test fails here, saying so."""
         end = time.monotonic() + limit_s
-        while time.monotonic() < end and self.plant.poll() is None:
-            if self.tool("status", check=False).returncode == 0:
+        r = None
+        while time.monotonic() < end:
+            if self.plant.poll() is not None or self.drive.poll() is not None:
+                break
+            r = self.tool("status", check=False)
+            if r.returncode == 0:
                 return
             time.sleep(0.1)
+        raise AssertionError(
+            "the virtual drive on %s never answered (plant %s, drive %s, after %.0f s); "
+            "last mcdrive status: %s" % (
+                self.iface, "exited %s" % self.plant.returncode if self.plant.poll() is not None
+                else "running", "exited %s" % self.drive.returncode
+                if self.drive.poll() is not None else "running",
+                time.monotonic() - self.t_start, (r.stdout + r.stderr).strip() if r else "-"))
+
+    def listen(self):
+        """A bus on this chain's interface that sees the drive's HIL DAC
+        frames (a host tool's filters leave them out)."""
+        import mcdrive_can
+        p = mcdrive_can.Protocol(self.node)
+        flt = [{"can_id": p.can_id("hil_dac"), "can_mask": 0x7FF, "extended": False}]
+        if self.iface.startswith("udp:"):
+            return mcdrive_can.UdpLoopBus(self.iface, can_filters=flt)
+        import can
+        return can.Bus(interface="socketcan", channel=self.iface, can_filters=flt)
+
+    def wait_ticks(self, n, limit_s=HANG_S):
+        """Until the drive has run n more ticks (counted on the tick numbers
+        of its HIL DAC frames, one per tick): "a while" in drive time, which
+        a loaded machine stretches in wall time. limit_s is a hang guard."""
+        import mcdrive_can
+        p = mcdrive_can.Protocol(self.node)
+        bus = self.listen()
+        first = last = None
+        end = time.monotonic() + limit_s
+        try:
+            while time.monotonic() < end:
+                m = bus.recv(timeout=0.5)
+                d = p.decode(m) if m is not None else None
+                if not d or d[0] != "hil_dac":
+                    continue
+                last = int(d[1]["tick"])
+                if first is None:
+                    first = last
+                if ((last - first) & 0xFFFFFFFF) >= n:
+                    return last
+        finally:
+            bus.shutdown()
+        raise AssertionError("the drive did not run %d ticks within %.0f s (first %s, last %s):"
+                             " is the plant still running?" % (n, limit_s, first, last))
 
     def tool_cmd(self, *args):
-        return [sys.executable, self.tool_path, "--can", self.iface, "--node",
-                str(self.node)] + [str(a) for a in args]
+        return [sys.executable, self.tool_path] + self.tool_opts() + [str(a) for a in args]
 
-    def tool(self, *args, check=True, timeout=30):
+    def tool_opts(self):
+        return ["--can", self.iface, "--node", str(self.node), "--timeout", "%g" % TOOL_REPLY_S]
+
+    def tool(self, *args, check=True, timeout=HANG_S):
         if os.environ.get("MC_TOOL_INPROC") == "1":
             r = self._tool_inproc([str(a) for a in args])
         else:
@@ -98,7 +164,7 @@ class Chain:
             Chain._mod = importlib.util.module_from_spec(spec)
             loader.exec_module(Chain._mod)
         out, err = io.StringIO(), io.StringIO()
-        argv = ["--can", self.iface, "--node", str(self.node)] + args
+        argv = self.tool_opts() + args
         with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
             try:
                 rc = Chain._mod.main(argv)

@@ -4,7 +4,6 @@ port) with the plant running, on a private loopback CAN bus."""
 import os
 import subprocess
 import sys
-import time
 import zlib
 
 import pytest
@@ -118,7 +117,7 @@ def test_command_timeout_faults_the_drive(chain):
     c.tool("set", "cmd_timeout", 300)
     c.tool("enable")
     c.tool("keepalive", "0.3")  # a streaming host that stops
-    time.sleep(1.0)
+    c.wait_ticks(1000)  # > cmd_timeout (300 ticks) of drive time, however slow the host
     r = c.tool("status")
     assert "node 1: fault, faults: command_timeout" in r.stdout
     r = c.tool("enable", check=False)
@@ -135,10 +134,7 @@ def test_keepalive_arms_the_timeout_and_typed_commands_do_not(chain):
     assert "node 1: enabled, faults: none" in c.tool("status").stdout
     # keepalive streams: when it ends, the armed timeout fires (drive ticks).
     c.tool("keepalive", "0.5")
-    for _ in range(100):
-        if "command_timeout" in c.tool("status").stdout:
-            break
-        time.sleep(0.1)
+    c.wait_ticks(1000)  # > cmd_timeout of drive time after the stream ended
     assert "faults: command_timeout" in c.tool("status").stdout
 
 
