@@ -107,13 +107,16 @@ int main(int argc, char **argv)
         hal_can_hil_enc_encode(&f, 1u, &e);
         CHECK(mc_tp_send(&b, &f) == 0);
     }
+    /* Judged by what arrives, not by how fast: each frame may take up to
+     * 10 s (a hang guard; a loaded machine defers delivery), then none more. */
     uint32_t got = 0;
-    while (recv_wait(&a, &g, NULL, 200000) == 1) {
+    while (got < 200u && recv_wait(&a, &g, NULL, 10000000) == 1) {
         hal_can_hil_enc_t e;
         CHECK(hal_can_hil_enc_decode(&g, &e) && e.tick == got);
         got++;
     }
     CHECK(got == 200u);
+    CHECK(recv_wait(&a, &g, NULL, 200000) == 0);
     mc_tp_close(&a);
     mc_tp_close(&b);
     printf("%s: %s\n", iface, fails ? "FAILED" : "ok");

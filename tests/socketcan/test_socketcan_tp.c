@@ -199,7 +199,9 @@ static void test_burst(mc_tp_t *a, mc_tp_t *b)
     uint32_t got = 0;
     uint64_t prev_ts = 0;
     uint64_t ts = 0;
-    while (recv_wait(a, &g, &ts, 500000) == 1) {
+    /* Each frame may take up to 10 s (a hang guard: a loaded or emulated
+     * machine defers the loopback delivery), then none more may come. */
+    while (got < 200u && recv_wait(a, &g, &ts, 10000000) == 1) {
         hal_can_hil_enc_t e;
         CHECK(hal_can_hil_enc_decode(&g, &e) && e.tick == got);
         CHECK(ts >= prev_ts);
@@ -207,6 +209,7 @@ static void test_burst(mc_tp_t *a, mc_tp_t *b)
         got++;
     }
     CHECK(got == 200u);
+    CHECK(recv_wait(a, &g, &ts, 200000) == 0);
 }
 
 /* The queued interface holds frames in its qdisc: a burst fills it and the
@@ -237,10 +240,11 @@ static void test_full_tx_queue(const char *qiface)
     CHECK(enobufs == refused);
     CHECK(q.tx_fail == refused);
     uint32_t got = 0;
-    while (recv_wait(&r, &g, NULL, 3000000) == 1) {
+    while (got < sent && recv_wait(&r, &g, NULL, 10000000) == 1) { /* 10 s: a hang guard */
         got++;
     }
-    CHECK(got == sent); /* the queued ones arrive, none twice */
+    CHECK(got == sent); /* the queued ones arrive, */
+    CHECK(recv_wait(&r, &g, NULL, 500000) == 0); /* none twice */
     mc_tp_close(&q);
     mc_tp_close(&r);
 }
