@@ -40,7 +40,7 @@ def code_for(v):
 
 def main():
     bindir, tool = sys.argv[1], sys.argv[2]
-    chain = canbus_util.Chain(bindir, tool, duration=30.0)
+    chain = canbus_util.Chain(bindir, tool, duration=canbus_util.PLANT_S)
     try:
         proto = mcdrive_can.Protocol(1)
         # Unfiltered: a host tool's filters (open_bus) leave out the HIL DAC

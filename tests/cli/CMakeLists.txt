@@ -5,5 +5,5 @@
 add_test(NAME mcdrive.cli
          COMMAND /usr/bin/python3 -m pytest -q -p no:cacheprovider
                  ${CMAKE_CURRENT_SOURCE_DIR}/test_mcdrive_cli.py)
-set_tests_properties(mcdrive.cli PROPERTIES LABELS "cli;can" TIMEOUT 600
+set_tests_properties(mcdrive.cli PROPERTIES LABELS "cli;can" TIMEOUT 1800
                      ENVIRONMENT "MC_BIN=$<TARGET_FILE_DIR:host_sim>")

@@ -24,7 +24,7 @@ import pytest
 
 ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
 sys.path.insert(0, os.path.join(ROOT, "tests", "hil"))
-from canbus_util import HANG_S, Chain, free_udp_base  # noqa: E402
+from canbus_util import HANG_S, PLANT_S, Chain, free_udp_base  # noqa: E402
 
 BIN = os.environ.get("MC_BIN", os.path.join(ROOT, "build", "host", "bin"))
 TOOL = os.path.join(ROOT, "tools", "mcdrive")
@@ -36,7 +36,7 @@ def chain():
     made = []
 
     def make(**kw):
-        c = Chain(BIN, TOOL, duration=kw.pop("duration", 120.0), **kw)
+        c = Chain(BIN, TOOL, duration=kw.pop("duration", PLANT_S), **kw)
         made.append(c)
         return c
 

@@ -30,6 +30,6 @@ set(MC_FAULT_HIL /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/hil/hil_match.py
 foreach(spec IN ITEMS can_lost@0.8:100 can_late@0.8:500 can_dup@0.8:500 can_reorder@0.8:500)
     string(REGEX REPLACE "@.*" "" kind "${spec}")
     add_test(NAME fault.${kind}.hil COMMAND ${MC_FAULT_HIL} --fault ${spec})
-    set_tests_properties(fault.${kind}.hil PROPERTIES LABELS "fault;hil;can" TIMEOUT 180
+    set_tests_properties(fault.${kind}.hil PROPERTIES LABELS "fault;hil;can" TIMEOUT 900
                          SKIP_RETURN_CODE 77)
 endforeach()

@@ -23,6 +23,11 @@ SLOTS = 8
 # the timeout itself passes its own --timeout (given later, it wins).
 TOOL_REPLY_S = float(os.environ.get("MCDRIVE_TIMEOUT", "30"))
 HANG_S = 300.0  # wall-clock hang guard of a wait judged by the drive
+# Plant time a chain may run (host_sim hil --duration), an upper bound only:
+# the plant ticks on while each tool process starts, so a loaded machine
+# spends more plant time between commands (bringup.dac_test ran its 30 s out
+# beside busy loops). close() stops the plant; 4 bytes per tick are reserved.
+PLANT_S = 1800.0
 
 
 def free_udp_base(tries=50):

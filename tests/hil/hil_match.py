@@ -17,7 +17,8 @@ from canbus_util import Chain  # noqa: E402
 
 J_NOMINAL = 6.87e-5
 SIL_S = 3.0        # the SIL run: the move starts at t = 0 and lasts this long
-PLANT_MAX_S = 120.0  # the plant waits this long (plant time) for the move at most
+PLANT_MAX_S = 600.0  # the plant waits this long (plant time) for the move at most: the
+# plant ticks while each tool starts, so a loaded machine spends more of it first
 
 
 def frac(text):

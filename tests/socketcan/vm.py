@@ -266,7 +266,12 @@ def boot(vmlinuz, img, out):
     cmd = ["qemu-system-x86_64", "-machine", "q35", "-cpu", "max", "-smp", "2", "-m", "1024",
            "-accel", "tcg", "-nographic", "-no-reboot", "-nic", "none",
            "-kernel", vmlinuz, "-initrd", img,
-           "-append", "console=ttyS0 panic=-1 quiet loglevel=3 rdinit=/init"]
+           "-append", "console=ttyS0 panic=-1 quiet loglevel=3 no_timer_check rdinit=/init"]
+    # no_timer_check: the kernel's boot-time test of the IO-APIC timer counts
+    # timer interrupts (host wall time under TCG) against a delay loop (the
+    # emulated CPU's speed); beside busy loops it panicked, "IO-APIC + timer
+    # doesn't work!" (socketcan.run, two loaded cores). The emulated timer
+    # works; only that wall-clock comparison fails on a loaded host.
     # Software emulation (TCG): the /dev/kvm of this machine hangs the guest
     # at "Booting from ROM". MC_SOCKETCAN_KVM=1 tries KVM first.
     if os.environ.get("MC_SOCKETCAN_KVM") == "1" and os.access("/dev/kvm", os.R_OK | os.W_OK):

@@ -10,7 +10,7 @@ import pytest
 
 ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
 sys.path.insert(0, os.path.join(ROOT, "tests", "hil"))
-from canbus_util import Chain  # noqa: E402
+from canbus_util import PLANT_S, Chain  # noqa: E402
 
 BIN = os.environ.get("MC_BIN", os.path.join(ROOT, "build", "host", "bin"))
 TOOL = os.path.join(ROOT, "tools", "mcdrive")
@@ -22,7 +22,7 @@ def chain(tmp_path):
     chains = []
 
     def make(**kw):
-        c = Chain(BIN, TOOL, duration=kw.pop("duration", 40.0), **kw)
+        c = Chain(BIN, TOOL, duration=kw.pop("duration", PLANT_S), **kw)
         chains.append(c)
         return c
 
