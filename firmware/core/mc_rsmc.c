@@ -10,11 +10,14 @@
 
 /* Below this estimated speed the shaft counts as stuck: no estimation. */
 #define MC_RSMC_ADAPT_MIN_RAD_S 0.02f
-/* Projection bounds of the estimates (ratios to the configured model). */
+/* Projection bounds of the estimates (ratios to the configured model). The
+ * friction ratios' bounds are the design range's: v, xi +/-50 % over k
+ * +/-20 % give 0.42-1.875 (was 0.3-3.3: early in a heavy load's move f^
+ * took the inertia's share of the residual up to 3.1, docs §7). */
 #define MC_RSMC_JR_MIN 0.02f
 #define MC_RSMC_JR_MAX 50.0f
-#define MC_RSMC_FR_MIN 0.3f
-#define MC_RSMC_FR_MAX 3.3f
+#define MC_RSMC_FR_MIN 0.4f
+#define MC_RSMC_FR_MAX 1.9f
 /* Estimator shape (see mc_rsmc.h): the friction ratios adapt at this
  * fraction of the inertia rate; the inertia step is normalised by its own
  * regressor plus this fraction of the friction regressors; the observed

@@ -28,7 +28,7 @@
  *    contributes, q = [m^ a_f, c^ omega*, f^ sgn(omega*)]:
  *        x_i <- x_i (1 - clamp(g_i T r q_i/(base_i + q_i^2), +-max T))
  *    with projection onto physical bounds (jr in [1/50, 50], cr and fr in
- *    [0.3, 3.3]). a_f is the observer's own acceleration estimate,
+ *    [0.4, 1.9]). a_f is the observer's own acceleration estimate,
  *    low-passed at 51 rad/s: with it the inertia estimate also learns
  *    from a sluggish or oscillating loop (the reference acceleration of
  *    a slow move is too small to, and a lagging loop does not follow it).

@@ -11,8 +11,8 @@
 
 /* The constants of mc_rsmc.c in the fixed path's units. */
 #define MCQ_RSMC_ADAPT_MIN_URAD_S 20000u  /* 0.02 rad/s */
-#define MCQ_RSMC_FR_MIN_Q40 329853488333LL  /* round(0.3 2^40) */
-#define MCQ_RSMC_FR_MAX_Q40 3628388371661LL /* round(3.3 2^40) */
+#define MCQ_RSMC_FR_MIN_Q40 439804651110LL  /* round(0.4 2^40) */
+#define MCQ_RSMC_FR_MAX_Q40 2089072092774LL /* round(1.9 2^40) */
 #define MCQ_RSMC_EST_MAX_Q32 1099511627776LL /* 2^40: 256 V, beyond any useful term */
 #define MCQ_RSMC_JNORM_FRIC_Q30 107374182   /* round(0.1 2^30) */
 #define MCQ_RSMC_ACC_ALPHA_Q30 53687091     /* round(0.05 2^30) */
@@ -608,7 +608,7 @@ mcq_ctrl_out_t mcq_rsmc_step(mcq_rsmc_t *c, const mcq_ctrl_in_t *in)
             /* The plant's inertial voltage u_net_f beyond 3 |q1| plus
              * f^/32, by its excess over 2 |q1| + f^/32 (mc_rsmc.c). Both
              * clamped to +/-256 V (V Q32 <= 2^40) and f^/32 = kxf 2^3
-             * (V Q32, f^ <= 3.3 x 100 V), so the sums fit in 2^43; f^/32
+             * (V Q32, f^ <= 1.9 x 100 V), so the sums fit in 2^43; f^/32
              * is exact, as in the float path. Only while J^ < J_ref
              * (j_low, derived with the filter's excess). */
             const int64_t em = MCQ_RSMC_EST_MAX_Q32;

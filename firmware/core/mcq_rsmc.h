@@ -28,7 +28,7 @@
  *             to 2^30 counts); it enters as lambda e only, rounded to Q16
  *   s, w      counts/s Q16, int64
  *   jr        J^/J_a Q40, int64, kept in [1/50, 50] (2^40/50 .. 50 2^40)
- *   cr, fr    c^/c_a, f^/f_a Q40, int64, kept in [0.3, 3.3]
+ *   cr, fr    c^/c_a, f^/f_a Q40, int64, kept in [0.4, 1.9]
  *   1/jr      Q56, int64: a 30-bit mcq_div_q30 quotient of the normalised
  *             jr refined by one Newton step (relative error ~2^-55 at jr
  *             <= 1, 2^-51 at jr = 50), see mcq_rsmc_derive_inv

@@ -121,9 +121,9 @@ double rsmc_ref_step(rsmc_ref_t *m, double theta, double th_ref, double w_ref, d
             m->jr = adapt(m->jr, 3.0 * gt, r, qj, u02 + 0.1 * (q2 * q2 + q3 * q3), 3.0 * lim,
                           0.02, 50.0);
         } else if (m->phase == 1) {
-            m->cr = adapt(m->cr, 0.9 * gt, r, q2, u02 + q1 * q1 + q3 * q3, 3.0 * lim, 0.3, 3.3);
+            m->cr = adapt(m->cr, 0.9 * gt, r, q2, u02 + q1 * q1 + q3 * q3, 3.0 * lim, 0.4, 1.9);
         } else {
-            m->fr = adapt(m->fr, 0.9 * gt, r, q3, u02 + q1 * q1 + q2 * q2, 3.0 * lim, 0.3, 3.3);
+            m->fr = adapt(m->fr, 0.9 * gt, r, q3, u02 + q1 * q1 + q2 * q2, 3.0 * lim, 0.4, 1.9);
         }
     }
     m->phase = m->phase >= 2 ? 0 : m->phase + 1;
