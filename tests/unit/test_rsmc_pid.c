@@ -73,6 +73,73 @@ static void test_rsmc_gain_guard_halves_inertia(void **state)
     assert_true(r.jr <= 0.5f * j0 * 1.0001f);
 }
 
+/* Closed loop on a rigid plant of eq. (2) whose Coulomb friction is
+ * xi_scale x the model's (well outside the design range), a 1.5 s move at a
+ * steady 0.5 rad/s after a 0.2 s ramp: the friction ratio f^/f_a climbs or
+ * falls toward the plant's, and the projection holds it in the design
+ * range's bounds [0.4, 1.9] (v, xi +/-50 % over k +/-20 %). Returns the
+ * final f^/f_a; *fr_min, *fr_max get its extremes over the run. */
+static float rsmc_fr_on_friction(float xi_scale, float *fr_min, float *fr_max)
+{
+    mc_config_t c = cfg();
+    mc_rsmc_t r;
+    assert_int_equal(mc_rsmc_init(&r, &c), MC_OK);
+    const float m = (c.design_j_kg_m2 * c.gear_ratio) / c.k_nm_per_v;
+    const float cv = (c.v_nm_s * c.gear_ratio) / c.k_nm_per_v;
+    const float f = (xi_scale * c.xi_nm) / c.k_nm_per_v;
+    float th = 0.0f;
+    float om = 0.0f;
+    float u = 0.0f;
+    *fr_min = r.fr;
+    *fr_max = r.fr;
+    for (int k = 0; k < 1700; ++k) {
+        const float t = 1.0e-3f * (float)k;
+        mc_ctrl_in_t in = {0};
+        in.omega_ref_rad_s = (t < 0.2f) ? (2.5f * t) : 0.5f;
+        in.alpha_ref_rad_s2 = (t < 0.2f) ? 2.5f : 0.0f;
+        in.theta_ref_rad = (t < 0.2f) ? (1.25f * t * t) : (0.05f + (0.5f * (t - 0.2f)));
+        in.theta_meas_rad = th;
+        u = mc_rsmc_step(&r, &in).u_v;
+        *fr_min = fminf(*fr_min, r.fr);
+        *fr_max = fmaxf(*fr_max, r.fr);
+        for (int i = 0; i < 10; ++i) { /* the plant, 0.1 ms Euler steps */
+            const float drive = u - (cv * om);
+            float acc;
+            if ((fabsf(om) < 1.0e-6f) && (fabsf(drive) <= f)) {
+                acc = 0.0f; /* stuck */
+                om = 0.0f;
+            } else {
+                const float dir = (fabsf(om) >= 1.0e-6f) ? ((om > 0.0f) ? 1.0f : -1.0f)
+                                                          : ((drive > 0.0f) ? 1.0f : -1.0f);
+                acc = (drive - (f * dir)) / m;
+            }
+            th += 1.0e-4f * om;
+            om += 1.0e-4f * acc;
+        }
+    }
+    /* The loop tracked (it is not a broken run that proves nothing). */
+    assert_true(fabsf(th - (0.05f + (0.5f * 1.5f))) < 0.01f);
+    return r.fr;
+}
+
+static void test_rsmc_friction_projection(void **state)
+{
+    (void)state;
+    float lo;
+    float hi;
+    /* 3 x the model's friction: f^ rises to the upper bound, no further. */
+    const float up = rsmc_fr_on_friction(3.0f, &lo, &hi);
+    assert_true(hi <= 1.9f * 1.00001f);
+    assert_true(up >= 1.85f);
+    /* 0.2 x: f^ falls to the lower bound, no further. */
+    const float dn = rsmc_fr_on_friction(0.2f, &lo, &hi);
+    assert_true(lo >= 0.4f * 0.99999f);
+    assert_true(dn <= 0.45f);
+    /* On the model's own friction it stays near 1. */
+    const float on = rsmc_fr_on_friction(1.0f, &lo, &hi);
+    assert_true((on > 0.8f) && (on < 1.25f));
+}
+
 static void test_pid_feedforward_and_antiwindup(void **state)
 {
     (void)state;
@@ -106,6 +173,7 @@ int main(void)
         cmocka_unit_test(test_rsmc_rest_and_initial_inertia),
         cmocka_unit_test(test_rsmc_observer_tracks_velocity),
         cmocka_unit_test(test_rsmc_gain_guard_halves_inertia),
+        cmocka_unit_test(test_rsmc_friction_projection),
         cmocka_unit_test(test_pid_feedforward_and_antiwindup),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
