@@ -348,8 +348,8 @@ __attribute__((always_inline)) static inline void mcq_rsmc_derive_j(mcq_rsmc_t *
 {
     const int64_t jr = c->jr_q40;
     c->kjj_q48 = mcq_mul_s64_s64_rshift(c->kj_q48, jr, 40);
-    const int64_t excess = mcq_mul_s64_s64_rshift(jr, c->ja_over_jref_q32, 32) -
-                           MCQ_RSMC_ONE_Q40;
+    c->jn_q40 = mcq_mul_s64_s64_rshift(jr, c->ja_over_jref_q32, 32); /* J^/J_ref */
+    const int64_t excess = c->jn_q40 - MCQ_RSMC_ONE_Q40;
     const int64_t tau_q16 =
         (excess > 0) ? clamp64(mcq_mul_s64_s32_rshift(excess, c->tau_per_j_us, 24), 0,
                                c->tau_max_q16)
@@ -396,41 +396,72 @@ __attribute__((always_inline)) static inline void mcq_rsmc_derive_f(mcq_rsmc_t *
 __attribute__((always_inline)) static inline void mcq_rsmc_damp(mcq_rsmc_t *c)
 {
     const bool rest = c->rest_ticks > 0u;
+    /* J^/J_ref (Q40): kept by mcq_rsmc_derive_j unless the last step moved
+     * jr (derive_j runs after this), then formed here: the same integer. */
+    const int64_t jn_q40 = (c->jr_q40 == c->jr_done_q40)
+                               ? c->jn_q40
+                               : mcq_mul_s64_s64_rshift(c->jr_q40, c->ja_over_jref_q32, 32);
+    /* The unexpected torque, low-passed, runs in motion and at rest. Its
+     * terms are skipped only where they are exactly 0: m_L = 0 (J^ at or
+     * below the actuator's own) or theta*'' = 0. */
     const int64_t kjj_q48 = c->kjj_q48;
-    const int64_t acc_q16 = c->damp_acc_q16;
-    const int64_t wa = (c->damp_wref_q8 < 0) ? -(int64_t)c->damp_wref_q8 : c->damp_wref_q8;
-    c->damp_wpk_q8 = rest ? 0 : ((wa > c->damp_wpk_q8) ? wa : c->damp_wpk_q8);
-    const int64_t wc = (c->damp_wpk_q8 < c->damp_wfull_q8) ? c->damp_wpk_q8 : c->damp_wfull_q8;
-    const int64_t wr_q30 = mcq_mul_s64_s64_rshift(wc, c->damp_winv_q56, 26);
-    /* J^/J_ref, at least 0.7 of its peak in this move (mc_rsmc.c,
-     * MC_RSMC_DAMP_J_PEAK); 0.7 Q30 times the peak is exact and below it. */
-    const int64_t jn_q40 = mcq_mul_s64_s64_rshift(c->jr_q40, c->ja_over_jref_q32, 32);
-    c->damp_jpk_q40 = rest ? jn_q40 : ((jn_q40 > c->damp_jpk_q40) ? jn_q40 : c->damp_jpk_q40);
-    const int64_t jh_q40 = mcq_mul_s64_s32_rshift(c->damp_jpk_q40, MCQ_RSMC_DAMP_J_PEAK_Q30, 30);
-    const int64_t jx_q40 = (jh_q40 > jn_q40) ? jh_q40 : jn_q40;
-    const int64_t x_q30 = mcq_rshift_round_s64(jx_q40 - MCQ_RSMC_DAMP_J_LO_Q40, 10);
-    const int64_t rj_q30 =
-        clamp64(mcq_mul_s64_s32_rshift(x_q30, MCQ_RSMC_DAMP_J_INV_Q30, 30), 0, MCQ_ONE_Q30);
-    const int64_t ramp_q30 = mcq_mul_s64_s64_rshift(rj_q30, clamp64(wr_q30, 0, MCQ_ONE_Q30), 30);
     const int64_t ml_q48 = (kjj_q48 > c->kjm_q48) ? (kjj_q48 - c->kjm_q48) : 0;
+    const int64_t mla_q32 = ((ml_q48 == 0) || (c->damp_aref_q4 == 0))
+                                ? 0
+                                : mcq_mul_s64_s32_rshift(ml_q48, c->damp_aref_q4, 20);
     const int64_t em = MCQ_RSMC_EST_MAX_Q32;
-    const int64_t tau =
-        clamp64((c->damp_num_q32 - mcq_mul_s64_s64_rshift(c->kjm_q48, acc_q16, 32)) -
-                    mcq_mul_s64_s32_rshift(ml_q48, c->damp_aref_q4, 20),
-                -em, em);
+    const int64_t tau = clamp64(
+        (c->damp_num_q32 - mcq_mul_s64_s64_rshift(c->kjm_q48, c->damp_acc_q16, 32)) - mla_q32,
+        -em, em);
     c->damp_tau_q32 += mcq_mul_s64_s32_rshift(tau - c->damp_tau_q32, MCQ_RSMC_DAMP_ALPHA_Q30, 30);
-    const int64_t g_q16 =
-        rest ? 0 : mcq_mul_s64_s32_rshift(c->damp_g_q16, (int32_t)ramp_q30, 30);
+    int64_t g_q16 = 0;
+    if (rest) {
+        /* At rest the gain is 0 (as in mc_rsmc.c: g = 0) and only the leak
+         * acts: the ramp, the peak speed's ratio and g tau are skipped. */
+        c->damp_wpk_q8 = 0;
+        c->damp_jpk_q40 = jn_q40;
+    } else {
+        const int64_t wa = (c->damp_wref_q8 < 0) ? -(int64_t)c->damp_wref_q8 : c->damp_wref_q8;
+        c->damp_wpk_q8 = (wa > c->damp_wpk_q8) ? wa : c->damp_wpk_q8;
+        /* J^/J_ref, at least 0.7 of its peak in this move (mc_rsmc.c,
+         * MC_RSMC_DAMP_J_PEAK); 0.7 Q30 times the peak is exact and below
+         * it. */
+        c->damp_jpk_q40 = (jn_q40 > c->damp_jpk_q40) ? jn_q40 : c->damp_jpk_q40;
+        const int64_t jh_q40 =
+            mcq_mul_s64_s32_rshift(c->damp_jpk_q40, MCQ_RSMC_DAMP_J_PEAK_Q30, 30);
+        const int64_t jx_q40 = (jh_q40 > jn_q40) ? jh_q40 : jn_q40;
+        /* The J^ ramp (jx - 2)/2 in [0, 1] (Q30): 0 while jx <= 2 J_ref,
+         * the usual case, and then the gain is exactly 0. round(x/2) of
+         * the Q30 x is the former exact product by 2^29 >> 30. */
+        if (jx_q40 > MCQ_RSMC_DAMP_J_LO_Q40) {
+            const int64_t x_q30 = mcq_rshift_round_s64(jx_q40 - MCQ_RSMC_DAMP_J_LO_Q40, 10);
+            const int64_t rj_q30 = clamp64(mcq_rshift_round_s64(x_q30, 1), 0, MCQ_ONE_Q30);
+            /* The speed ramp min(peak, 1 rad/s)/(1 rad/s), Q30 in [0, 1]:
+             * wc < 2^32 (Q8 counts/s, at most cpr 2^8/(2 pi)) times
+             * 2^56/wfull (< 2^49), >> 26: a 64x32 product. */
+            const int64_t wc =
+                (c->damp_wpk_q8 < c->damp_wfull_q8) ? c->damp_wpk_q8 : c->damp_wfull_q8;
+            const int64_t wr_q30 = clamp64(
+                mcq_mul_s64_s32_rshift(c->damp_winv_q56, (int32_t)wc, 26), 0, MCQ_ONE_Q30);
+            /* Both ramps Q30 <= 2^30: a 32x32 product. */
+            const int64_t ramp_q30 =
+                mcq_mul_s32_s32_rshift((int32_t)rj_q30, (int32_t)wr_q30, 30);
+            g_q16 = mcq_mul_s64_s32_rshift(c->damp_g_q16, (int32_t)ramp_q30, 30);
+        }
+    }
     const int32_t leak =
         rest ? (int32_t)MCQ_RSMC_DAMP_LEAK_REST_1_S : (int32_t)MCQ_RSMC_DAMP_LEAK_1_S;
-    c->damp_vel_q16 = -mcq_mul_s64_s64_rshift(g_q16, c->damp_tau_q32, 32) -
-                      mcq_mul_s64_s32_rshift(c->damp_pos_q32, leak, 16);
-    const int64_t pos =
-        c->damp_pos_q32 + mcq_mul_s64_s64_rshift(c->damp_vel_q16, MCQ_RSMC_T_Q60, 44);
-    if (mag64(pos) > (uint64_t)c->damp_max_q32) {
-        c->damp_vel_q16 = 0; /* held at the bound */
-    } else {
-        c->damp_pos_q32 = pos;
+    const int64_t gt = (g_q16 == 0) ? 0 : mcq_mul_s64_s64_rshift(g_q16, c->damp_tau_q32, 32);
+    c->damp_vel_q16 = -gt - mcq_mul_s64_s32_rshift(c->damp_pos_q32, leak, 16);
+    /* A zero rate leaves the offset where it is (it is within its bound). */
+    if (c->damp_vel_q16 != 0) {
+        const int64_t pos =
+            c->damp_pos_q32 + mcq_mul_s64_s64_rshift(c->damp_vel_q16, MCQ_RSMC_T_Q60, 44);
+        if (mag64(pos) > (uint64_t)c->damp_max_q32) {
+            c->damp_vel_q16 = 0; /* held at the bound */
+        } else {
+            c->damp_pos_q32 = pos;
+        }
     }
 }
 

@@ -159,6 +159,7 @@ typedef struct {
     int64_t jr_done_q40;
     uint32_t alpha_q30;     /* output filter T/(T + tau(J^)) */
     int64_t kjj_q48;        /* kj_a jr */
+    int64_t jn_q40;         /* J^/J_ref = jr J_a/J_ref, Q40 (the filter's and the damping's) */
     int64_t cr_done_q40;
     int64_t kvc_q48;        /* kv cr */
     int64_t ac_q32;         /* a_a cr */

@@ -292,6 +292,7 @@ static void check_cached_gains(const mcq_rsmc_t *r)
     assert_true(r->kjj_q48 == mcq_mul_s64_s64_rshift(r->kj_q48, r->jr_done_q40, 40));
     assert_true(r->kvc_q48 == mcq_mul_s64_s64_rshift(r->kv_q48, r->cr_done_q40, 40));
     assert_true(r->ac_q32 == mcq_mul_s64_s64_rshift(r->a_q32, r->cr_done_q40, 40));
+    assert_true(r->jn_q40 == mcq_mul_s64_s64_rshift(r->jr_done_q40, r->ja_over_jref_q32, 32));
     const double excess = (double)r->jr_done_q40 / 0x1p40 * (double)r->ja_over_jref_q32 / 0x1p32 - 1.0;
     const double tau = fmin(fmax(excess * r->tau_per_j_us, 0.0), (double)r->tau_max_q16 / 65536.0);
     /* mcq_div_q30 (2^-29) and tau's Q16 us (d alpha/d tau ~ 1e-3 per us) */
