@@ -327,6 +327,23 @@ static inline int64_t mcq_mul_s64_s64_rshift(int64_t a, int64_t b, unsigned sh)
     return mcq_signed_sat(q, neg);
 }
 
+/* round(a * b / 2^sh), half away from zero, 1 <= sh <= 62: the same
+ * result as mcq_mul_s64_s64_rshift (both are exactly rounded and
+ * saturate to +/-(2^63 - 1)). Where a 32x32 product is one instruction
+ * (MCQ_MUL_U32_IS_SLOW 0: UMULL) it takes the 64x32 product (two UMULL)
+ * when b is within +/-(2^31 - 1), the usual case for the callers' b (a
+ * state or gain that is 64-bit for its range, not its typical value),
+ * for one test of b's high word. On ARMv6-M it is mcq_mul_s64_s64_rshift,
+ * which skips a zero high word's products itself (the test there made
+ * the robust tick dearer: 7,313 -> 7,873 instructions at the maximum). */
+static inline int64_t mcq_mul_s64_s64b_rshift(int64_t a, int64_t b, unsigned sh)
+{
+    if ((MCQ_MUL_U32_IS_SLOW == 0) && (b >= -(int64_t)INT32_MAX) && (b <= (int64_t)INT32_MAX)) {
+        return mcq_mul_s64_s32_rshift(a, (int32_t)b, sh);
+    }
+    return mcq_mul_s64_s64_rshift(a, b, sh);
+}
+
 /* Number of significant bits of x (0 for 0): two mcq_clz_u32, no loop.
  * Out of line: a caller that knows x > 0 (the robust controller's J^)
  * shifts by the result minus one, and the static analyser, seeing the 0

@@ -286,13 +286,13 @@ __attribute__((always_inline)) static inline int64_t adapt_ratio(
     const int64_t qc = clamp64(q, -em, em);
     const int64_t rc = clamp64(r, -em, em);
     const uint64_t qm = mag64(qc);
-    const uint64_t num = (uint64_t)mcq_mul_s64_s64_rshift(c->two_u0_q32, (int64_t)qm, 32);
+    const uint64_t num = (uint64_t)mcq_mul_s64_s64b_rshift((int64_t)qm, c->two_u0_q32, 32);
     const uint64_t den = (uint64_t)base_q32 + (uint64_t)qsq_q32;
     const uint32_t hm = mcq_div_q30((num < den) ? num : den, den);
     const int32_t hn_q30 = (qc < 0) ? -(int32_t)hm : (int32_t)hm;
-    const int64_t rg_q40 = mcq_mul_s64_s64_rshift(rc, g_q40, 32);
+    const int64_t rg_q40 = mcq_mul_s64_s64b_rshift(g_q40, rc, 32);
     const int64_t step = clamp64(mcq_mul_s64_s32_rshift(rg_q40, hn_q30, 30), -lim, lim);
-    return clamp64(x - mcq_mul_s64_s64_rshift(x, step, 40), lo, hi);
+    return clamp64(x - mcq_mul_s64_s64b_rshift(x, step, 40), lo, hi);
 }
 
 /* q^2 in V^2 Q32 of a term clamped to +/-256 V (< 2^48). */
@@ -300,7 +300,7 @@ static int64_t sq_v2(int64_t q)
 {
     const int64_t em = MCQ_RSMC_EST_MAX_Q32;
     const int64_t qc = clamp64(q, -em, em);
-    return mcq_mul_s64_s64_rshift(qc, qc, 32);
+    return mcq_mul_s64_s64b_rshift(qc, qc, 32);
 }
 
 /* The quantities that depend on one ratio only, formed when it changed
@@ -411,7 +411,7 @@ __attribute__((always_inline)) static inline void mcq_rsmc_damp(mcq_rsmc_t *c)
                                 : mcq_mul_s64_s32_rshift(ml_q48, c->damp_aref_q4, 20);
     const int64_t em = MCQ_RSMC_EST_MAX_Q32;
     const int64_t tau = clamp64(
-        (c->damp_num_q32 - mcq_mul_s64_s64_rshift(c->kjm_q48, c->damp_acc_q16, 32)) - mla_q32,
+        (c->damp_num_q32 - mcq_mul_s64_s64b_rshift(c->damp_acc_q16, c->kjm_q48, 32)) - mla_q32,
         -em, em);
     c->damp_tau_q32 += mcq_mul_s64_s32_rshift(tau - c->damp_tau_q32, MCQ_RSMC_DAMP_ALPHA_Q30, 30);
     int64_t g_q16 = 0;
@@ -546,8 +546,8 @@ mcq_ctrl_out_t mcq_rsmc_step(mcq_rsmc_t *c, const mcq_ctrl_in_t *in)
     const int64_t u_x = mcq_mul_s64_s32_rshift(c->kxf_q24, r_q30, 22); /* V Q32 */
     /* u = kj_a jr (a_cmd - d^) + kv omega^ + kx r, each term V Q32 (the
      * observer is driven with this resolution, the output rounded to Q24). */
-    const int64_t u_j = mcq_mul_s64_s64_rshift(c->kjj_q48, add_sat(a_cmd, -c->d_q16), 32);
-    const int64_t u_v = mcq_mul_s64_s64_rshift(c->kvc_q48, c->omega_q16, 32);
+    const int64_t u_j = mcq_mul_s64_s64b_rshift(add_sat(a_cmd, -c->d_q16), c->kjj_q48, 32);
+    const int64_t u_v = mcq_mul_s64_s64b_rshift(c->kvc_q48, c->omega_q16, 32);
     /* Standstill integral (mc_rsmc.c): reference at rest, |e| beyond a
      * count; restarts on a sign change of e, leaks within a count. f^ Q32
      * < 2^39 (fr <= 3.3, xi/k <= 100 V), so the step and cap (1.5 f^ <
@@ -622,8 +622,8 @@ mcq_ctrl_out_t mcq_rsmc_step(mcq_rsmc_t *c, const mcq_ctrl_in_t *in)
     const bool moving = (((om > 0) && (wr > 0)) || ((om < 0) && (wr < 0))) &&
                         (mag64(om) > (uint64_t)c->adapt_min_q16);
     if (moving) {
-        const int64_t rv = mcq_mul_s64_s64_rshift(c->kjj_q48, c->d_q16, 32);
-        const int64_t q1 = mcq_mul_s64_s64_rshift(c->kjj_q48, c->acc_f_q16, 32);
+        const int64_t rv = mcq_mul_s64_s64b_rshift(c->d_q16, c->kjj_q48, 32);
+        const int64_t q1 = mcq_mul_s64_s64b_rshift(c->acc_f_q16, c->kjj_q48, 32);
         const int64_t q2 = mcq_mul_s64_s32_rshift(c->kvc_q48, in->omega_ref_q8, 24);
         int64_t q3 = c->kxf_q24 * 256;
         if (wr < 0) {
@@ -672,7 +672,7 @@ mcq_ctrl_out_t mcq_rsmc_step(mcq_rsmc_t *c, const mcq_ctrl_in_t *in)
      * acc = (b_a (u - fr kx r) - cr a_a omega^)/jr + d^. */
     const int64_t ub = (c->u_filt_q32 - c->u_hold_q32) - u_x; /* V Q32, |.| < 2^41 */
     const int64_t bu = mcq_mul_s64_s64_rshift(c->b_q32, ub, 48);
-    const int64_t aw = mcq_mul_s64_s64_rshift(c->ac_q32, c->omega_q16, 32);
+    const int64_t aw = mcq_mul_s64_s64b_rshift(c->ac_q32, c->omega_q16, 32);
     const int64_t acc = add_sat(
         mcq_mul_s64_s64_rshift(add_sat(bu, -aw), c->inv_jr_q56, 56), c->d_q16);
     /* For the load-mode damping at the top of the next step. */
@@ -680,7 +680,7 @@ mcq_ctrl_out_t mcq_rsmc_step(mcq_rsmc_t *c, const mcq_ctrl_in_t *in)
     c->damp_wref_q8 = in->omega_ref_q8;
     c->damp_aref_q4 = in->alpha_ref_q4;
     c->damp_due = true;
-    res = add_sat(res, mcq_mul_s64_s64_rshift(c->omega_q16, MCQ_RSMC_T_Q60, 44));
+    res = add_sat(res, mcq_mul_s64_s64b_rshift(MCQ_RSMC_T_Q60, c->omega_q16, 44));
     c->res_q32 = add_sat(res, mcq_mul_s64_s64_rshift(acc, MCQ_RSMC_HALF_T2_Q70, 54));
     c->theta_prev_counts = in->theta_meas_counts;
     c->omega_q16 = add_sat(c->omega_q16, mcq_mul_s64_s64_rshift(acc, MCQ_RSMC_T_Q60, 60));

@@ -127,6 +127,10 @@ static void test_mul_s64_s64_skips(void **state)
         if (mcq_mul_s64_s64_rshift(a, b, sh) != want) {
             fail_msg("a=%lld b=%lld sh=%u", (long long)a, (long long)b, sh);
         }
+        /* the form that takes the 64x32 product for a small b: the same */
+        if (mcq_mul_s64_s64b_rshift(a, b, sh) != want) {
+            fail_msg("s64b a=%lld b=%lld sh=%u", (long long)a, (long long)b, sh);
+        }
     }
 }
 

@@ -50,6 +50,9 @@ static void test_mul_s64_s64(void **state)
             for (size_t k = 0; k < sizeof shs / sizeof shs[0]; ++k) {
                 assert_true(mcq_mul_s64_s64_rshift(edge[i], edge[j], shs[k]) ==
                             ref_mul(edge[i], edge[j], shs[k]));
+                /* the 64x32 path for a small b (taken in this build) */
+                assert_true(mcq_mul_s64_s64b_rshift(edge[i], edge[j], shs[k]) ==
+                            ref_mul(edge[i], edge[j], shs[k]));
             }
         }
     }
@@ -59,6 +62,7 @@ static void test_mul_s64_s64(void **state)
         const int64_t b = (int64_t)(rng() >> (1u + rng() % 63u)) * ((rng() & 1u) ? -1 : 1);
         const unsigned sh = 1u + (unsigned)(rng() % 62u);
         assert_true(mcq_mul_s64_s64_rshift(a, b, sh) == ref_mul(a, b, sh));
+        assert_true(mcq_mul_s64_s64b_rshift(a, b, sh) == ref_mul(a, b, sh));
     }
     /* Every shift, against the paths of the word form: operands below
      * 2^32 (products skipped), exact halves (the rounding bit on either
