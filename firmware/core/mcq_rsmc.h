@@ -70,7 +70,11 @@
  * forming them every tick. mcq_div_q30 per tick: r always; while moving
  * one estimate's normalisation (the three estimates step in turn, one per
  * tick, with 3x gain), and after a J^ step 1/jr (at the end of that tick)
- * and alpha (at the top of the next). No division helper.
+ * and alpha (at the top of the next). No division helper. The load-mode
+ * damping forms only the products that are not exactly 0: at rest (gain
+ * 0) and while J^/J_ref <= 2 (ramp 0) neither the gain nor gain x torque,
+ * and the offset's step only when its rate is not 0; bit-identical to
+ * forming them all.
  */
 #ifndef MCQ_RSMC_H
 #define MCQ_RSMC_H
