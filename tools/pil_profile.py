@@ -26,14 +26,6 @@ wait states (no flash wait states, no bus contention): a lower bound for a
 part whose flash needs wait states. Per tick (from one entry of ROOT to
 the next) it prints mean and max cycles and the time at 48 MHz and at
 16 MHz (the nRF51's clock).
-
---worst N: also lists the N ticks with the most instructions (tick index
-from the first entry of ROOT, instructions, and which functions they went
-to) and, for the worst of them, the source lines that took the most
-instructions (addr2line on the executed addresses: inlined code is shown
-at its own line, e.g. mcq_rsmc_damp inside mcq_rsmc_step). This says
-whether the maximum is one kind of tick (a J^ step, a division, a ratio's
-derive) or every tick of the move.
 """
 import argparse
 import collections
@@ -126,9 +118,6 @@ def main():
     ap.add_argument("--prefix", default="arm-none-eabi-")
     ap.add_argument("--m0-cycles", action="store_true",
                     help="estimate Cortex-M0 cycles per tick (ARMv6-M images)")
-    ap.add_argument("--worst", type=int, default=0, metavar="N",
-                    help="list the N ticks with the most instructions, and the source lines "
-                         "of the worst one")
     a = ap.parse_args()
 
     funcs = fw_budget.parse_disasm(a.image, a.prefix + "objdump")
@@ -148,10 +137,6 @@ def main():
     root_start = root_start[0] if root_start else None
     # per tick: [instructions, cycles with MULS = 1, MULS executed]
     ticks_cyc = []
-    # --worst: per tick the executed addresses; only the N largest kept
-    worst_ticks = []  # [instructions, tick index, Counter(pc)]
-    cur_pcs = None
-    tick_idx = -1
     with tempfile.TemporaryDirectory() as tmp:
         fifo = os.path.join(tmp, "exec.log")
         os.mkfifo(fifo)
@@ -182,17 +167,6 @@ def main():
                 i = bisect.bisect_right(starts, pc) - 1
                 if i >= 0 and pc < owner[i][1]:
                     counts[owner[i][2]] += 1
-                if a.worst > 0:
-                    if pc == root_start:
-                        if cur_pcs is not None:
-                            worst_ticks.append([sum(cur_pcs.values()), tick_idx, cur_pcs])
-                            if len(worst_ticks) > 4 * a.worst:
-                                worst_ticks.sort(key=lambda w: -w[0])
-                                del worst_ticks[a.worst:]
-                        cur_pcs = collections.Counter()
-                        tick_idx += 1
-                    if cur_pcs is not None:
-                        cur_pcs[pc] += 1
                 if m0 is not None:
                     if prev is not None and ticks_cyc:
                         cyc, kind, size = m0.get(prev, (1, "other", 2))
@@ -218,40 +192,6 @@ def main():
           f"{a.root} and its callees ({a.controller}, {a.traj})")
     for fn, n in counts.most_common():
         print(f"    {n / ticks:8.1f}  {100.0 * n / total:5.1f} %  {fn}")
-    if a.worst > 0 and worst_ticks:
-        worst_ticks.sort(key=lambda w: -w[0])
-        del worst_ticks[a.worst:]
-        print(f"the {len(worst_ticks)} ticks with the most instructions (tick index from the first "
-              f"entry of {a.root}; the last tick is not counted):")
-        for n_i, idx, pcs in worst_ticks:
-            per_fn = collections.Counter()
-            for pc, n in pcs.items():
-                i = bisect.bisect_right(starts, pc) - 1
-                per_fn[owner[i][2] if i >= 0 and pc < owner[i][1] else "?"] += n
-            top = ", ".join(f"{fn} {n}" for fn, n in per_fn.most_common(4))
-            print(f"    tick {idx:6d}: {n_i:6d}  ({top})")
-        n_i, idx, pcs = worst_ticks[0]
-        addrs = sorted(pcs)
-        # -i -a: each address, then its inlining chain (innermost first);
-        # an inlined helper of a header is shown at the line that calls it
-        # in a .c file, so the figure says which statement of the step it is.
-        out = subprocess.run([a.prefix + "addr2line", "-i", "-a", "-e", a.image]
-                             + [f"0x{x:x}" for x in addrs],
-                             capture_output=True, text=True, check=True).stdout.splitlines()
-        chains, cur = {}, None
-        for ln in out:
-            if ln.startswith("0x"):
-                cur = int(ln, 16)
-                chains[cur] = []
-            elif cur is not None:
-                chains[cur].append(os.path.basename(ln.split(" ")[0]))
-        per_line = collections.Counter()
-        for x in addrs:
-            ch = chains.get(x) or ["?"]
-            per_line[next((f for f in ch if not f.split(":")[0].endswith(".h")), ch[0])] += pcs[x]
-        print(f"  tick {idx}: source lines by instructions (top 25 of {len(per_line)}):")
-        for ln, n in per_line.most_common(25):
-            print(f"    {n:6d}  {ln}")
     if m0 is not None and ticks_cyc:
         # an instruction is counted when the next traced one shows whether
         # it branched, so the last tick's final return is not counted.
