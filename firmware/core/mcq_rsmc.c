@@ -34,11 +34,10 @@
 #define MCQ_RSMC_COUNT_Q32 4294967296LL    /* 2^32 */
 #define MCQ_RSMC_TERM_MAX_Q32 288230376151711744LL /* 2^58 = 6.7e7 V: far beyond any limit */
 /* Load-mode damping (mc_rsmc.c): torque low-pass 0.1 per tick, the ramp
- * from J^ = 2 J_ref over 2 J_ref (as 1/2), leak 3/s in motion, 30/s at
- * rest. */
+ * from J^ = 2 J_ref over 2 J_ref (a halving in mcq_rsmc_damp), leak 3/s
+ * in motion, 30/s at rest. */
 #define MCQ_RSMC_DAMP_ALPHA_Q30 107374182  /* round(0.1 2^30) */
 #define MCQ_RSMC_DAMP_J_LO_Q40 2199023255552LL /* 2 2^40 */
-#define MCQ_RSMC_DAMP_J_INV_Q30 536870912  /* 2^30 / 2 */
 #define MCQ_RSMC_DAMP_LEAK_1_S 3
 #define MCQ_RSMC_DAMP_LEAK_REST_1_S 30
 #define MCQ_RSMC_DAMP_J_PEAK_Q30 751619277 /* round(0.7 2^30): the share of the move's peak J^ */
