@@ -70,7 +70,11 @@
  * forming them every tick. mcq_div_q30 per tick: r always; while moving
  * one estimate's normalisation (the three estimates step in turn, one per
  * tick, with 3x gain), and after a J^ step 1/jr (at the end of that tick)
- * and alpha (at the top of the next). No division helper.
+ * and alpha (at the top of the next). No division helper. The load-mode
+ * damping forms only the products that are not exactly 0: at rest (gain
+ * 0) and while J^/J_ref <= 2 (ramp 0) neither the gain nor gain x torque,
+ * and the offset's step only when its rate is not 0; bit-identical to
+ * forming them all.
  */
 #ifndef MCQ_RSMC_H
 #define MCQ_RSMC_H
@@ -159,6 +163,7 @@ typedef struct {
     int64_t jr_done_q40;
     uint32_t alpha_q30;     /* output filter T/(T + tau(J^)) */
     int64_t kjj_q48;        /* kj_a jr */
+    int64_t jn_q40;         /* J^/J_ref = jr J_a/J_ref, Q40 (the filter's and the damping's) */
     int64_t cr_done_q40;
     int64_t kvc_q48;        /* kv cr */
     int64_t ac_q32;         /* a_a cr */
