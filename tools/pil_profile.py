@@ -4,6 +4,7 @@
 
   pil_profile.py --machine mps2-an386 --image mc_pil.elf [--duration 2] [--root mc_drive_tick]
                  [--controller paper|robust|pid] [--traj move|sine] [--m0-cycles]
+                 [--worst N]
 
 Finds every function reachable from ROOT in the image's call graph (the
 same disassembly walk as fw_budget.py), runs the PIL image in QEMU with one
@@ -11,9 +12,16 @@ instruction per translation block (-singlestep) and the execution log
 (-d exec,nochain) restricted to those functions (-dfilter), and counts the
 executed instructions per function. Divided by the number of ticks this is
 the mean cost per tick of each function, an independent cross-check of the
-SysTick-timed figures of `bench=1`. (Functions reachable from ROOT that set-
-up code also calls, e.g. a soft-float division in mc_app_init, add a few
-one-off instructions.)
+SysTick-timed figures of `bench=1`. Only what runs between an entry of
+ROOT and its return counts: the functions outside the tick that call into
+its call tree (the PIL observer's own reference, mc_traj_step ->
+mc_traj_ref; set-up code) are traced as markers that the tick has
+returned (before 2026-12-15 the observer's reference was counted as the
+tick's, ~80 instructions a tick on the M4F).
+
+--worst N: also prints the N ticks with the most instructions (tick index
+from the first entry of ROOT, instructions, and the per-function split of
+that tick), to find which ticks make the maximum of `bench=1`.
 
 --m0-cycles (ARMv6-M images): also turns the executed instruction stream
 into Cortex-M0 cycles with the timings of the Cortex-M0 Technical Reference
@@ -118,14 +126,20 @@ def main():
     ap.add_argument("--prefix", default="arm-none-eabi-")
     ap.add_argument("--m0-cycles", action="store_true",
                     help="estimate Cortex-M0 cycles per tick (ARMv6-M images)")
+    ap.add_argument("--worst", type=int, default=0, metavar="N",
+                    help="print the N ticks with the most instructions, split per function")
     a = ap.parse_args()
 
     funcs = fw_budget.parse_disasm(a.image, a.prefix + "objdump")
     keep = reachable(funcs, a.root)
+    # Functions outside the tick that call into it (the PIL observer's own
+    # reference, mc_traj_step -> mc_traj_ref): traced too, as markers that
+    # the tick has returned, so what they call is not counted as the tick's.
+    marker = {f for f, v in funcs.items() if f not in keep and (v["calls"] & keep)}
     ranges, owner = [], []
     for line in fw_budget.run([a.prefix + "nm", "-S", "--defined-only", a.image]).splitlines():
         p = line.split()
-        if len(p) == 4 and p[3] in keep and p[2] in "tTW":
+        if len(p) == 4 and (p[3] in keep or p[3] in marker) and p[2] in "tTW":
             start, size = int(p[0], 16) & ~1, int(p[1], 16)
             ranges.append(f"0x{start:x}+0x{size:x}")
             owner.append((start, start + size, p[3]))
@@ -137,6 +151,8 @@ def main():
     root_start = root_start[0] if root_start else None
     # per tick: [instructions, cycles with MULS = 1, MULS executed]
     ticks_cyc = []
+    # per tick (--worst): Counter of instructions per function
+    ticks_fn = []
     with tempfile.TemporaryDirectory() as tmp:
         fifo = os.path.join(tmp, "exec.log")
         os.mkfifo(fifo)
@@ -159,14 +175,27 @@ def main():
         import bisect
         starts = [o[0] for o in owner]
         prev = None
+        inside = False
         with open(fifo) as f:
             for line in f:
                 if not line.startswith("Trace"):
                     continue
                 pc = int(line.split("[", 1)[1].split("/", 2)[1], 16)
                 i = bisect.bisect_right(starts, pc) - 1
+                if pc == root_start:
+                    inside = True
+                if i >= 0 and pc < owner[i][1] and owner[i][2] in marker:
+                    inside = False
+                    continue
+                if not inside:
+                    continue
                 if i >= 0 and pc < owner[i][1]:
                     counts[owner[i][2]] += 1
+                    if a.worst > 0:
+                        if pc == root_start:
+                            ticks_fn.append(collections.Counter())
+                        if ticks_fn:
+                            ticks_fn[-1][owner[i][2]] += 1
                 if m0 is not None:
                     if prev is not None and ticks_cyc:
                         cyc, kind, size = m0.get(prev, (1, "other", 2))
@@ -192,6 +221,13 @@ def main():
           f"{a.root} and its callees ({a.controller}, {a.traj})")
     for fn, n in counts.most_common():
         print(f"    {n / ticks:8.1f}  {100.0 * n / total:5.1f} %  {fn}")
+    if a.worst > 0 and ticks_fn:
+        order = sorted(range(len(ticks_fn)), key=lambda k: -sum(ticks_fn[k].values()))
+        print(f"the {min(a.worst, len(order))} ticks with the most instructions (tick index from "
+              f"the first {a.root}):")
+        for k in order[:a.worst]:
+            split = ", ".join(f"{fn} {n}" for fn, n in ticks_fn[k].most_common())
+            print(f"    tick {k:6d}: {sum(ticks_fn[k].values()):6d}  ({split})")
     if m0 is not None and ticks_cyc:
         # an instruction is counted when the next traced one shows whether
         # it branched, so the last tick's final return is not counted.

@@ -72,7 +72,7 @@ uint16_t mc_pipe_step(mc_pipe_t *p, int32_t counts, bool running, bool *driven_h
     if (running) {
         /* ref, then the clock (not mc_traj_step: one frame less on the tick stack) */
         const mc_ref_t ref = mc_traj_ref(&p->traj);
-        mc_traj_clock_advance(&p->traj.clk);
+        mc_traj_advance(&p->traj);
         tel->theta_ref_rad = ref.theta_rad;
         tel->omega_ref_rad_s = ref.omega_rad_s;
         const mc_ctrl_in_t in = {

@@ -6,6 +6,47 @@
 #include <stdbool.h>
 #include <stddef.h>
 
+/* sin and cos of 2 pi k / n for k < n: the quadrant and the remainder are
+ * found in integers, so sinf/cosf see an angle below pi/2 with an error
+ * of ~1 ulp of pi/2 (1.2e-7 rad) instead of ~1 ulp of 2 pi; the float
+ * phase 2 pi k / n was worth ~3.6 DAC LSB through eq. (11). */
+static void sincos_turn(uint32_t k, uint32_t n, float *s, float *c)
+{
+    const uint32_t k4 = 4u * k; /* k < n <= 3.6e6: no wrap */
+    const uint32_t q = k4 / n;
+    const uint32_t rem = k4 - (q * n);
+    const float a = (0.5f * MC_PI_F) * ((float)rem / (float)n);
+    const float sa = sinf(a);
+    const float ca = cosf(a);
+    switch (q) {
+    case 0u:
+        *s = sa;
+        *c = ca;
+        break;
+    case 1u:
+        *s = ca;
+        *c = -sa;
+        break;
+    case 2u:
+        *s = -sa;
+        *c = -ca;
+        break;
+    default:
+        *s = -ca;
+        *c = sa;
+        break;
+    }
+}
+
+/* The sine's phase at the period's start: the anchor sincos(0). */
+static void sine_phase_zero(mc_traj_t *tr)
+{
+    tr->sin_a = 0.0f;
+    tr->cos_a = 1.0f;
+    tr->dsin = 0.0f;
+    tr->dcos = 0.0f;
+}
+
 mc_status_t mc_traj_start(mc_traj_t *tr, mc_traj_kind_t kind, float theta0_rad,
                           float amplitude_rad, float duration_s)
 {
@@ -25,7 +66,16 @@ mc_status_t mc_traj_start(mc_traj_t *tr, mc_traj_kind_t kind, float theta0_rad,
     tr->theta0_rad = theta0_rad;
     tr->amplitude_rad = amplitude_rad;
     mc_traj_clock_start(&tr->clk, (uint32_t)lroundf(duration_s / MC_TICK_S));
-    tr->inv_duration_s = 1.0f / ((float)tr->clk.duration_ticks * MC_TICK_S);
+    const uint32_t n = tr->clk.duration_ticks;
+    tr->inv_duration_s = 1.0f / ((float)n * MC_TICK_S);
+    /* The rotation by 2 pi / N: its 1 - cos as 2 sin^2(pi / N), which
+     * keeps its digits (for N = 2000 it is 4.9e-6, 1 - cosf would keep 2). */
+    float s_half;
+    float c_half;
+    sincos_turn(1u, 2u * n, &s_half, &c_half);
+    tr->rot_h = 2.0f * s_half * s_half;
+    tr->rot_s = 2.0f * s_half * c_half;
+    sine_phase_zero(tr);
     return MC_OK;
 }
 
@@ -42,6 +92,7 @@ mc_status_t mc_traj_init(mc_traj_t *tr, const mc_config_t *cfg, float theta0_rad
 void mc_traj_reset(mc_traj_t *tr)
 {
     mc_traj_clock_reset(&tr->clk);
+    sine_phase_zero(tr);
 }
 
 static mc_ref_t quintic(const mc_traj_t *tr)
@@ -76,46 +127,12 @@ static mc_ref_t quintic(const mc_traj_t *tr)
     return r;
 }
 
-/* sin and cos of 2 pi k / n for k < n: the quadrant and the remainder are
- * found in integers, so sinf/cosf see an angle below pi/2 with an error
- * of ~1 ulp of pi/2 (1.2e-7 rad) instead of ~1 ulp of 2 pi; the float
- * phase 2 pi k / n was worth ~3.6 DAC LSB through eq. (11). */
-static void sincos_turn(uint32_t k, uint32_t n, float *s, float *c)
-{
-    const uint32_t k4 = 4u * k; /* k < n <= 3.6e6: no wrap */
-    const uint32_t q = k4 / n;
-    const uint32_t rem = k4 - (q * n);
-    const float a = (0.5f * MC_PI_F) * ((float)rem / (float)n);
-    const float sa = sinf(a);
-    const float ca = cosf(a);
-    switch (q) {
-    case 0u:
-        *s = sa;
-        *c = ca;
-        break;
-    case 1u:
-        *s = ca;
-        *c = -sa;
-        break;
-    case 2u:
-        *s = -sa;
-        *c = -ca;
-        break;
-    default:
-        *s = -ca;
-        *c = sa;
-        break;
-    }
-}
-
 static mc_ref_t raised_cosine(const mc_traj_t *tr)
 {
     mc_ref_t r;
-    const uint32_t k = tr->clk.phase_tick; /* tick mod N */
     const float w_rad_s = MC_TWO_PI_F * tr->inv_duration_s;
-    float sn;
-    float cs;
-    sincos_turn(k, tr->clk.duration_ticks, &sn, &cs);
+    const float sn = tr->sin_a + tr->dsin; /* the phase tick mod N */
+    const float cs = tr->cos_a + tr->dcos;
     const float half_a = 0.5f * tr->amplitude_rad;
     r.theta_rad = tr->theta0_rad + (half_a * (1.0f - cs));
     r.omega_rad_s = half_a * w_rad_s * sn;
@@ -143,10 +160,34 @@ mc_ref_t mc_traj_ref(const mc_traj_t *tr)
     return r;
 }
 
+void mc_traj_advance(mc_traj_t *tr)
+{
+    mc_traj_clock_advance(&tr->clk);
+    if (tr->kind != MC_TRAJ_SINE) {
+        return;
+    }
+    /* The phase of the tick that was (the clock does not touch it). */
+    const float sn = tr->sin_a + tr->dsin;
+    const float cs = tr->cos_a + tr->dcos;
+    if ((tr->clk.phase_tick & (MC_TRAJ_ANCHOR_TICKS - 1u)) == 0u) {
+        /* Anchor (and every period's start, phase 0): sinf/cosf. */
+        sincos_turn(tr->clk.phase_tick, tr->clk.duration_ticks, &tr->sin_a, &tr->cos_a);
+        tr->dsin = 0.0f;
+        tr->dcos = 0.0f;
+    } else {
+        /* Rotation by 2 pi / N as increments to the anchor: sin' = sin +
+         * (rot_s cos - rot_h sin), cos' = cos - (rot_h cos + rot_s sin).
+         * The increments are small, so their rounding is far below an ulp
+         * of sin and cos; the anchor's own digits are not touched. */
+        tr->dsin += (tr->rot_s * cs) - (tr->rot_h * sn);
+        tr->dcos -= (tr->rot_h * cs) + (tr->rot_s * sn);
+    }
+}
+
 mc_ref_t mc_traj_step(mc_traj_t *tr)
 {
     const mc_ref_t r = mc_traj_ref(tr);
-    mc_traj_clock_advance(&tr->clk);
+    mc_traj_advance(tr);
     return r;
 }
 

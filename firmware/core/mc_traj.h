@@ -12,7 +12,10 @@
  * HOLD: theta* = theta0.
  * Time is the integer tick count of mc_traj_clock.h (shared with the
  * fixed-point twin), so a long run does not accumulate rounding; the sine
- * phase is the clock's tick modulo the period.
+ * phase is the clock's tick modulo the period, its sin and cos a rotation
+ * by 2 pi / N per tick re-anchored on sinf/cosf every MC_TRAJ_ANCHOR_TICKS
+ * ticks (the rotation's increments are kept apart from the anchor, so 15
+ * rotations add at most ~1 ulp: docs/fixed_point.md, "The sine reference").
  */
 #ifndef MC_TRAJ_H
 #define MC_TRAJ_H
@@ -33,7 +36,21 @@ typedef struct {
     float amplitude_rad;
     float inv_duration_s;   /* 1/D */
     mc_traj_clock_t clk;    /* tick, shared with the fixed-point twin */
+    /* SINE: sin and cos of the phase 2 pi phase_tick / N as an exact anchor
+     * (sincos at the last multiple of MC_TRAJ_ANCHOR_TICKS) plus the
+     * rotation's increments since; the rotation by 2 pi / N per tick is
+     * rot_s = sin(2 pi / N) and rot_h = 1 - cos(2 pi / N). */
+    float sin_a;
+    float cos_a;
+    float dsin;
+    float dcos;
+    float rot_s;
+    float rot_h;
 } mc_traj_t;
+
+/* The sine's phase is re-anchored on sinf/cosf every this many ticks (a
+ * power of two) and at every period's start; in between it rotates. */
+#define MC_TRAJ_ANCHOR_TICKS 16u
 
 /* Configure from cfg (kind, amplitude, duration) starting at theta0_rad. */
 mc_status_t mc_traj_init(mc_traj_t *tr, const mc_config_t *cfg, float theta0_rad);
@@ -44,6 +61,8 @@ mc_status_t mc_traj_start(mc_traj_t *tr, mc_traj_kind_t kind, float theta0_rad,
 void mc_traj_reset(mc_traj_t *tr);
 /* Reference at the current tick, then advance one tick. Cannot fail. */
 mc_ref_t mc_traj_step(mc_traj_t *tr);
+/* Advance one tick (the clock and the sine's phase), without evaluating. */
+void mc_traj_advance(mc_traj_t *tr);
 /* Reference at the current tick, without advancing (where a new command
  * starts from). Cannot fail. */
 mc_ref_t mc_traj_ref(const mc_traj_t *tr);

@@ -217,6 +217,44 @@ static void test_traj_sine_and_rejects(void **state)
     assert_int_equal(mc_traj_start(&tr, MC_TRAJ_MOVE, NAN, 1.0f, 1.0f), MC_ERR_NONFINITE);
 }
 
+/* The sine's rotated phase against sin/cos in double of 2 pi k / N, and
+ * against the anchor's own sinf/cosf evaluation (what every tick used
+ * before the rotation): over three periods of short, odd, the default and
+ * long periods, the rotation adds at most 1.5 ulp of 1 (1.8e-7) to the
+ * anchor's error, so theta*, omega*, alpha* stay within 2 ulp of their
+ * scale. The rotation restarts on a period's start (phase 0 exact). */
+static void test_traj_sine_rotation_precision(void **state)
+{
+    (void)state;
+    const float durations_s[] = {0.05f, 0.137f, 1.0f, 2.0f, 7.919f, 60.0f};
+    for (size_t i = 0; i < sizeof durations_s / sizeof durations_s[0]; ++i) {
+        mc_traj_t tr;
+        assert_int_equal(mc_traj_start(&tr, MC_TRAJ_SINE, 0.25f, 1.0f, durations_s[i]), MC_OK);
+        const uint32_t n = tr.clk.duration_ticks;
+        double worst = 0.0;
+        for (uint32_t k = 0; k < 3u * n; ++k) {
+            const uint32_t ph = k % n;
+            const double a = 2.0 * 3.14159265358979323846 * (double)ph / (double)n;
+            const double sn = (double)(tr.sin_a + tr.dsin);
+            const double cs = (double)(tr.cos_a + tr.dcos);
+            const double err = fmax(fabs(sn - sin(a)), fabs(cs - cos(a)));
+            worst = fmax(worst, err);
+            if (ph == 0u) {
+                assert_true(tr.sin_a + tr.dsin == 0.0f);
+                assert_true(tr.cos_a + tr.dcos == 1.0f);
+            }
+            const mc_ref_t r = mc_traj_step(&tr);
+            const double w = 2.0 * 3.14159265358979323846 / ((double)n * 1e-3);
+            assert_true(fabs((double)r.theta_rad - (0.25 + 0.5 * (1.0 - cos(a)))) < 4.0e-7);
+            assert_true(fabs((double)r.omega_rad_s - 0.5 * w * sin(a)) < 4.0e-7 * 0.5 * w);
+            assert_true(fabs((double)r.alpha_rad_s2 - 0.5 * w * w * cos(a)) <
+                        4.0e-7 * 0.5 * w * w);
+        }
+        /* sinf/cosf of the integer-reduced phase alone err up to ~1.2e-7 */
+        assert_true(worst < 3.0e-7);
+    }
+}
+
 /* ---- output stage ---- */
 
 static void test_out_clamp_and_dac_coding(void **state)
@@ -282,6 +320,7 @@ int main(void)
         cmocka_unit_test(test_vel_wraps_across_int32),
         cmocka_unit_test(test_traj_move_endpoints_and_derivatives),
         cmocka_unit_test(test_traj_sine_and_rejects),
+        cmocka_unit_test(test_traj_sine_rotation_precision),
         cmocka_unit_test(test_out_clamp_and_dac_coding),
         cmocka_unit_test(test_out_dac_code_rounds_as_lroundf),
     };
