@@ -92,11 +92,6 @@ void mc_supsm_ramp_done(mc_supsm_t *sm)
     }
 }
 
-bool mc_supsm_amp_allowed(const mc_supsm_t *sm)
-{
-    return (sm->state == MC_SUP_RUNNING) || (sm->state == MC_SUP_RAMPING);
-}
-
 const char *mc_sup_state_name(mc_sup_state_t st)
 {
     switch (st) {

@@ -85,7 +85,11 @@ void mc_supsm_update(mc_supsm_t *sm, uint16_t found, bool ramp_ok);
 /* The fault ramp has reached 0 V: RAMPING -> FAULT (else nothing). */
 void mc_supsm_ramp_done(mc_supsm_t *sm);
 
-bool mc_supsm_amp_allowed(const mc_supsm_t *sm);
+/* Inline: once per tick. */
+static inline bool mc_supsm_amp_allowed(const mc_supsm_t *sm)
+{
+    return (sm->state == MC_SUP_RUNNING) || (sm->state == MC_SUP_RAMPING);
+}
 const char *mc_sup_state_name(mc_sup_state_t st);
 /* Name of one fault bit, "unknown" for anything else. */
 const char *mc_sup_fault_name(uint16_t fault_bit);

@@ -69,10 +69,12 @@ mc_status_t mc_traj_start(mc_traj_t *tr, mc_traj_kind_t kind, float theta0_rad,
     const uint32_t n = tr->clk.duration_ticks;
     tr->inv_duration_s = 1.0f / ((float)n * MC_TICK_S);
     /* The rotation by 2 pi / N: its 1 - cos as 2 sin^2(pi / N), which
-     * keeps its digits (for N = 2000 it is 4.9e-6, 1 - cosf would keep 2). */
-    float s_half;
-    float c_half;
-    sincos_turn(1u, 2u * n, &s_half, &c_half);
+     * keeps its digits (for N = 2000 it is 4.9e-6, 1 - cosf would keep 2).
+     * pi / N is at most pi: sinf/cosf directly (sincos_turn's frame here
+     * would put the CAN enable path over the tick stack budget). */
+    const float a_half = MC_PI_F / (float)n;
+    const float s_half = sinf(a_half);
+    const float c_half = cosf(a_half);
     tr->rot_h = 2.0f * s_half * s_half;
     tr->rot_s = 2.0f * s_half * c_half;
     sine_phase_zero(tr);

@@ -17,14 +17,6 @@ void mc_traj_clock_reset(mc_traj_clock_t *c)
     c->phase_tick = 0u;
 }
 
-void mc_traj_clock_advance(mc_traj_clock_t *c)
-{
-    if (c->tick < UINT32_MAX) {
-        c->tick++;
-    }
-    c->phase_tick = ((c->phase_tick + 1u) >= c->duration_ticks) ? 0u : (c->phase_tick + 1u);
-}
-
 int mc_traj_clock_done(const mc_traj_clock_t *c, mc_traj_kind_t kind)
 {
     if (kind == MC_TRAJ_HOLD) {

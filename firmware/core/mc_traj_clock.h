@@ -20,8 +20,16 @@ typedef struct {
 void mc_traj_clock_start(mc_traj_clock_t *c, uint32_t n);
 /* Back to tick 0 of the same segment. */
 void mc_traj_clock_reset(mc_traj_clock_t *c);
-/* One tick on: tick saturates at UINT32_MAX, phase wraps at N. */
-void mc_traj_clock_advance(mc_traj_clock_t *c);
+/* One tick on: tick saturates at UINT32_MAX, phase wraps at N. Inline:
+ * it runs every tick inside the trajectory's advance (a call cost as much
+ * as its body). */
+static inline void mc_traj_clock_advance(mc_traj_clock_t *c)
+{
+    if (c->tick < UINT32_MAX) {
+        c->tick++;
+    }
+    c->phase_tick = ((c->phase_tick + 1u) >= c->duration_ticks) ? 0u : (c->phase_tick + 1u);
+}
 /* 1 once a MOVE has reached its end (always 0 for SINE, 1 for HOLD). */
 int mc_traj_clock_done(const mc_traj_clock_t *c, mc_traj_kind_t kind);
 

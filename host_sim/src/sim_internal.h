@@ -209,17 +209,19 @@ static inline double sim_cmd_follow(sim_cmd_t *c, const sim_drive_t *d, bool sam
                 return c->last_rad;
             }
         } else {
-            /* The float law's state is its parameters and its clock: the
-             * parameters unchanged and the clock one tick on (tick + 1, the
-             * phase wrapping at N) means mc_traj_clock_advance ran once and
-             * nothing restarted it (a restart sets tick 0). */
+            /* The float law's state is its parameters, its clock and the
+             * sine's phase, all equal before the tick (same_before). The
+             * tick one on (tick + 1) means mc_traj_advance ran once on that
+             * state and nothing restarted it since: a restart sets tick 0
+             * and one tick advances once at most, so from tick >= 1 the
+             * tick alone proves it; from tick 0 a restart and one advance
+             * would also give 1, so there the parameters and the period
+             * are compared too. */
             const mc_traj_t *t = &k->f.traj;
             const mc_traj_clock_t *ck = &c->f.clk;
-            const uint32_t ph = (ck->phase_tick + 1u >= ck->duration_ticks) ? 0u
-                                                                            : ck->phase_tick + 1u;
-            if (t->clk.tick == ck->tick + 1u && t->clk.phase_tick == ph &&
-                t->clk.duration_ticks == ck->duration_ticks &&
-                memcmp(&c->f, t, offsetof(mc_traj_t, clk)) == 0) {
+            if (t->clk.tick == ck->tick + 1u &&
+                (ck->tick != 0u || (t->clk.duration_ticks == ck->duration_ticks &&
+                                    memcmp(&c->f, t, offsetof(mc_traj_t, clk)) == 0))) {
                 memcpy(&c->f, t, sizeof c->f);
                 c->synced = true;
                 c->last_rad = (double)k->f.tel.theta_ref_rad;
