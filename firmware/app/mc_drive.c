@@ -219,22 +219,20 @@ void mc_drive_hold_start(mc_drive_t *d)
 
 /* The step's body, inlined into mc_drive_tick: one frame less on the
  * tick's stack path (tools/check.d/20-mcu.sh). */
-__attribute__((always_inline)) static inline mc_drive_out_t drive_step(mc_drive_t *d,
-                                                                       const mc_drive_in_t *in)
+/* The tick's four inputs (encoder, amplifier fault line, overruns, host
+ * heard) are in d->sup_in already: the tick reads the HAL straight into it
+ * (one copy less per tick, tools/bench_pil.sh). */
+__attribute__((always_inline)) static inline mc_drive_out_t drive_step(mc_drive_t *d)
 {
     mc_drive_commit(d);
     mc_kernel_t *k = MC_DRIVE_KERNEL(d);
+    mc_sup_in_t *s = &d->sup_in;
     const mc_sup_state_t before = d->sup.sm.state;
     const bool was_running = before == MC_SUP_RUNNING;
     bool driven_hard = false;
     const uint16_t numeric =
-        MC_ARITH_CALL(d, mc_pipe_step(&k->f, in->enc_counts, was_running, &driven_hard),
-                      mcq_pipe_step(&k->q, in->enc_counts, was_running, &driven_hard));
-    mc_sup_in_t *s = &d->sup_in;
-    s->enc_counts = in->enc_counts;
-    s->amp_fault_line = in->amp_fault_line;
-    s->overruns = in->overruns;
-    s->host_alive = in->host_alive;
+        MC_ARITH_CALL(d, mc_pipe_step(&k->f, s->enc_counts, was_running, &driven_hard),
+                      mcq_pipe_step(&k->q, s->enc_counts, was_running, &driven_hard));
     s->param_corrupt = false; /* raised once at boot by whoever loads the record */
     s->numeric = numeric;
     s->driven_hard = driven_hard;
@@ -258,20 +256,25 @@ __attribute__((always_inline)) static inline mc_drive_out_t drive_step(mc_drive_
 
 mc_drive_out_t mc_drive_step(mc_drive_t *d, const mc_drive_in_t *in)
 {
-    return drive_step(d, in);
+    mc_sup_in_t *s = &d->sup_in;
+    s->enc_counts = in->enc_counts;
+    s->amp_fault_line = in->amp_fault_line;
+    s->overruns = in->overruns;
+    s->host_alive = in->host_alive;
+    return drive_step(d);
 }
 
 void mc_drive_tick(void *ctx)
 {
     mc_drive_t *d = (mc_drive_t *)ctx;
     MC_ASSERT(d != NULL);
-    mc_drive_in_t *in = &d->in;
-    in->enc_counts = hal_enc_read_counts();
-    in->amp_fault_line = hal_amp_fault();
-    in->overruns = hal_tick_overruns();
-    in->host_alive = d->host_alive;
+    mc_sup_in_t *s = &d->sup_in;
+    s->enc_counts = hal_enc_read_counts();
+    s->amp_fault_line = hal_amp_fault();
+    s->overruns = hal_tick_overruns();
+    s->host_alive = d->host_alive;
     d->host_alive = false;
-    const mc_drive_out_t out = drive_step(d, in);
+    const mc_drive_out_t out = drive_step(d);
     if (out.amp_on != d->amp_on) {
         /* off before the DAC is written, as the reaction requires */
         d->amp_on = out.amp_on;

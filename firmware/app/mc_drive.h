@@ -119,8 +119,8 @@ typedef struct {
     uint32_t fault_tick;            /* value of ticks at the last fault reaction */
     uint32_t ticks;
     mc_drive_out_t out;
-    /* Per-tick scratch, here rather than on the tick stack. */
-    mc_drive_in_t in;
+    /* Per-tick scratch, here rather than on the tick stack (the tick's
+     * inputs go straight into the supervisor's). */
     mc_sup_in_t sup_in;
 } mc_drive_t;
 

@@ -26,9 +26,13 @@ uint16_t mc_supchk_step(const mc_supchk_t *k, float theta_meas_rad, float theta_
                         float omega_est_rad_s, float u_cmd_v, bool driving, bool *driven_hard)
 {
     uint16_t f = 0u;
-    if (!isfinite(theta_meas_rad) || !isfinite(theta_ref_rad) ||
-        !isfinite(omega_est_rad_s) || !isfinite(u_cmd_v) ||
-        (fabsf(u_cmd_v) > 1.0e3f)) {
+    /* x - x is +0 for a finite x and NaN for an infinite or NaN one, and a
+     * NaN propagates through the sum: one ordered test for three values
+     * (isfinite on each cost three times as many instructions, every
+     * tick). !(|u| <= 1e3) is true for an infinite or NaN u as well. */
+    const float z = ((theta_meas_rad - theta_meas_rad) + (theta_ref_rad - theta_ref_rad)) +
+                    (omega_est_rad_s - omega_est_rad_s);
+    if (!(z <= 0.0f) || !(fabsf(u_cmd_v) <= 1.0e3f)) {
         f |= MC_FAULT_NONFINITE;
     }
     *driven_hard = fabsf(u_cmd_v) >= k->stale_u_v;

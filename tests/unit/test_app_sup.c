@@ -275,6 +275,42 @@ static void test_fixed_checks_match_float(void **s)
     assert_int_equal(mcq_supchk_step(&q, in.enc_counts, in.theta_ref_q16, in.omega_est_q8, in.u_cmd_q24, false, &hard), MC_FAULT_POS_LIMIT);
 }
 
+/* The float path's non-finite check: NaN, +inf and -inf in each of the
+ * four values raise it (and only it among the numeric faults' own bit),
+ * finite values however large do not (they raise their own faults), and
+ * |u| = 1000 V is allowed, just above is not. */
+static void test_float_nonfinite_each_input(void **s)
+{
+    (void)s;
+    mc_sup_limits_t l;
+    mc_sup_limits_default(&l, 90000u);
+    mc_supchk_t k;
+    assert_int_equal(mc_supchk_init(&k, &l), MC_OK);
+    bool hard = false;
+    const float bad[] = {NAN, INFINITY, -INFINITY};
+    for (int which = 0; which < 4; ++which) {
+        for (size_t b = 0; b < 3; ++b) {
+            float v[4] = {0.5f, 0.5f, 1.0f, 2.0f};
+            v[which] = bad[b];
+            const uint16_t f = mc_supchk_step(&k, v[0], v[1], v[2], v[3], true, &hard);
+            assert_int_equal(f & MC_FAULT_NONFINITE, MC_FAULT_NONFINITE);
+        }
+        float big[4] = {0.5f, 0.5f, 1.0f, 2.0f};
+        big[which] = (which == 3) ? 1000.0f : 3.0e38f;
+        const uint16_t f = mc_supchk_step(&k, big[0], big[1], big[2], big[3], true, &hard);
+        assert_int_equal(f & MC_FAULT_NONFINITE, 0);
+    }
+    /* two huge finite values whose differences are finite: still finite */
+    assert_int_equal(mc_supchk_step(&k, 3.0e38f, -3.0e38f, 3.0e38f, 0.0f, false, &hard) &
+                         MC_FAULT_NONFINITE,
+                     0);
+    assert_int_equal(mc_supchk_step(&k, 0.0f, 0.0f, 0.0f, -1000.0f, false, &hard), 0);
+    assert_int_equal(mc_supchk_step(&k, 0.0f, 0.0f, 0.0f, 1000.0001f, false, &hard),
+                     MC_FAULT_NONFINITE);
+    assert_int_equal(mc_supchk_step(&k, 0.0f, 0.0f, 0.0f, -1000.0001f, false, &hard),
+                     MC_FAULT_NONFINITE);
+}
+
 /* The 32-bit form of the checks (mcq_supchk.c) against the rules written
  * out in 64 bits, on random inputs near and across every limit, also with
  * limits of either sign and INT32_MIN inputs. */
@@ -442,6 +478,7 @@ int main(void)
         cmocka_unit_test(test_fixed_checks_32bit_form),
         cmocka_unit_test(test_stale_after_50_ticks),
         cmocka_unit_test(test_overspeed_both_directions),
+        cmocka_unit_test(test_float_nonfinite_each_input),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
