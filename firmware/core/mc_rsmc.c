@@ -396,9 +396,13 @@ mc_ctrl_out_t mc_rsmc_step(mc_rsmc_t *c, const mc_ctrl_in_t *in)
     c->omega_hat_rad_s += t_s * acc;
     c->acc_f_rad_s2 += MC_RSMC_ACC_ALPHA * (acc - c->acc_f_rad_s2);
 
-    /* A non-finite state (only from a broken input) restarts the observer. */
-    if (!isfinite(c->res_rad) || !isfinite(c->omega_hat_rad_s) ||
-        !isfinite(c->d_hat_rad_s2) || !isfinite(out.u_v)) {
+    /* A non-finite state (only from a broken input) restarts the observer.
+     * x - x is +0 for a finite x, NaN for an infinite or NaN one, and the
+     * sum carries a NaN: one ordered test instead of four isfinite. */
+    const float nf = (((c->res_rad - c->res_rad) + (c->omega_hat_rad_s - c->omega_hat_rad_s)) +
+                      (c->d_hat_rad_s2 - c->d_hat_rad_s2)) +
+                     (out.u_v - out.u_v);
+    if (!(nf <= 0.0f)) {
         mc_rsmc_reset(c);
         out.u_v = 0.0f;
     }

@@ -55,6 +55,47 @@ static void test_rsmc_observer_tracks_velocity(void **state)
     assert_float_equal(r.omega_hat_rad_s, 1.0f, 1e-3f);
 }
 
+/* A broken input (NaN, +inf or -inf in the measurement or the reference
+ * angle, a NaN reference acceleration) restarts the observer the same
+ * tick: 0 V out, the estimates back to their start, and the next finite
+ * samples are controlled again. (An infinite acceleration reference gives
+ * a saturated, finite output that tick and is not caught here; the
+ * firmware's own trajectory cannot produce one.) */
+static void test_rsmc_nonfinite_restarts(void **state)
+{
+    (void)state;
+    mc_config_t c = cfg();
+    const float bad[] = {NAN, INFINITY, -INFINITY};
+    for (int field = 0; field < 3; ++field) {
+        for (size_t b = 0; b < ((field == 2) ? 1u : 3u); ++b) {
+            mc_rsmc_t r;
+            assert_int_equal(mc_rsmc_init(&r, &c), MC_OK);
+            mc_ctrl_in_t in = {0};
+            for (int k = 0; k < 200; ++k) { /* moving: the state is not the start */
+                in.theta_ref_rad = 1.0e-3f * (float)k;
+                in.omega_ref_rad_s = 1.0f;
+                in.theta_meas_rad = 0.9e-3f * (float)k;
+                (void)mc_rsmc_step(&r, &in);
+            }
+            assert_true(fabsf(r.omega_hat_rad_s) > 0.1f);
+            mc_ctrl_in_t broken = in;
+            if (field == 0) {
+                broken.theta_meas_rad = bad[b];
+            } else if (field == 1) {
+                broken.theta_ref_rad = bad[b];
+            } else {
+                broken.alpha_ref_rad_s2 = bad[b];
+            }
+            const mc_ctrl_out_t o = mc_rsmc_step(&r, &broken);
+            assert_true(o.u_v == 0.0f);
+            assert_true(r.omega_hat_rad_s == 0.0f && r.d_hat_rad_s2 == 0.0f);
+            assert_true(r.jr == c.rob_j0_ratio && r.primed == 0);
+            const mc_ctrl_out_t next = mc_rsmc_step(&r, &in);
+            assert_true(isfinite(next.u_v) && isfinite(r.omega_hat_rad_s));
+        }
+    }
+}
+
 /* A measurement that flips the voltage between large opposite values
  * is what too much loop gain looks like: the guard halves J^. */
 static void test_rsmc_gain_guard_halves_inertia(void **state)
@@ -105,6 +146,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_rsmc_rest_and_initial_inertia),
         cmocka_unit_test(test_rsmc_observer_tracks_velocity),
+        cmocka_unit_test(test_rsmc_nonfinite_restarts),
         cmocka_unit_test(test_rsmc_gain_guard_halves_inertia),
         cmocka_unit_test(test_pid_feedforward_and_antiwindup),
     };
