@@ -6,18 +6,26 @@
 #include <stdbool.h>
 #include <stddef.h>
 
-/* sin and cos of 2 pi k / n for k < n: the quadrant and the remainder are
- * found in integers, so sinf/cosf see an angle below pi/2 with an error
- * of ~1 ulp of pi/2 (1.2e-7 rad) instead of ~1 ulp of 2 pi; the float
- * phase 2 pi k / n was worth ~3.6 DAC LSB through eq. (11). */
+/* sin and cos of 2 pi k / n for k < n: the quadrant, the remainder and
+ * its side of the octant are found in integers, so sinf/cosf see an angle
+ * of at most pi/4 with an error of ~1 ulp of it instead of ~1 ulp of
+ * 2 pi; the float phase 2 pi k / n was worth ~3.6 DAC LSB through
+ * eq. (11). The anchor of the sine's rotation (mc_traj_advance). */
 static void sincos_turn(uint32_t k, uint32_t n, float *s, float *c)
 {
     const uint32_t k4 = 4u * k; /* k < n <= 3.6e6: no wrap */
     const uint32_t q = k4 / n;
     const uint32_t rem = k4 - (q * n);
-    const float a = (0.5f * MC_PI_F) * ((float)rem / (float)n);
-    const float sa = sinf(a);
-    const float ca = cosf(a);
+    /* Beyond half a quadrant the complement, so sinf/cosf see at most
+     * pi/4, where newlib's need no argument reduction (__ieee754_rem_pio2f
+     * was 68 of the ~170 instructions of the pair on the Cortex-M4F). */
+    const bool upper = (2u * rem) > n;
+    const uint32_t r = upper ? (n - rem) : rem;
+    const float a = (0.5f * MC_PI_F) * ((float)r / (float)n);
+    const float s0 = sinf(a);
+    const float c0 = cosf(a);
+    const float sa = upper ? c0 : s0;
+    const float ca = upper ? s0 : c0;
     switch (q) {
     case 0u:
         *s = sa;
