@@ -14,8 +14,9 @@
  * fixed-point twin), so a long run does not accumulate rounding; the sine
  * phase is the clock's tick modulo the period, its sin and cos a rotation
  * by 2 pi / N per tick re-anchored on sinf/cosf every MC_TRAJ_ANCHOR_TICKS
- * ticks (the rotation's increments are kept apart from the anchor, so 15
- * rotations add at most ~1 ulp: docs/fixed_point.md, "The sine reference").
+ * ticks (the rotation's increments are kept apart from the anchor: worst
+ * error 1.2e-7, no worse than sinf/cosf every tick; docs/fixed_point.md,
+ * "Float-path numerics").
  */
 #ifndef MC_TRAJ_H
 #define MC_TRAJ_H
