@@ -217,12 +217,11 @@ static void test_traj_sine_and_rejects(void **state)
     assert_int_equal(mc_traj_start(&tr, MC_TRAJ_MOVE, NAN, 1.0f, 1.0f), MC_ERR_NONFINITE);
 }
 
-/* The sine's rotated phase against sin/cos in double of 2 pi k / N, and
- * against the anchor's own sinf/cosf evaluation (what every tick used
- * before the rotation): over three periods of short, odd, the default and
- * long periods, the rotation adds at most 1.5 ulp of 1 (1.8e-7) to the
- * anchor's error, so theta*, omega*, alpha* stay within 2 ulp of their
- * scale. The rotation restarts on a period's start (phase 0 exact). */
+/* The sine's rotated phase against sin/cos in double of 2 pi k / N over
+ * three periods of short, odd, the default and long periods: within
+ * 2e-7 (measured 0.8-1.15e-7; sinf/cosf of the phase every tick, before
+ * the rotation, reached 1.5e-7), theta*, omega*, alpha* within 4e-7 of
+ * their scale, and every period starts exactly at sin 0, cos 1. */
 static void test_traj_sine_rotation_precision(void **state)
 {
     (void)state;
@@ -250,8 +249,7 @@ static void test_traj_sine_rotation_precision(void **state)
             assert_true(fabs((double)r.alpha_rad_s2 - 0.5 * w * w * cos(a)) <
                         4.0e-7 * 0.5 * w * w);
         }
-        /* sinf/cosf of the integer-reduced phase alone err up to ~1.2e-7 */
-        assert_true(worst < 3.0e-7);
+        assert_true(worst < 2.0e-7);
     }
 }
 
