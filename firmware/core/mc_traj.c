@@ -20,7 +20,10 @@ static void sincos_turn(uint32_t k, uint32_t n, float *s, float *c)
      * pi/4, where newlib's need no argument reduction (__ieee754_rem_pio2f
      * was 68 of the ~170 instructions of the pair on the Cortex-M4F). */
     const bool upper = (2u * rem) > n;
-    const uint32_t r = upper ? (n - rem) : rem;
+    uint32_t r = rem;
+    if (upper) {
+        r = n - rem; /* as if: cppcheck 12.1 false positive on c ? (a - b) : d */
+    }
     const float a = (0.5f * MC_PI_F) * ((float)r / (float)n);
     const float s0 = sinf(a);
     const float c0 = cosf(a);
