@@ -182,7 +182,12 @@ void mc_traj_advance(mc_traj_t *tr)
     /* The phase of the tick that was (the clock does not touch it). */
     const float sn = tr->sin_a + tr->dsin;
     const float cs = tr->cos_a + tr->dcos;
-    if ((tr->clk.phase_tick & (MC_TRAJ_ANCHOR_TICKS - 1u)) == 0u) {
+    /* Below MC_TRAJ_ROTATE_MIN_TICKS a period's 15 rotations between
+     * anchors turn the phase by up to half a turn: the increments are then
+     * as large as sin and cos and their rounding adds up (8e-7 at N = 11),
+     * so a short period takes sinf/cosf every tick, as before the rotation. */
+    if (((tr->clk.phase_tick & (MC_TRAJ_ANCHOR_TICKS - 1u)) == 0u) ||
+        (tr->clk.duration_ticks < MC_TRAJ_ROTATE_MIN_TICKS)) {
         /* Anchor (and every period's start, phase 0): sinf/cosf. */
         sincos_turn(tr->clk.phase_tick, tr->clk.duration_ticks, &tr->sin_a, &tr->cos_a);
         tr->dsin = 0.0f;
@@ -190,8 +195,9 @@ void mc_traj_advance(mc_traj_t *tr)
     } else {
         /* Rotation by 2 pi / N as increments to the anchor: sin' = sin +
          * (rot_s cos - rot_h sin), cos' = cos - (rot_h cos + rot_s sin).
-         * The increments are small, so their rounding is far below an ulp
-         * of sin and cos; the anchor's own digits are not touched. */
+         * With N >= MC_TRAJ_ROTATE_MIN_TICKS the increments stay below
+         * 0.4, so their rounding is a fraction of an ulp of sin and cos;
+         * the anchor's own digits are not touched. */
         tr->dsin += (tr->rot_s * cs) - (tr->rot_h * sn);
         tr->dcos -= (tr->rot_h * cs) + (tr->rot_s * sn);
     }

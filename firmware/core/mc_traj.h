@@ -14,9 +14,10 @@
  * fixed-point twin), so a long run does not accumulate rounding; the sine
  * phase is the clock's tick modulo the period, its sin and cos a rotation
  * by 2 pi / N per tick re-anchored on sinf/cosf every MC_TRAJ_ANCHOR_TICKS
- * ticks (the rotation's increments are kept apart from the anchor: worst
- * error 1.2e-7, no worse than sinf/cosf every tick; docs/fixed_point.md,
- * "Float-path numerics").
+ * ticks, periods under MC_TRAJ_ROTATE_MIN_TICKS on sinf/cosf every tick
+ * (the rotation's increments are kept apart from the anchor: worst error
+ * 1.3e-7 over N = 1 .. 4000 and up to 3.6e6, where sinf/cosf every tick
+ * gave 1.5e-7; docs/fixed_point.md, "Float-path numerics").
  */
 #ifndef MC_TRAJ_H
 #define MC_TRAJ_H
@@ -52,6 +53,8 @@ typedef struct {
 /* The sine's phase is re-anchored on sinf/cosf every this many ticks (a
  * power of two) and at every period's start; in between it rotates. */
 #define MC_TRAJ_ANCHOR_TICKS 16u
+/* Periods shorter than this take sinf/cosf every tick (mc_traj_advance). */
+#define MC_TRAJ_ROTATE_MIN_TICKS 256u
 
 /* Configure from cfg (kind, amplitude, duration) starting at theta0_rad. */
 mc_status_t mc_traj_init(mc_traj_t *tr, const mc_config_t *cfg, float theta0_rad);

@@ -222,13 +222,18 @@ static void test_traj_sine_and_rejects(void **state)
  * 2e-7 (measured 0.8-1.15e-7; sinf/cosf of the phase every tick, before
  * the rotation, reached 1.5e-7), theta*, omega*, alpha* within 4e-7 of
  * their scale, and every period starts exactly at sin 0, cos 1. */
+/* Every period of 1 .. 520 ticks (the short periods, where 15 rotations
+ * between anchors would cover up to half a turn, and both sides of
+ * MC_TRAJ_ROTATE_MIN_TICKS), then a few long ones. */
 static void test_traj_sine_rotation_precision(void **state)
 {
     (void)state;
-    const float durations_s[] = {0.05f, 0.137f, 1.0f, 2.0f, 7.919f, 60.0f};
-    for (size_t i = 0; i < sizeof durations_s / sizeof durations_s[0]; ++i) {
+    const float long_s[] = {0.05f, 0.137f, 1.0f, 2.0f, 7.919f, 60.0f};
+    const size_t n_short = 520u;
+    for (size_t i = 0; i < n_short + sizeof long_s / sizeof long_s[0]; ++i) {
+        const float d_s = (i < n_short) ? (float)(i + 1u) * 1e-3f : long_s[i - n_short];
         mc_traj_t tr;
-        assert_int_equal(mc_traj_start(&tr, MC_TRAJ_SINE, 0.25f, 1.0f, durations_s[i]), MC_OK);
+        assert_int_equal(mc_traj_start(&tr, MC_TRAJ_SINE, 0.25f, 1.0f, d_s), MC_OK);
         const uint32_t n = tr.clk.duration_ticks;
         double worst = 0.0;
         for (uint32_t k = 0; k < 3u * n; ++k) {
