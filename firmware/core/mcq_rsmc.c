@@ -367,7 +367,7 @@ __attribute__((always_inline)) static inline void mcq_rsmc_derive_c(mcq_rsmc_t *
     c->cr_done_q40 = c->cr_q40;
 }
 
-/* From fr: f^ = fr xi/k (V Q24; fr <= 3.3 and kx <= 100 V, so < 2^33) and
+/* From fr: f^ = fr xi/k (V Q24; fr <= 1.9 and kx <= 100 V, so < 2^33) and
  * the square of the estimator's friction term q3 = +/-f^ (V Q32), which
  * does not depend on the sign. */
 __attribute__((always_inline)) static inline void mcq_rsmc_derive_f(mcq_rsmc_t *c)
@@ -436,7 +436,8 @@ __attribute__((always_inline)) static inline void mcq_rsmc_damp(mcq_rsmc_t *c)
             const int64_t x_q30 = mcq_rshift_round_s64(jx_q40 - MCQ_RSMC_DAMP_J_LO_Q40, 10);
             const int64_t rj_q30 = clamp64(mcq_rshift_round_s64(x_q30, 1), 0, MCQ_ONE_Q30);
             /* The speed ramp min(peak, 1 rad/s)/(1 rad/s), Q30 in [0, 1]:
-             * wc < 2^32 (Q8 counts/s, at most cpr 2^8/(2 pi)) times
+             * wc <= wfull < 2^25 (Q8 counts/s: cpr 2^8/(2 pi) with cpr
+             * <= 524,288 by the schema), so the int32 cast is exact, times
              * 2^56/wfull (< 2^49), >> 26: a 64x32 product. */
             const int64_t wc =
                 (c->damp_wpk_q8 < c->damp_wfull_q8) ? c->damp_wpk_q8 : c->damp_wfull_q8;
@@ -549,7 +550,7 @@ mcq_ctrl_out_t mcq_rsmc_step(mcq_rsmc_t *c, const mcq_ctrl_in_t *in)
     const int64_t u_v = mcq_mul_s64_s64b_rshift(c->kvc_q48, c->omega_q16, 32);
     /* Standstill integral (mc_rsmc.c): reference at rest, |e| beyond a
      * count; restarts on a sign change of e, leaks within a count. f^ Q32
-     * < 2^39 (fr <= 3.3, xi/k <= 100 V), so the step and cap (1.5 f^ <
+     * < 2^39 (fr <= 1.9, xi/k <= 100 V), so the step and cap (1.5 f^ <
      * 2^40) fit. */
     if (rest) {
         if (((e_raw > 0) && (c->u_hold_q32 > 0)) || ((e_raw < 0) && (c->u_hold_q32 < 0))) {

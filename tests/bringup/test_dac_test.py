@@ -68,6 +68,8 @@ def main():
             if not exited and r.poll() is not None:
                 exited = True
                 while True:  # what queued up while the tool ran
+                    if time.monotonic() > end:
+                        hang("the bus did not drain after dac-test exited", r)
                     m = bus.recv(timeout=0)
                     if m is None:
                         break

@@ -128,7 +128,12 @@ class Chain:
                 last = int(d[1]["tick"])
                 if first is None:
                     first = last
-                if ((last - first) & 0xFFFFFFFF) >= n:
+                ran = (last - first) & 0xFFFFFFFF
+                if ran >= 0x80000000:
+                    # A tick behind the first (a reordered frame or a drive
+                    # restart), not 2^32 - k ticks ahead: start again there.
+                    first = last
+                elif ran >= n:
                     return last
         finally:
             bus.shutdown()
