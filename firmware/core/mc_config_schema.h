@@ -112,6 +112,8 @@
       "s", "robust: output filter tau per (J^/J_ref - 1)") \
     X(REAL, rob_tau_max_s, rob_tau_max_us, 1000000u, 20000u, 0u, 1000000u, 0, \
       "s", "robust: output filter tau limit") \
+    X(REAL, rob_gear_k_nm_rad, rob_gear_k_mnm_rad, 1000u, 0u, 0u, 100000000u, 0, \
+      "N·m/rad", "robust: gear torsional stiffness, output side (0 = rigid; > 0: load-mode damping from any payload)") \
     /* PID baseline (mc_pid.h). */ \
     X(REAL, pid_pos_kp_1_s, pid_pos_kp_milli_1_s, 1000u, 30000u, 1u, 10000000u, 0, \
       "1/s", "pid: position loop gain") \

@@ -76,6 +76,7 @@
 #define MC_RSMC_DAMP_LEAK_REST 30.0f
 #define MC_RSMC_DAMP_ALPHA 0.1f
 #define MC_RSMC_DAMP_J_LO 2.0f
+#define MC_RSMC_DAMP_J_LO_COMPLIANT 0.0f
 #define MC_RSMC_DAMP_J_SPAN 2.0f
 #define MC_RSMC_DAMP_W_FULL_RAD_S 1.0f
 #define MC_RSMC_DAMP_MAX_RAD 0.1f
@@ -136,6 +137,10 @@ mc_status_t mc_rsmc_init(mc_rsmc_t *c, const mc_config_t *cfg)
     c->u_limit_v = cfg->u_limit_v;
     c->count_rad = 6.2831853f / (float)cfg->enc_counts_per_rev;
     c->m_m_v_s2_rad = (cfg->rob_j_ref_kg_m2 * cfg->gear_ratio) / cfg->k_nm_per_v;
+    /* A gear configured compliant (its catalogue stiffness) damps from any
+     * payload (mc_rsmc.h 7.); rigid (0, the default): from 2 J_ref. */
+    c->damp_j_lo =
+        (cfg->rob_gear_k_nm_rad > 0.0f) ? MC_RSMC_DAMP_J_LO_COMPLIANT : MC_RSMC_DAMP_J_LO;
     mc_rsmc_reset(c);
     return MC_OK;
 }
@@ -210,7 +215,7 @@ static void mc_rsmc_damp(mc_rsmc_t *c, float num_v, float m_hat, float acc_rad_s
     const float jx = (jh > jn) ? jh : jn;
     const float wa = fabsf(in->omega_ref_rad_s);
     c->damp_wpk_rad_s = rest ? 0.0f : ((wa > c->damp_wpk_rad_s) ? wa : c->damp_wpk_rad_s);
-    const float ramp = clampf((jx - MC_RSMC_DAMP_J_LO) / MC_RSMC_DAMP_J_SPAN, 0.0f, 1.0f) *
+    const float ramp = clampf((jx - c->damp_j_lo) / MC_RSMC_DAMP_J_SPAN, 0.0f, 1.0f) *
                        clampf(c->damp_wpk_rad_s / MC_RSMC_DAMP_W_FULL_RAD_S, 0.0f, 1.0f);
     const float m_l = (m_hat > c->m_m_v_s2_rad) ? (m_hat - c->m_m_v_s2_rad) : 0.0f;
     const float tau =

@@ -65,6 +65,10 @@
  *    the motor yields to the spring like a damper. Ramped in with J^
  *    and with the move's peak speed (a friction error also shows in tau
  *    and would make a small move lag); at rest delta returns to 0.
+ *    With a compliant gear configured (rob_gear_k_nm_rad > 0, its
+ *    catalogue stiffness) the J^ ramp starts at 0 instead of 2 J_ref:
+ *    every payload then sits behind the spring, and J^ of a ringing load
+ *    is too unreliable to gate on (docs/robust_control.md §8).
  * Everything is a fixed number of operations per tick.
  */
 #ifndef MC_RSMC_H
@@ -117,6 +121,7 @@ typedef struct {
     uint32_t rest_ticks;    /* ticks with the reference at rest, saturating */
     /* Load-mode damping (mc_rsmc.c, mc_rsmc_damp): fixed after init ... */
     float m_m_v_s2_rad;     /* the actuator's own inertia J_ref n/k */
+    float damp_j_lo;        /* J^/J_ref where the gain ramp starts: 2, 0 with a compliant gear */
     /* ... and state. */
     float damp_tau_v;       /* unexpected gear torque, low-passed */
     float damp_wpk_rad_s;   /* the peak reference speed of this move */

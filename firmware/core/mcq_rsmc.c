@@ -197,6 +197,8 @@ mc_status_t mcq_rsmc_init(mcq_rsmc_t *c, const mcq_config_t *cfg)
     g.damp_max_q32 = (int64_t)dmax;
     g.damp_wfull_q8 = (int64_t)dwf;
     g.damp_winv_q56 = (int64_t)dwi;
+    /* A compliant gear configured (mc_rsmc.c): the ramp from J^ = 0. */
+    g.damp_jlo_q40 = (cfg->rob_gear_k_mnm_rad > 0u) ? 0 : MCQ_RSMC_DAMP_J_LO_Q40;
     *c = g;
     mcq_rsmc_reset(c);
     return MC_OK;
@@ -408,7 +410,7 @@ __attribute__((always_inline)) static inline void mcq_rsmc_damp(mcq_rsmc_t *c)
     c->damp_jpk_q40 = rest ? jn_q40 : ((jn_q40 > c->damp_jpk_q40) ? jn_q40 : c->damp_jpk_q40);
     const int64_t jh_q40 = mcq_mul_s64_s32_rshift(c->damp_jpk_q40, MCQ_RSMC_DAMP_J_PEAK_Q30, 30);
     const int64_t jx_q40 = (jh_q40 > jn_q40) ? jh_q40 : jn_q40;
-    const int64_t x_q30 = mcq_rshift_round_s64(jx_q40 - MCQ_RSMC_DAMP_J_LO_Q40, 10);
+    const int64_t x_q30 = mcq_rshift_round_s64(jx_q40 - c->damp_jlo_q40, 10);
     const int64_t rj_q30 =
         clamp64(mcq_mul_s64_s32_rshift(x_q30, MCQ_RSMC_DAMP_J_INV_Q30, 30), 0, MCQ_ONE_Q30);
     const int64_t ramp_q30 = mcq_mul_s64_s64_rshift(rj_q30, clamp64(wr_q30, 0, MCQ_ONE_Q30), 30);

@@ -136,6 +136,7 @@ typedef struct {
     int64_t damp_max_q32;   /* the offset's bound, counts Q32 */
     int64_t damp_wfull_q8;  /* the peak reference speed of a whole gain, counts/s Q8 */
     int64_t damp_winv_q56;  /* 2^56 / damp_wfull_q8 */
+    int64_t damp_jlo_q40;   /* J^/J_ref where the gain ramp starts: 2, 0 with a compliant gear */
     /* ... and state, kept here (not in the step's frame: the Cortex-M0
      * tick stack has no margin). */
     int64_t damp_num_q32;   /* this tick's observer drive u - c^ w^ - f^ sig, V Q32 */

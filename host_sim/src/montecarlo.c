@@ -137,6 +137,9 @@ static void montecarlo_replay_cmd(FILE *f, const sim_opts_t *o)
             o->counts_per_rev, o->noise_counts, (unsigned long long)o->noise_seed,
             o->plant_j_scale, o->plant_v_scale, o->plant_xi_scale, o->plant_k_scale);
     sim_plant_replay_args(f, o);
+    if (!isnan(o->gear_k_nm_rad)) {
+        fprintf(f, " --gear-stiffness %.17g", o->gear_k_nm_rad);
+    }
 }
 
 static int write_all(int fd, const void *buf, size_t len)
@@ -161,6 +164,7 @@ typedef struct {
     uint64_t seed;
     int controller;
     sim_plant_model_t model;
+    double gear_k_nm_rad;       /* --gear-stiffness, NAN: from the plant (sim_opts_t) */
     uint32_t shard, shards;     /* 1-based I of K; 0/0: not sharded */
     uint32_t first, count;      /* this file's indices: [first, first + count) */
 } montecarlo_set_t;
@@ -182,6 +186,7 @@ static void draw_opts(const montecarlo_set_t *s, uint32_t index, sim_opts_t *o)
 {
     sim_opts_default(o);
     o->controller = s->controller;
+    o->gear_k_nm_rad = s->gear_k_nm_rad;
     montecarlo_draw(s->seed, index, s->model, o);
 }
 
@@ -634,6 +639,8 @@ static void usage_mc(FILE *f)
           "  after the move. The controller is designed at the nominal plant.\n"
           "  --plant-model realistic also draws the realistic-plant terms (amplifier lag,\n"
           "  delay, breakaway/Stribeck friction, gear compliance; see host_sim run --help).\n"
+          "  --gear-stiffness K sets the drives' configured gear stiffness (N·m/rad; default:\n"
+          "  the catalogue 440 on a compliant gear, else 0; see host_sim run --help).\n"
           "  --jobs J forks J worker processes (1, at most 64); results do not depend on J.\n"
           "  --shard I/K (1 <= I <= K <= 100000) runs only the I-th of K contiguous blocks of\n"
           "  the run indices; montecarlo-merge joins the K shard files into exactly the\n"
@@ -708,6 +715,7 @@ int montecarlo_main(int argc, char **argv)
     s.runs = 1000u;
     s.seed = 1u;
     s.model = SIM_PLANT_IDEAL;
+    s.gear_k_nm_rad = nan("");
     uint32_t jobs = 1u;
     const char *json_path = NULL;
     for (int i = 0; i < argc; ++i) {
@@ -748,6 +756,14 @@ int montecarlo_main(int argc, char **argv)
                 return 2;
             }
             s.model = (sim_plant_model_t)m;
+            i++;
+        } else if (strcmp(a, "--gear-stiffness") == 0) {
+            double k = 0.0;
+            if (cli_parse_double(a, val, &k) != 0 || !(k >= 0.0 && k <= 100000.0)) {
+                cli_error("%s must be between 0 (rigid) and 100000 N·m/rad", a);
+                return 2;
+            }
+            s.gear_k_nm_rad = k;
             i++;
         } else if (strcmp(a, "--shard") == 0) {
             if (parse_shard(a, val, &s.shard, &s.shards) != 0) {

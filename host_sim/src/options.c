@@ -79,6 +79,8 @@ static const opt_t opts[] = {
      false, false, "0 (rigid) or between 0.01 and 100"},
     {"--plant-hysteresis-scale", OPT_DOUBLE, F(plant_terms.hysteresis_scale), NULL, 0, 0.0,
      100.0, false, false, "between 0 and 100"},
+    {"--gear-stiffness", OPT_DOUBLE, F(gear_k_nm_rad), NULL, 0, 0.0, 100000.0, false, false,
+     "between 0 (rigid) and 100000 N·m/rad"},
 };
 #undef F
 

@@ -130,6 +130,14 @@ int sim_plant_apply(const sim_plant_terms_t *t, double j_nom_kg_m2, plant_params
     return 0;
 }
 
+double sim_plant_gear_k_config(const sim_plant_terms_t *t)
+{
+    /* One number for the three-slope curve: K2, the middle slope (a heavy
+     * move's torque mostly sits above T2, where the secant stiffness is
+     * 440-540 N·m/rad; below T1 it is K1 = 340). */
+    return (t->stiffness_scale > 0.0) ? HD8_K2_NM_RAD : 0.0;
+}
+
 void sim_plant_draw(sim_plant_model_t m, uint64_t *st, sim_opts_t *o)
 {
     if (m != SIM_PLANT_REALISTIC) {

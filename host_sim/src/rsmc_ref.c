@@ -43,6 +43,7 @@ void rsmc_ref_init(rsmc_ref_t *m, const mcq_config_t *q)
     m->ulim = q->u_limit_mv * 1e-3;
     m->count = 2.0 * 3.14159265358979 / q->enc_counts_per_rev;
     m->mm = q->rob_j_ref_nkgm2 * 1e-9 * n / k;
+    m->djlo = q->rob_gear_k_mnm_rad > 0u ? 0.0 : 2.0; /* compliant gear: damp from any payload */
 }
 
 static double clampd(double x, double lo, double hi)
@@ -132,7 +133,7 @@ double rsmc_ref_step(rsmc_ref_t *m, double theta, double th_ref, double w_ref, d
         m->dwpk = rest ? 0.0 : fmax(m->dwpk, fabs(w_ref));
         const double jn = m->jr / m->jref;
         m->djpk = rest ? jn : fmax(m->djpk, jn);
-        const double ramp = clampd((fmax(jn, 0.7 * m->djpk) - 2.0) / 2.0, 0.0, 1.0) * fmin(m->dwpk, 1.0);
+        const double ramp = clampd((fmax(jn, 0.7 * m->djpk) - m->djlo) / 2.0, 0.0, 1.0) * fmin(m->dwpk, 1.0);
         const double ml = mh > m->mm ? mh - m->mm : 0.0;
         m->dtau += 0.1 * ((u_net - m->mm * acc - ml * a_ref) - m->dtau);
         m->dvel = -(rest ? 0.0 : 0.1 * ramp) * m->dtau - (rest ? 30.0 : 3.0) * m->dpos;

@@ -14,6 +14,7 @@ typedef struct {
     double lambda, kk, l1, l2, l3, l1r, l2r, l3r, ma, ca, fa, rate, u0, gmax, eps, jref, tpj, tmax, ulim, count, eps_rest;
     double res, prev, om, d, jr, cr, fr, af, unf, uf, up, score, hold;
     double mm;                  /* the actuator's own inertia J_ref n/k (load-mode damping) */
+    double djlo;                /* J^/J_ref where the damping's ramp starts (2; 0 compliant gear) */
     double dtau, dpos, dvel, dwpk, djpk; /* load-mode damping: torque, offset, its rate, peak |w*| */
     int primed;
     int phase;          /* which estimate steps this tick */

@@ -64,6 +64,12 @@ typedef struct {
      * the model's value, a set one overrides it (sim_plant_resolve). */
     sim_plant_model_t plant_model;
     sim_plant_terms_t plant_terms;
+    /* --gear-stiffness: the drive's configured gear stiffness
+     * (rob_gear_k_nm_rad, N·m/rad output side); NAN (the default): the
+     * catalogue value when the simulated gear is compliant, else 0 (rigid),
+     * as a user configures a drive for the gear it has (not the unit's
+     * drawn stiffness, which the drive cannot know). */
+    double gear_k_nm_rad;
     sim_arith_t arith;
     /* Fault injection (--fault, host_sim/src/fault.h); NULL or empty: none.
      * With a host_silence fault the drive gets a command timeout of
@@ -142,6 +148,10 @@ int sim_plant_apply(const sim_plant_terms_t *t, double j_nom_kg_m2, plant_params
 /* Monte Carlo draw of the terms for a model (ideal: all off, the stream st
  * untouched). */
 void sim_plant_draw(sim_plant_model_t m, uint64_t *st, sim_opts_t *o);
+/* The gear stiffness a drive is configured with for the terms t: the
+ * size-8 catalogue K2 (N·m/rad, output side) if the gear is compliant, else
+ * 0 (rigid). */
+double sim_plant_gear_k_config(const sim_plant_terms_t *t);
 /* The replay options of the resolved terms (" --plant-amp-tau S ..."),
  * nothing for an ideal run. */
 void sim_plant_replay_args(FILE *f, const sim_opts_t *o);

@@ -143,6 +143,8 @@ int sim_make_config(const sim_opts_t *o, bool need_fixed, mc_config_t *cfg,
     if (sim_plant_apply(&terms, j_nom, pp, err, errlen) != 0) {
         return -1;
     }
+    cfg->rob_gear_k_nm_rad =
+        (float)(isnan(o->gear_k_nm_rad) ? sim_plant_gear_k_config(&terms) : o->gear_k_nm_rad);
     cfg->ctrl_mode = (mc_ctrl_mode_t)o->controller;
     cfg->traj_amplitude_rad = (float)o->amplitude_rad;
     cfg->traj_kind = (o->trajectory == SIM_TRAJ_SINE) ? MC_TRAJ_SINE : MC_TRAJ_MOVE;

@@ -38,6 +38,7 @@ void sim_opts_default(sim_opts_t *o)
     o->plant_terms.stribeck_rad_s = nan("");
     o->plant_terms.stiffness_scale = nan("");
     o->plant_terms.hysteresis_scale = nan("");
+    o->gear_k_nm_rad = nan("");
     o->faults = NULL;
     o->param_mask = 0u;
     o->unchecked = false;
