@@ -114,6 +114,7 @@ static void test_config_robust_ranges(void **state)
         {&c.rob_j0_ratio_ppm, 19999u},    {&c.rob_j0_ratio_ppm, 50000001u},
         {&c.rob_fric_eps_urad_s, 0u},     {&c.rob_j_ref_nkgm2, 0u},
         {&c.rob_tau_per_j_us, 1000001u},  {&c.rob_tau_max_us, 1000001u},
+        {&c.rob_gear_k_mnm_rad, 100000001u},
     };
     for (size_t i = 0; i < sizeof cases / sizeof cases[0]; ++i) {
         mcq_config_default(&c);

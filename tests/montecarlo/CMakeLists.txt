@@ -17,3 +17,11 @@ if(MC_ROBUST_GOALS)
                      $<TARGET_FILE:host_sim>)
     set_tests_properties(montecarlo.robust_goals PROPERTIES LABELS "montecarlo;robust")
 endif()
+
+# The robust mode on the realistic plant (issue 11): bounded, E% at or below
+# PID overall, a settled floor (the 99 % goal is not met), and the configured
+# gear stiffness settling more runs than configured rigid (1,000 runs).
+add_test(NAME montecarlo.realistic
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_montecarlo_realistic.py
+                 $<TARGET_FILE:host_sim>)
+set_tests_properties(montecarlo.realistic PROPERTIES LABELS "montecarlo;robust")
