@@ -505,6 +505,9 @@ static int write_json(FILE *jf, const montecarlo_set_t *s, const montecarlo_rec_
     fprintf(jf, "{\"runs\": %u, \"seed\": %llu, \"controller\": \"%s\", \"plant_model\": \"%s\", ",
             s->runs, (unsigned long long)s->seed, sim_controller_name(s->controller),
             sim_plant_model_name(s->model));
+    if (!isnan(s->gear_k_nm_rad)) {
+        fprintf(jf, "\"gear_stiffness_nm_rad\": %.17g, ", s->gear_k_nm_rad);
+    }
     if (s->shards > 0u) {
         fprintf(jf, "\"shard\": \"%u/%u\", \"first\": %u, ", s->shard, s->shards, s->first);
     }
@@ -957,6 +960,11 @@ static int merge_file(const char *path, montecarlo_set_t *s, bool first_file, bo
     ssize_t len = getline(&line, &cap, f);
     montecarlo_set_t h;
     memset(&h, 0, sizeof h);
+    /* --gear-stiffness, recorded in the header only when it was given */
+    h.gear_k_nm_rad = nan("");
+    if (len > 0 && field_double(line, "gear_stiffness_nm_rad", &h.gear_k_nm_rad) != 0) {
+        h.gear_k_nm_rad = nan("");
+    }
     uint64_t runs = 0, seed = 0, first = 0;
     char ctrl[32], model[32], shard[32];
     int rc = 0;
@@ -1002,8 +1010,11 @@ static int merge_file(const char *path, montecarlo_set_t *s, bool first_file, bo
         }
     } else if (rc == 0 && (h.runs != s->runs || h.seed != s->seed ||
                            h.controller != s->controller || h.model != s->model ||
-                           h.shards != s->shards)) {
-        cli_error("'%s' belongs to another study (runs, seed, controller, plant model or K "
+                           h.shards != s->shards ||
+                           isnan(h.gear_k_nm_rad) != isnan(s->gear_k_nm_rad) ||
+                           (!isnan(h.gear_k_nm_rad) && h.gear_k_nm_rad != s->gear_k_nm_rad))) {
+        cli_error("'%s' belongs to another study (runs, seed, controller, plant model, gear "
+                  "stiffness or K "
                   "differ from the first file)",
                   path);
         rc = 2;

@@ -158,6 +158,15 @@ with tempfile.TemporaryDirectory() as tmp:
         p = subprocess.run([HS, "montecarlo-merge"] + argv, capture_output=True, text=True)
         if p.returncode != 2 or word not in p.stderr:
             fails.append(f"merge of {len(argv)} files: rc {p.returncode}, {p.stderr.strip()}")
+    # A shard run with another configured gear stiffness is another study.
+    d, _ = mc(tmp, 2, "robust", extra=("--shard", "3/3", "--gear-stiffness", "440"),
+              name="shard3k.json")
+    if d.get("gear_stiffness_nm_rad") != 440:
+        fails.append("--gear-stiffness is not recorded in the header")
+    p = subprocess.run([HS, "montecarlo-merge"] + parts[:2] + [os.path.join(tmp, "shard3k.json")],
+                       capture_output=True, text=True)
+    if p.returncode != 2 or "another study" not in p.stderr:
+        fails.append(f"merge across gear stiffnesses: rc {p.returncode}, {p.stderr.strip()}")
 
     # Replay: the worst run and a typical one, through `host_sim run --json`.
     for idx in (a["worst"][0], a["results"][RUNS // 2]["index"]):
@@ -221,7 +230,8 @@ for argv, word in ((["--jobs", "0"], "--jobs"), (["--runs", "0"], "--runs"),
                    (["--controller", "lqr"], "--controller"), (["--bogus"], "--bogus"),
                    (["--shard", "0/3"], "--shard"), (["--shard", "4/3"], "--shard"),
                    (["--shard", "1/3x"], "--shard"), (["--shard", "1/0"], "--shard"),
-                   (["--plant-model", "rigid"], "--plant-model")):
+                   (["--plant-model", "rigid"], "--plant-model"),
+                   (["--gear-stiffness", "-1"], "--gear-stiffness")):
     p = subprocess.run([HS, "montecarlo"] + argv, capture_output=True, text=True)
     if p.returncode != 2 or word not in p.stderr:
         fails.append(f"montecarlo {' '.join(argv)}: rc {p.returncode}, {p.stderr.strip()}")
