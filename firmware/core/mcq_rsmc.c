@@ -196,6 +196,8 @@ mc_status_t mcq_rsmc_init(mcq_rsmc_t *c, const mcq_config_t *cfg)
     g.damp_max_q32 = (int64_t)dmax;
     g.damp_wfull_q8 = (int64_t)dwf;
     g.damp_winv_q56 = (int64_t)dwi;
+    /* A compliant gear configured (mc_rsmc.c): the ramp from J^ = 0. */
+    g.damp_jlo_q40 = (cfg->rob_gear_k_mnm_rad > 0u) ? 0 : MCQ_RSMC_DAMP_J_LO_Q40;
     *c = g;
     mcq_rsmc_reset(c);
     return MC_OK;
@@ -429,11 +431,12 @@ __attribute__((always_inline)) static inline void mcq_rsmc_damp(mcq_rsmc_t *c)
         const int64_t jh_q40 =
             mcq_mul_s64_s32_rshift(c->damp_jpk_q40, MCQ_RSMC_DAMP_J_PEAK_Q30, 30);
         const int64_t jx_q40 = (jh_q40 > jn_q40) ? jh_q40 : jn_q40;
-        /* The J^ ramp (jx - 2)/2 in [0, 1] (Q30): 0 while jx <= 2 J_ref,
-         * the usual case, and then the gain is exactly 0. round(x/2) of
-         * the Q30 x is the former exact product by 2^29 >> 30. */
-        if (jx_q40 > MCQ_RSMC_DAMP_J_LO_Q40) {
-            const int64_t x_q30 = mcq_rshift_round_s64(jx_q40 - MCQ_RSMC_DAMP_J_LO_Q40, 10);
+        /* The J^ ramp (jx - lo)/2 in [0, 1] (Q30), lo = damp_jlo (2 on a
+         * rigid gear, 0 on a compliant one): 0 while jx <= lo, on a rigid
+         * gear the usual case, and then the gain is exactly 0. round(x/2)
+         * of the Q30 x is the former exact product by 2^29 >> 30. */
+        if (jx_q40 > c->damp_jlo_q40) {
+            const int64_t x_q30 = mcq_rshift_round_s64(jx_q40 - c->damp_jlo_q40, 10);
             const int64_t rj_q30 = clamp64(mcq_rshift_round_s64(x_q30, 1), 0, MCQ_ONE_Q30);
             /* The speed ramp min(peak, 1 rad/s)/(1 rad/s), Q30 in [0, 1]:
              * wc <= wfull < 2^25 (Q8 counts/s: cpr 2^8/(2 pi) with cpr
