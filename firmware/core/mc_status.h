@@ -8,6 +8,14 @@
 #ifndef MC_STATUS_H
 #define MC_STATUS_H
 
+/* The core's non-finite checks (isfinite, and the x - x tests of the tick:
+ * mc_supchk.c, mc_rsmc.c) need IEEE infinities and NaNs; -ffast-math or
+ * -ffinite-math-only lets the compiler fold them to "finite", which would
+ * silently drop MC_FAULT_NONFINITE and MC_ERR_NONFINITE. */
+#if defined(__FINITE_MATH_ONLY__) && (__FINITE_MATH_ONLY__ != 0)
+#error "firmware/core must not be built with -ffast-math / -ffinite-math-only (its NaN checks would fold away)"
+#endif
+
 typedef enum {
     MC_OK = 0,
     MC_ERR_NULL = -1,       /* a required pointer was NULL */

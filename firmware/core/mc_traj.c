@@ -83,11 +83,15 @@ mc_status_t mc_traj_start(mc_traj_t *tr, mc_traj_kind_t kind, float theta0_rad,
      * keeps its digits (for N = 2000 it is 4.9e-6, 1 - cosf would keep 2).
      * pi / N is at most pi: sinf/cosf directly (sincos_turn's frame here
      * would put the CAN enable path over the tick stack budget). */
-    const float a_half = MC_PI_F / (float)n;
-    const float s_half = sinf(a_half);
-    const float c_half = cosf(a_half);
-    tr->rot_h = 2.0f * s_half * s_half;
-    tr->rot_s = 2.0f * s_half * c_half;
+    tr->rot_h = 0.0f;
+    tr->rot_s = 0.0f;
+    if (kind == MC_TRAJ_SINE) { /* a move or hold (the fault path's) never rotates */
+        const float a_half = MC_PI_F / (float)n;
+        const float s_half = sinf(a_half);
+        const float c_half = cosf(a_half);
+        tr->rot_h = 2.0f * s_half * s_half;
+        tr->rot_s = 2.0f * s_half * c_half;
+    }
     sine_phase_zero(tr);
     return MC_OK;
 }

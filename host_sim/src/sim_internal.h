@@ -219,7 +219,7 @@ static inline double sim_cmd_follow(sim_cmd_t *c, const sim_drive_t *d, bool sam
              * are compared too. */
             const mc_traj_t *t = &k->f.traj;
             const mc_traj_clock_t *ck = &c->f.clk;
-            if (t->clk.tick == ck->tick + 1u &&
+            if (ck->tick != UINT32_MAX && t->clk.tick == ck->tick + 1u &&
                 (ck->tick != 0u || (t->clk.duration_ticks == ck->duration_ticks &&
                                     memcmp(&c->f, t, offsetof(mc_traj_t, clk)) == 0))) {
                 memcpy(&c->f, t, sizeof c->f);
