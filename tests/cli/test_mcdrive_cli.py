@@ -213,10 +213,18 @@ def test_shell_typed_on_a_terminal(chain, tmp_path):
     sh = Pty([PY, TOOL] + c.tool_opts() + ["shell"], env)
     try:
         sh.expect("mcdrive[1]> ")
+        # The keepalive is a real-time duty of this host (a heartbeat every
+        # 50 ms of wall time against the drive's timeout in its ticks): a
+        # 3 s timeout leaves a loaded machine 60 periods of slack where the
+        # default 500 ms left 10 (CI: faulted once beside an ASan run), and
+        # the wait below still spans 3 timeouts, so the keepalive is what
+        # holds the drive. test_shell_killed_stops_the_motor keeps 500 ms.
+        sh.type("set cmd_timeout 3000\r")
+        assert "cmd_timeout = 3000" in sh.expect("mcdrive[1]> ")
         sh.type("enable\r")
         sh.expect("enable: ok")
         sh.expect("mcdrive[1]> ")
-        c.wait_ticks(1500)  # 3 x cmd_timeout of drive time: the keepalive holds it
+        c.wait_ticks(9000)  # 3 x cmd_timeout of drive time: the keepalive holds it
         sh.type("sta\t\r")  # Tab completes the command
         out = sh.expect("mcdrive[1]> ")
         assert "node 1: enabled, faults: none" in out, out
