@@ -67,7 +67,9 @@
  * 105 rad/s pole), the inertia band over which the gain ramps in, from
  * J^ = 2 J_ref (a payload of one J_ref: with the catalogue stiffness its
  * mode is at ~44 rad/s, at the loop's 40 rad/s poles) to 4 J_ref
- * (~25 rad/s), and the move's peak reference speed at which it is whole.
+ * (~25 rad/s; with a compliant gear configured from 0 to 2 J_ref:
+ * MC_RSMC_DAMP_J_LO_COMPLIANT), and the move's peak reference speed at
+ * which it is whole.
  * Measured (docs/robust_control.md §8): a ramp from 1.2 J_ref settles more
  * realistic-plant runs (90 % instead of 86 %) but a friction error then
  * lifts J^ past it on light loads and small moves lag; without the speed
