@@ -212,19 +212,22 @@ def test_shell_typed_on_a_terminal(chain, tmp_path):
     env = dict(os.environ, MCDRIVE_HISTORY=hist, TERM="dumb")
     sh = Pty([PY, TOOL] + c.tool_opts() + ["shell"], env)
     try:
-        sh.expect("mcdrive[1]> ")
+        banner = sh.expect("mcdrive[1]> ")
         # The keepalive is a real-time duty of this host (a heartbeat every
-        # 50 ms of wall time against the drive's timeout in its ticks): a
-        # 3 s timeout leaves a loaded machine 60 periods of slack where the
-        # default 500 ms left 10 (CI: faulted once beside an ASan run), and
-        # the wait below still spans 3 timeouts, so the keepalive is what
-        # holds the drive. test_shell_killed_stops_the_motor keeps 500 ms.
-        sh.type("set cmd_timeout 3000\r")
-        assert "cmd_timeout = 3000" in sh.expect("mcdrive[1]> ")
+        # 50 ms of wall time against the drive's timeout in its ticks). With
+        # real-time priority for its thread (tools/mcdrive Keepalive: the
+        # shell's own autogroup got no CPU for 3-5 s beside two busy loops
+        # without it) the drive's default 500 ms holds on a loaded machine;
+        # without (the banner says so) the session gets 3 s, 60 periods of
+        # slack. The wait below spans 9,000 ticks either way (18 or 3
+        # timeouts), so the keepalive is what holds the drive.
+        cmd_timeout = 3000 if "without real-time priority" in banner else 500
+        sh.type("set cmd_timeout %d\r" % cmd_timeout)
+        assert "cmd_timeout = %d" % cmd_timeout in sh.expect("mcdrive[1]> ")
         sh.type("enable\r")
         sh.expect("enable: ok")
         sh.expect("mcdrive[1]> ")
-        c.wait_ticks(9000)  # 3 x cmd_timeout of drive time: the keepalive holds it
+        c.wait_ticks(9000)  # >= 3 x cmd_timeout of drive time: the keepalive holds it
         sh.type("sta\t\r")  # Tab completes the command
         out = sh.expect("mcdrive[1]> ")
         assert "node 1: enabled, faults: none" in out, out

@@ -46,6 +46,14 @@ def one(bindir, scale, iface, tmp, apply, cycles):
                   scale, fit["j_kg_m2"], 100 * errs["J"], fit["v_nm_s"], 100 * errs["v"],
                   fit["xi_nm"], 100 * errs["xi"], fit["residual_rms_nm"], fit["samples_used"],
                   fit["gaps_filled"], ", applied" if fit["applied"] else ""))
+        # What the link lost (the tool's own account: ticks without
+        # telemetry, frames the receive queue dropped, replies lost).
+        print("  telemetry lost on %d ticks, %d frames dropped by the host's receive queue, "
+              "%d replies lost" % (fit["ticks_lost"], fit["frames_dropped"],
+                                   fit["replies_lost"]))
+        for ln in r.stderr.splitlines():
+            if ln.startswith("identify:") or "no reply" in ln:
+                print("  " + ln)
         for k, e in errs.items():
             if not abs(e) <= TOL:
                 print("  %s off by %.2f %% > %.0f %%" % (k, 100 * e, 100 * TOL))

@@ -152,6 +152,7 @@ class Protocol:
         self.states = self.by_name["heartbeat"].signal("state").values
         self.param_src = self.by_name["heartbeat"].signal("param_src").values
         self.params = {v: k for k, v in self.by_name["param_set"].signal("param").values.items()}
+        self._plans = {}
 
     def can_id(self, name):
         return (self.by_name[name].code << NODE_BITS) | self.node
@@ -168,12 +169,36 @@ class Protocol:
 
     def decode(self, msg):
         """(name, {signal: value}) for a frame of this node, else None."""
-        if msg.is_extended_id or (msg.arbitration_id & 0xF) != self.node:
+        if msg.is_extended_id:
             return None
-        m = self.by_code.get(msg.arbitration_id >> NODE_BITS)
-        if m is None or len(msg.data) != m.dlc:
+        return self.decode_raw(msg.arbitration_id, msg.data)
+
+    def decode_raw(self, can_id, data):
+        """decode() of an 11-bit id and its data bytes: one integer per
+        frame and a precomputed (name, shift, mask, sign bit, scale, offset)
+        per signal (a loaded host decodes 3,000 telemetry frames/s)."""
+        if (can_id & 0xF) != self.node:
             return None
-        return m.name, {s.name: s.decode(msg.data) for s in m.signals}
+        m = self.by_code.get(can_id >> NODE_BITS)
+        if m is None or len(data) != m.dlc:
+            return None
+        plan = self._plans.get(m.code)
+        if plan is None:
+            plan = self._plans[m.code] = [
+                (s.name, s.start, (1 << s.length) - 1,
+                 (1 << (s.length - 1)) if s.signed else 0, s.scale, s.offset, s.is_float)
+                for s in m.signals]
+        raw = int.from_bytes(data, "little")
+        out = {}
+        for name, start, mask, sign, scale, offset, is_float in plan:
+            v = (raw >> start) & mask
+            if is_float:
+                out[name] = struct.unpack("<f", struct.pack("<I", v))[0]
+                continue
+            if sign and v & sign:
+                v -= sign << 1
+            out[name] = v * scale + offset
+        return m.name, out
 
     def param_id(self, name_or_id):
         if str(name_or_id).isdigit():
@@ -195,7 +220,68 @@ class _NoCan:
     BusABC = object
 
 
-class UdpLoopBus((can or _NoCan).BusABC):
+# Ancillary data every host socket asks for (both buses): the kernel's
+# receive timestamp of the frame (SO_TIMESTAMPNS) and the socket's
+# cumulative count of frames dropped because its receive queue was full
+# (SO_RXQ_OVFL; Linux >= 2.6.33, SocketCAN and UDP alike).
+SO_RXQ_OVFL = getattr(socket, "SO_RXQ_OVFL", 40)
+SO_TIMESTAMPNS = getattr(socket, "SO_TIMESTAMPNS", 35)
+_CMSG_SPACE = socket.CMSG_SPACE(4) + socket.CMSG_SPACE(16)
+_TS = struct.Struct("=qq")
+_U32 = struct.Struct("=I")
+# Receive queue of a host tool: the drive's full telemetry (3 frames per
+# tick at 1 kHz) for RX_QUEUE_S of the drive's time. A queue that holds more
+# only adds latency once the host falls behind (a reply then waits behind
+# seconds of telemetry); frames beyond it are dropped by the kernel and
+# counted (SO_RXQ_OVFL), so a tool can say how many it lost.
+RX_QUEUE_S = 1.0
+RX_FRAMES_PER_S = 3000
+RX_SKB_BYTES = 1024   # kernel accounting per queued frame (skb truesize, about 0.6-1 KiB)
+
+
+def _rx_options(sock):
+    """Timestamps, the drop counter and a receive queue sized for the
+    telemetry rate (SO_RCVBUFFORCE where allowed, else SO_RCVBUF up to
+    net.core.rmem_max); returns the queue size the kernel granted."""
+    sock.setsockopt(socket.SOL_SOCKET, SO_TIMESTAMPNS, 1)
+    sock.setsockopt(socket.SOL_SOCKET, SO_RXQ_OVFL, 1)
+    # The kernel doubles the value for its bookkeeping.
+    want = int(RX_QUEUE_S * RX_FRAMES_PER_S * RX_SKB_BYTES) // 2
+    for opt in (getattr(socket, "SO_RCVBUFFORCE", None), socket.SO_RCVBUF):
+        if opt is None:
+            continue
+        try:
+            sock.setsockopt(socket.SOL_SOCKET, opt, want)
+            break
+        except OSError:
+            continue
+    return sock.getsockopt(socket.SOL_SOCKET, socket.SO_RCVBUF)
+
+
+class _RxStats:
+    """recvmsg with the ancillary data of _rx_options: (payload, kernel
+    timestamp); keeps `dropped`, the kernel's count of frames this socket
+    lost to a full queue since it was opened."""
+
+    dropped = 0
+    rx_time = 0.0
+
+    def _recvmsg(self, size):
+        data, anc, _, _ = self.sock.recvmsg(size, _CMSG_SPACE)
+        ts = None
+        for level, typ, c in anc:
+            if level != socket.SOL_SOCKET:
+                continue
+            if typ == SO_RXQ_OVFL and len(c) >= 4:
+                self.dropped = _U32.unpack_from(c)[0]
+            elif typ == SO_TIMESTAMPNS and len(c) >= 16:
+                sec, ns = _TS.unpack_from(c)
+                ts = sec + ns * 1e-9
+        self.rx_time = ts if ts is not None else time.time()
+        return data, self.rx_time
+
+
+class UdpLoopBus((can or _NoCan).BusABC, _RxStats):
     """python-can bus on the loopback "udp:PORT" bus of host_sim/can/mc_tp.c."""
 
     def __init__(self, channel, **kwargs):
@@ -205,7 +291,7 @@ class UdpLoopBus((can or _NoCan).BusABC):
         if not 1024 <= self.base <= 65535 - UDP_SLOTS:
             raise ValueError("udp bus port out of range")
         self.sock = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
-        self.sock.setsockopt(socket.SOL_SOCKET, socket.SO_RCVBUF, 1 << 20)
+        self.rcvbuf = _rx_options(self.sock)
         self.own = None
         for i in range(UDP_SLOTS):
             try:
@@ -219,7 +305,16 @@ class UdpLoopBus((can or _NoCan).BusABC):
             raise OSError("no free slot on udp bus %s" % channel)
         self.sock.setblocking(False)
         self.channel_info = "udp loopback bus %s (slot port %d)" % (channel, self.own)
+        self._accept = None
         super().__init__(channel=channel, **kwargs)
+
+    def _apply_filters(self, filters):
+        # The loopback bus has no kernel filters: the same rule in python,
+        # before a Message is built (an emulated or loaded host reads fewer
+        # frames per second than the HIL loop sends).
+        self._accept = None if not filters else [
+            (f["can_id"] & f["can_mask"], f["can_mask"]) for f in filters
+            if not f.get("extended", False)]
 
     def send(self, msg, timeout=None):
         w = FRAME.pack(msg.arbitration_id, len(msg.data), bytes(msg.data).ljust(8, b"\0"))
@@ -231,30 +326,41 @@ class UdpLoopBus((can or _NoCan).BusABC):
                 except OSError:
                     pass  # an empty slot: like a bus with fewer nodes
 
-    def _recv_internal(self, timeout):
+    def recv_raw(self, timeout):
+        """(can_id, data, kernel receive time) of the next frame that passes
+        the filters, or None after timeout s."""
         end = None if timeout is None else time.monotonic() + timeout
         while True:
             try:
-                w = self.sock.recv(64)
+                w, ts = self._recvmsg(64)
             except (BlockingIOError, ConnectionRefusedError):
                 left = None if end is None else end - time.monotonic()
                 if left is not None and left <= 0:
-                    return None, False
+                    return None
                 select.select([self.sock], [], [], left)
                 continue
             if len(w) < FRAME.size:
                 continue
-            cid, dlc, data = FRAME.unpack(w[:FRAME.size])
+            cid, dlc, data = FRAME.unpack_from(w)
             if cid > 0x7FF or dlc > 8:
                 continue
-            return can.Message(arbitration_id=cid, data=data[:dlc], is_extended_id=False,
-                               timestamp=time.time(), channel=self.channel_info), False
+            acc = self._accept
+            if acc is not None and not any((cid & m) == i for i, m in acc):
+                continue
+            return cid, data[:dlc], ts
+
+    def _recv_internal(self, timeout):
+        r = self.recv_raw(timeout)
+        if r is None:
+            return None, True
+        return can.Message(arbitration_id=r[0], data=r[1], is_extended_id=False,
+                           timestamp=r[2], channel=self.channel_info), True
 
     def drain(self):
         """Discard every datagram queued on the socket (no Message objects)."""
         while True:
             try:
-                self.sock.recv(64)
+                self._recvmsg(64)
             except (BlockingIOError, ConnectionRefusedError):
                 return
 
@@ -263,14 +369,101 @@ class UdpLoopBus((can or _NoCan).BusABC):
         super().shutdown()
 
 
-def host_filters(node, dbc=DEFAULT_DBC):
+_CAN_FRAME = struct.Struct("=IB3x8s")
+_CAN_FILTER = struct.Struct("=II")
+_CAN_EFF_FLAG, _CAN_RTR_FLAG, _CAN_ERR_FLAG = 0x80000000, 0x40000000, 0x20000000
+
+
+class RawCanBus((can or _NoCan).BusABC, _RxStats):
+    """SocketCAN (can0, vcan0) on a CAN_RAW socket of our own, not
+    python-can's: kernel filters, the receive queue sized for the telemetry
+    rate, the kernel's drop counter and receive timestamps (python-can's
+    socketcan reader accepts the timestamp alone), and a receive path without
+    a Message per frame (recv_raw), which an emulated or loaded machine needs
+    to keep up with 3,000 telemetry frames/s."""
+
+    def __init__(self, channel, can_filters=None, **kwargs):
+        self.sock = socket.socket(socket.AF_CAN, socket.SOCK_RAW, socket.CAN_RAW)
+        try:
+            self.rcvbuf = _rx_options(self.sock)
+            self.sock.bind((channel,))
+        except OSError:
+            self.sock.close()
+            raise
+        self.sock.setblocking(False)
+        self.channel_info = "socketcan %s" % channel
+        super().__init__(channel=channel, can_filters=can_filters, **kwargs)
+
+    def _apply_filters(self, filters):
+        flt = [] if filters is None else [f for f in filters if not f.get("extended", False)]
+        if filters is None:
+            raw = _CAN_FILTER.pack(0, 0)
+        else:
+            raw = b"".join(_CAN_FILTER.pack(f["can_id"], f["can_mask"] | _CAN_EFF_FLAG |
+                                            _CAN_RTR_FLAG) for f in flt)
+        self.sock.setsockopt(socket.SOL_CAN_RAW, socket.CAN_RAW_FILTER, raw)
+
+    def send(self, msg, timeout=None):
+        data = bytes(msg.data)
+        cid = msg.arbitration_id | (_CAN_EFF_FLAG if msg.is_extended_id else 0)
+        end = time.monotonic() + (timeout or 0.0)
+        while True:
+            try:
+                self.sock.send(_CAN_FRAME.pack(cid, len(data), data.ljust(8, b"\0")))
+                return
+            except (BlockingIOError, OSError) as e:
+                # ENOBUFS: the interface's TX queue is full (a real bus that
+                # is off or saturated)
+                left = end - time.monotonic()
+                if left <= 0:
+                    raise can.CanOperationError("send failed: %s" % e)
+                select.select([], [self.sock], [], left)
+
+    def recv_raw(self, timeout):
+        end = None if timeout is None else time.monotonic() + timeout
+        while True:
+            try:
+                w, ts = self._recvmsg(16)
+            except BlockingIOError:
+                left = None if end is None else end - time.monotonic()
+                if left is not None and left <= 0:
+                    return None
+                select.select([self.sock], [], [], left)
+                continue
+            if len(w) < 16:
+                continue  # CAN FD frames are not ours
+            cid, dlc, data = _CAN_FRAME.unpack_from(w)
+            if cid & (_CAN_EFF_FLAG | _CAN_RTR_FLAG | _CAN_ERR_FLAG) or dlc > 8:
+                continue
+            return cid, data[:dlc], ts
+
+    def _recv_internal(self, timeout):
+        r = self.recv_raw(timeout)
+        if r is None:
+            return None, True
+        return can.Message(arbitration_id=r[0], data=r[1], is_extended_id=False,
+                           timestamp=r[2], channel=self.channel_info), True
+
+    def drain(self):
+        while True:
+            try:
+                self._recvmsg(16)
+            except BlockingIOError:
+                return
+
+    def shutdown(self):
+        self.sock.close()
+        super().shutdown()
+
+
+def host_filters(node, dbc=DEFAULT_DBC, leave_out=("hil_dac",)):
     """Receive filters for a host tool: what the drive of this node sends,
     except the HIL DAC frames (1 kHz of traffic no host tool reads). On
     SocketCAN the kernel applies them, so the plant's traffic never reaches
     python (an emulated machine cannot read 5,000 frames/s)."""
     out = []
     for m in parse_dbc(dbc).values():
-        if m.sender == "DRIVE" and m.name != "hil_dac":
+        if m.sender == "DRIVE" and m.name not in leave_out:
             out.append({"can_id": (m.code << NODE_BITS) | node, "can_mask": 0x7FF,
                         "extended": False})
     return out
@@ -281,15 +474,6 @@ def open_bus(iface, node):
     filters = host_filters(node)
     if iface.startswith("udp:"):
         return UdpLoopBus(iface, can_filters=filters)
-    bus = can.Bus(interface="socketcan", channel=iface, can_filters=filters)
-    sock = getattr(bus, "socket", None)
-    if sock is not None:  # telemetry bursts: a larger queue than the default
-        for opt in (getattr(socket, "SO_RCVBUFFORCE", None), socket.SO_RCVBUF):
-            if opt is None:
-                continue
-            try:
-                sock.setsockopt(socket.SOL_SOCKET, opt, 1 << 22)
-                break
-            except OSError:
-                continue
-    return bus
+    if not hasattr(socket, "AF_CAN"):
+        raise OSError("this Python has no AF_CAN (SocketCAN)")
+    return RawCanBus(iface, can_filters=filters)

@@ -1,0 +1,223 @@
+# SPDX-License-Identifier: MIT
+"""tools/mcdrive on a bus that loses frames (a host that falls behind and
+whose receive queue overflows, a real bus with errors): against the virtual
+drive and the plant, through a wrapper that drops chosen frames. A lost
+reply must not be fatal, a command must not take effect twice, the kernel's
+drop count must reach the user, and a late keepalive must be reported.
+What is judged is the drive's state, its reference in the telemetry and the
+frames counted on the wire; the reply timeout is a hang guard."""
+import importlib.machinery
+import importlib.util
+import os
+import socket
+import sys
+import time
+
+import pytest
+
+ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
+sys.path.insert(0, os.path.join(ROOT, "tests", "hil"))
+sys.path.insert(0, os.path.join(ROOT, "tools", "pylib"))
+from canbus_util import PLANT_S, Chain  # noqa: E402
+import mcdrive_can  # noqa: E402
+
+BIN = os.environ.get("MC_BIN", os.path.join(ROOT, "build", "host", "bin"))
+TOOL = os.path.join(ROOT, "tools", "mcdrive")
+REPLY_S = 2.0  # the tool's reply timeout here: a lost reply costs one
+
+
+def load_tool():
+    loader = importlib.machinery.SourceFileLoader("mcdrive_tool", TOOL)
+    spec = importlib.util.spec_from_loader("mcdrive_tool", loader)
+    mod = importlib.util.module_from_spec(spec)
+    loader.exec_module(mod)
+    return mod
+
+
+mcdrive = load_tool()
+
+
+class LossyBus:
+    """Wraps a host bus: drop_rx(name, sig) / drop_tx(name) say which
+    decoded frames are lost; every frame sent is counted by name."""
+
+    def __init__(self, bus, proto, drop_rx=None, drop_tx=None):
+        self.bus, self.proto = bus, proto
+        self.drop_rx, self.drop_tx = drop_rx, drop_tx
+        self.sent, self.lost = {}, []
+
+    @property
+    def dropped(self):
+        return self.bus.dropped
+
+    def send(self, msg, timeout=None):
+        d = self.proto.decode(msg)
+        name = d[0] if d else "?"
+        self.sent[name] = self.sent.get(name, 0) + 1
+        if self.drop_tx is not None and self.drop_tx(name):
+            self.lost.append(("tx", name))
+            return
+        self.bus.send(msg, timeout)
+
+    def recv_raw(self, timeout):
+        end = time.monotonic() + (timeout or 0.0)
+        while True:
+            r = self.bus.recv_raw(max(0.0, end - time.monotonic()))
+            if r is None:
+                return None
+            d = self.proto.decode_raw(r[0], r[1])
+            if d is not None and self.drop_rx is not None and self.drop_rx(*d):
+                self.lost.append(("rx", d[0]))
+                continue
+            return r
+
+    def drain(self):
+        self.bus.drain()
+
+    def set_filters(self, f):
+        self.bus.set_filters(f)
+
+    def shutdown(self):
+        self.bus.shutdown()
+
+
+@pytest.fixture
+def drive():
+    made = []
+
+    def make(**kw):
+        c = Chain(BIN, TOOL, duration=PLANT_S)
+        d = mcdrive.Drive(c.iface, 1, REPLY_S)
+        d.bus = LossyBus(d.bus, d.proto, **kw)
+        made.append((c, d))
+        return c, d
+
+    yield make
+    for c, d in made:
+        d.close()
+        c.close()
+
+
+def first_only(pred):
+    """A drop rule that loses the first frame pred matches, no other."""
+    state = {"done": False}
+
+    def rule(*a):
+        if not state["done"] and pred(*a):
+            state["done"] = True
+            return True
+        return False
+    return rule
+
+
+def test_lost_ack_of_enable_is_not_fatal_and_not_sent_twice(drive, capsys):
+    ack_of = mcdrive_can.Protocol(1).by_name["enable"].code
+    c, d = drive(drop_rx=first_only(lambda n, s: n == "ack" and int(s["msg"]) == ack_of))
+    d.set("cmd_timeout", 20000.0)
+    d.command("enable")  # before the fix: DriveError "no reply to enable"
+    assert d.bus.lost == [("rx", "ack")]
+    assert d.bus.sent["enable"] == 1  # the state showed it took effect: not sent again
+    assert d.state()[0] == "enabled"
+    assert "the command took effect (reply lost)" in capsys.readouterr().err
+
+
+def test_lost_enable_frame_is_sent_again(drive):
+    c, d = drive(drop_tx=first_only(lambda n: n == "enable"))
+    d.set("cmd_timeout", 20000.0)
+    d.command("enable")
+    assert d.bus.lost == [("tx", "enable")] and d.bus.sent["enable"] == 2
+    assert d.state()[0] == "enabled"
+
+
+def test_lost_param_value_is_read_again(drive):
+    c, d = drive(drop_rx=first_only(lambda n, s: n == "param_value"))
+    assert d.set("tel_rate", 250.0) == 250.0
+    assert d.bus.sent["param_set"] == 2 and d.bus.lost == [("rx", "param_value")]
+    assert d.get("tel_rate") == 250.0
+
+
+def test_identify_move_without_ack_is_taken_from_the_telemetry(drive):
+    """Every ack of a move lost: identify's moves are still taken, once
+    each (the telemetry shows the reference leave), and reach the target."""
+    c, d = drive(drop_rx=lambda n, s: n == "ack" and int(s["msg"]) == d.proto.by_name[
+        "move"].code)
+    d.set("cmd_timeout", 20000.0)
+    d.command("enable")
+    d.set("tel_rate", 1000.0)
+    cap = mcdrive.Capture(frames=mcdrive.ID_FRAMES)
+    mcdrive.set_tel_filters(d, mcdrive.ID_FRAMES)
+    probe = mcdrive.Capture(frames=mcdrive.ID_FRAMES)
+    mcdrive.run_capture(d, probe, until=lambda r: len(probe.rows) >= 20)
+    prev = probe.rows[-1][2]
+    for target in (prev + 0.2, prev):
+        mcdrive.move_tracked(d, cap, prev, target, 0.2)
+        assert mcdrive.run_capture(d, cap, until=lambda r: abs(r[2] - target) < 1e-6)
+        prev = target
+    assert d.bus.sent["move"] == 2  # one per move: none started twice
+    assert sum(1 for k, n in d.bus.lost if n == "ack") == 2
+    assert d.lost_replies == 0
+    # The capture kept the frames read while the ack was waited for: no gap
+    # at the start of the move.
+    seqs = [r[1] for r in cap.rows]
+    assert max(b - a for a, b in zip(seqs, seqs[1:])) < 0.0015
+
+
+def test_identify_move_lost_on_the_way_is_sent_again(drive):
+    c, d = drive(drop_tx=first_only(lambda n: n == "move"))
+    d.set("cmd_timeout", 20000.0)
+    d.command("enable")
+    d.set("tel_rate", 1000.0)
+    cap = mcdrive.Capture()
+    probe = mcdrive.Capture()
+    mcdrive.run_capture(d, probe, until=lambda r: len(probe.rows) >= 20)
+    p0 = probe.rows[-1][2]
+    mcdrive.move_tracked(d, cap, p0, p0 + 0.1, 0.2)
+    assert mcdrive.run_capture(d, cap, until=lambda r: abs(r[2] - (p0 + 0.1)) < 1e-6)
+    assert d.bus.sent["move"] == 2 and d.lost_replies == 1
+
+
+def test_receive_queue_drops_are_counted(drive):
+    """A host that stops reading while the drive streams: the kernel's
+    count of frames its queue dropped (SO_RXQ_OVFL) reaches the tool."""
+    c, d = drive()
+    d.set("tel_rate", 1000.0)
+    raw = d.bus.bus
+    raw.sock.setsockopt(socket.SOL_SOCKET, socket.SO_RCVBUF, 4096)  # a few frames
+    d.flush()
+    assert d.dropped() == 0
+    c.wait_ticks(300)  # 900 telemetry frames while nobody reads
+    for _ in range(50):
+        d._recv(0.1)
+    assert d.dropped() > 100, d.dropped()
+    assert "receive queue dropped %d frames" % d.dropped() in mcdrive.loss_report(d, "log")
+    d.set("tel_rate", 0.0)
+
+
+def test_keepalive_reports_a_late_heartbeat():
+    """The keepalive process reports an interval between two heartbeats
+    longer than KA_WARN_S (here its send stalls 0.6 s once), once."""
+    class SlowOnce:
+        n = 0
+
+        def send(self, name):  # runs in the keepalive process
+            self.n += 1
+            if self.n == 3:
+                time.sleep(0.6)  # this host did not run the keepalive for 0.6 s
+
+    ka = mcdrive.Keepalive(SlowOnce())
+    ka.start()
+    try:
+        assert ka.realtime is not None  # the process said whether it runs real-time
+        w = None
+        end = time.monotonic() + 60  # hang guard
+        while w is None and time.monotonic() < end:
+            time.sleep(0.1)
+            w = ka.gap_warning()
+        assert w is not None and "between two host heartbeats" in w, w
+        g = float(w.split("keepalive: ")[1].split()[0])
+        assert 0.6 <= g < 5.0, w
+        time.sleep(0.5)
+        assert ka.gap_warning() is None  # reported once
+        assert ka.error is None
+    finally:
+        ka.close()
