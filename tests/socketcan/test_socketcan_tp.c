@@ -111,34 +111,44 @@ static void test_filters_and_timestamps(mc_tp_t *a, mc_tp_t *b)
     CHECK(mc_tp_recv(b, &g, NULL) == 0);
     const mc_can_move_t mv = {-777, 321u};
     mc_can_enc_move(&f, 3u, &mv);
-    const uint64_t t_before = mc_tp_now_us();
-    CHECK(mc_tp_send(a, &f) == 0);
-    const uint64_t t_after = mc_tp_now_us();
     /* Read well after it was sent: the kernel's timestamp is the arrival
      * on the bus, not when we read it. Judged by order, not by a latency
      * bound: on a loaded (emulated) machine the loopback delivery itself
      * can come late, so only what must hold on any machine is asserted:
-     * not before the send began, not after we held the frame, and before
-     * the read whenever the frame was already queued at the read. */
-    const struct timespec nap = {0, 200000000L};
-    (void)nanosleep(&nap, NULL);
-    const uint64_t t_read = mc_tp_now_us();
-    uint64_t ts = 0;
-    const int queued = mc_tp_recv(b, &g, &ts);
-    CHECK(queued >= 0);
-    if (queued == 0) {
-        CHECK(recv_wait(b, &g, &ts, 2000000) == 1);
+     * not before the send began, not after we held the frame, and, on one
+     * of up to five tries, before the clock read just ahead of a read that
+     * found it queued. One try is not enough: a frame delivered between
+     * that clock read and the read is queued with a later stamp (seen once
+     * at load ~20). A stamp taken at read time is late on every try, so two
+     * queued tries, none early, fail; one alone is ambiguous (load). */
+    int early = 0;
+    int tries_queued = 0;
+    for (int attempt = 0; (attempt < 5) && (early == 0); attempt++) {
+        const uint64_t t_before = mc_tp_now_us();
+        CHECK(mc_tp_send(a, &f) == 0);
+        const struct timespec nap = {0, 200000000L};
+        (void)nanosleep(&nap, NULL);
+        const uint64_t t_read = mc_tp_now_us();
+        uint64_t ts = 0;
+        const int queued = mc_tp_recv(b, &g, &ts);
+        CHECK(queued >= 0);
+        if (queued == 0) {
+            CHECK(recv_wait(b, &g, &ts, 2000000) == 1);
+        }
+        const uint64_t t_got = mc_tp_now_us();
+        CHECK(g.id == f.id && g.dlc == f.dlc && memcmp(g.data, f.data, 8) == 0);
+        CHECK(ts + 1000u >= t_before && ts <= t_got + 1000u);
+        if (queued == 1) {
+            tries_queued++;
+            early = (ts < t_read) ? 1 : 0;
+        }
     }
-    const uint64_t t_got = mc_tp_now_us();
-    CHECK(g.id == f.id && g.dlc == f.dlc && memcmp(g.data, f.data, 8) == 0);
-    CHECK(ts + 1000u >= t_before && ts <= t_got + 1000u);
-    if (queued == 1) {
-        CHECK(ts < t_read);
-    } else {
-        (void)fprintf(stderr, "  (loopback delivery came after the %ld ms nap: load)\n",
-                      (long)(nap.tv_nsec / 1000000L));
+    if (tries_queued >= 2) {
+        CHECK(early == 1);
+    } else if (early == 0) {
+        (void)fprintf(stderr, "  (%d of 5 tries found the frame queued after the 200 ms nap: load)\n",
+                      tries_queued);
     }
-    (void)t_after;
     /* A sender does not hear itself (CAN_RAW_RECV_OWN_MSGS is off). */
     CHECK(recv_wait(a, &g, NULL, 100000) == 0);
     /* Filtered: node 4 does not reach b; node 3 does. */
