@@ -15,17 +15,14 @@ static struct {
     can_queue_t can_rx;     /* bus -> drive */
     can_queue_t can_tx;     /* drive -> bus */
     uint32_t overruns;
-    int32_t enc_counts;
-    uint16_t dac_code;
-    bool amp_on;
     bool amp_fault;
     bool dac_test;          /* hal_dac_test_hold: dac_code held */
-    hal_tick_fn_t tick_fn;
-    void *tick_ctx;
     uint32_t tick_period_us;
-    uint32_t now_us;
     uint32_t can_rx_dropped;    /* injected frames the full rx queue refused */
 } hw;
+
+/* Encoder, DAC, amplifier, tick and time base (hal_host.h). */
+hal_host_io_t hal_host_io_state;
 
 static void reset_state(void)
 {
@@ -35,14 +32,14 @@ static void reset_state(void)
     hw.can_tx.head = 0u;
     hw.can_tx.count = 0u;
     hw.overruns = 0u;
-    hw.enc_counts = 0;
-    hw.dac_code = 0x8000u;
-    hw.amp_on = false;
+    hal_host_io_state.enc_counts = 0;
+    hal_host_io_state.dac_code = 0x8000u;
+    hal_host_io_state.amp_on = false;
     hw.amp_fault = false;
-    hw.tick_fn = NULL;
-    hw.tick_ctx = NULL;
+    hal_host_io_state.tick_fn = NULL;
+    hal_host_io_state.tick_ctx = NULL;
     hw.tick_period_us = 0u;
-    hw.now_us = 0u;
+    hal_host_io_state.now_us = 0u;
 }
 
 void hal_host_reset(void)
@@ -58,32 +55,32 @@ hal_status_t hal_init(void)
 
 int32_t hal_enc_read_counts(void)
 {
-    return hw.enc_counts;
+    return hal_host_io_state.enc_counts;
 }
 
 void hal_dac_write_code(uint16_t code)
 {
     if (!hw.dac_test) {
-        hw.dac_code = code;
+        hal_host_io_state.dac_code = code;
     }
 }
 
 hal_status_t hal_dac_test_hold(uint16_t code)
 {
-    if (hw.amp_on) {
+    if (hal_host_io_state.amp_on) {
         return HAL_ERR_BUSY;
     }
     hw.dac_test = (code != 0x8000u);
-    hw.dac_code = code;
+    hal_host_io_state.dac_code = code;
     return HAL_OK;
 }
 
 void hal_amp_enable(bool on)
 {
     hw.dac_test = false;
-    hw.amp_on = on;
+    hal_host_io_state.amp_on = on;
     if (!on) {
-        hw.dac_code = 0x8000u;
+        hal_host_io_state.dac_code = 0x8000u;
     }
 }
 
@@ -97,30 +94,30 @@ hal_status_t hal_tick_start(uint32_t period_us, hal_tick_fn_t fn, void *ctx)
     if ((fn == NULL) || (period_us == 0u)) {
         return HAL_ERR_PARAM;
     }
-    if (hw.tick_fn != NULL) {
+    if (hal_host_io_state.tick_fn != NULL) {
         return HAL_ERR_BUSY;
     }
-    hw.tick_fn = fn;
-    hw.tick_ctx = ctx;
+    hal_host_io_state.tick_fn = fn;
+    hal_host_io_state.tick_ctx = ctx;
     hw.tick_period_us = period_us;
     return HAL_OK;
 }
 
 void hal_tick_stop(void)
 {
-    hw.tick_fn = NULL;
-    hw.tick_ctx = NULL;
+    hal_host_io_state.tick_fn = NULL;
+    hal_host_io_state.tick_ctx = NULL;
     hw.tick_period_us = 0u;
 }
 
 uint32_t hal_time_us(void)
 {
-    return hw.now_us;
+    return hal_host_io_state.now_us;
 }
 
 void hal_host_set_encoder_counts(int32_t counts)
 {
-    hw.enc_counts = counts;
+    hal_host_io_state.enc_counts = counts;
 }
 
 void hal_host_set_amp_fault(bool fault)
@@ -130,37 +127,26 @@ void hal_host_set_amp_fault(bool fault)
 
 bool hal_host_fire_tick(void)
 {
-    if (hw.tick_fn == NULL) {
+    if (hal_host_io_state.tick_fn == NULL) {
         return false;
     }
-    hw.tick_fn(hw.tick_ctx);
+    hal_host_io_state.tick_fn(hal_host_io_state.tick_ctx);
     return true;
 }
 
 void hal_host_advance_us(uint32_t dt_us)
 {
-    hw.now_us += dt_us;
-}
-
-bool hal_host_tick_io(int32_t counts, uint32_t dt_us, uint16_t *dac_code)
-{
-    hw.enc_counts = counts;
-    if (hw.tick_fn != NULL) {
-        hw.tick_fn(hw.tick_ctx);
-    }
-    hw.now_us += dt_us;
-    *dac_code = hw.dac_code;
-    return hw.amp_on;
+    hal_host_io_state.now_us += dt_us;
 }
 
 uint16_t hal_host_dac_code(void)
 {
-    return hw.dac_code;
+    return hal_host_io_state.dac_code;
 }
 
 bool hal_host_amp_enabled(void)
 {
-    return hw.amp_on;
+    return hal_host_io_state.amp_on;
 }
 
 uint32_t hal_host_tick_period_us(void)

@@ -15,6 +15,7 @@
 #define HAL_HOST_H
 
 #include <stdbool.h>
+#include <stddef.h>
 #include <stdint.h>
 #include "hal.h"
 
@@ -31,11 +32,35 @@ bool hal_host_fire_tick(void);
 /* Advance the time base; the simulator calls it once per period. */
 void hal_host_advance_us(uint32_t dt_us);
 
-/* One whole tick as the simulator's plain loop plays it, in one call (its
- * cost per tick, tools/bench_sim.sh): the encoder reads counts, the tick
- * fires, the time base advances dt_us. Returns whether the amplifier is
- * enabled and, in *dac_code, the code the tick wrote. */
-bool hal_host_tick_io(int32_t counts, uint32_t dt_us, uint16_t *dac_code);
+/* The port's per-tick I/O (encoder, DAC, amplifier, the registered tick,
+ * the time base), exported only so that hal_host_tick_io below can be
+ * inline: read and written by this port's functions and by
+ * hal_host_tick_io, never directly by anyone else. */
+typedef struct {
+    int32_t enc_counts;
+    uint16_t dac_code;
+    bool amp_on;
+    hal_tick_fn_t tick_fn;
+    void *tick_ctx;
+    uint32_t now_us;
+} hal_host_io_t;
+extern hal_host_io_t hal_host_io_state;
+
+/* One whole tick as the simulator's plain loop plays it (inline: its cost
+ * per tick, tools/bench_sim.sh): the encoder reads counts, the tick fires,
+ * the time base advances dt_us. Returns whether the amplifier is enabled
+ * and, in *dac_code, the code the tick wrote. */
+static inline bool hal_host_tick_io(int32_t counts, uint32_t dt_us, uint16_t *dac_code)
+{
+    hal_host_io_t *io = &hal_host_io_state;
+    io->enc_counts = counts;
+    if (io->tick_fn != NULL) {
+        io->tick_fn(io->tick_ctx);
+    }
+    io->now_us += dt_us;
+    *dac_code = io->dac_code;
+    return io->amp_on;
+}
 
 /* Count a tick overrun, as a port's timer ISR would. */
 void hal_host_note_overrun(void);

@@ -40,6 +40,18 @@ static inline int32_t encoder_read(encoder_t *enc, double theta_rad)
     return encoder_read_any(enc, theta_rad);
 }
 
+/* encoder_read for an encoder without noise (noise_rms_counts 0, fixed
+ * for a run: the simulator's plain loop chooses it once). */
+static inline int32_t encoder_read_quant(encoder_t *enc, double theta_rad)
+{
+    const double c = theta_rad / enc->rad_per_count;
+    if (fabs(c) < 2147483648.0) {
+        const int32_t t = (int32_t)c; /* towards zero, |t| < 2^31 */
+        return ((double)t > c) ? t - 1 : t;
+    }
+    return encoder_read_any(enc, theta_rad);
+}
+
 /* Standard normal deviate from the encoder's generator (exposed for tests
  * and for other seeded draws in the harness). */
 double encoder_gauss(uint64_t *state);

@@ -11,10 +11,8 @@
  * ideal step save and restore registers it does not use. */
 #if defined(__GNUC__)
 #define PLANT_COLD __attribute__((noinline, cold))
-#define PLANT_INLINE __attribute__((always_inline))
 #else
 #define PLANT_COLD
-#define PLANT_INLINE
 #endif
 
 void plant_params_default(plant_params_t *p)
@@ -273,80 +271,6 @@ static void advance_real(plant_t *pl, double u_v, double h, double e)
     }
 }
 
-/* 1 - e^{-ah} from pl's memo (the key is the exact pair (a, h), so the
- * value is the one expm1 returns), and its complement. */
-static inline double memo_decay(plant_t *pl, double a, double h, double *keep)
-{
-    if (!(a == pl->memo_a && h == pl->memo_h)) {
-        pl->memo_a = a;
-        pl->memo_h = h;
-        pl->memo_decay = -expm1(-a * h);
-        pl->memo_keep = 1.0 - pl->memo_decay;
-    }
-    *keep = pl->memo_keep;
-    return pl->memo_decay;
-}
-
-/* advance_fr for the ideal plant (mu_move = mu_stick = xi/(J n)), written
- * out for its one friction level with the state in registers: the same
- * operations on the same values in the same order as advance_fr and
- * linear_segment, so the same bits at a fraction of the instructions
- * (host_sim's cost, tools/bench_sim.sh). */
-PLANT_INLINE static inline void advance_ideal(plant_t *pl, double u_v, double h)
-{
-    const double a = pl->a_1_s;
-    const double mu = pl->mu_rad_s2;
-    const double bu = pl->p.k_nm_per_v * u_v / pl->jn; /* drive acceleration */
-    double th = pl->theta_rad;
-    double w = pl->omega_rad_s;
-    double left = h;
-    double dir;
-    if (!(left > 0.0)) {
-        return; /* advance_fr does nothing either */
-    }
-    if (w > 0.0 || w < 0.0) {
-        dir = (w > 0.0) ? 1.0 : -1.0;
-    } else {
-        /* at rest (NaN too, as sgn makes it): stuck while the drive torque
-         * does not exceed xi, else a breakaway in the direction of u */
-        if (fabs(bu) <= mu) {
-            return;
-        }
-        dir = (bu > 0.0) ? 1.0 : -1.0;
-    }
-    double c = bu - mu * dir;
-    if (w != 0.0 && c * dir < 0.0) {
-        /* decelerating: advance_fr's zero-velocity time and log1p bound */
-        const double w_inf = c / a;
-        const double x = -w / w_inf; /* > 0 */
-        const bool stops_later = x / (1.0 + x) > a * left * (1.0 + 1.0e-6);
-        const double t0 = stops_later ? left : log1p(x) / a;
-        if (!stops_later && t0 <= left) {
-            double w_stop = w;
-            linear_segment(&th, &w_stop, a, c, t0, NULL);
-            w = 0.0;
-            left -= t0;
-            if (!(left > 0.0) || fabs(bu) <= mu) {
-                pl->theta_rad = th; /* stopped, and stuck for the rest */
-                pl->omega_rad_s = w;
-                return;
-            }
-            dir = (bu > 0.0) ? 1.0 : -1.0; /* a breakaway cannot reverse within u */
-            c = bu - mu * dir;
-        }
-    }
-    double keep;
-    const double decay = memo_decay(pl, a, left, &keep);
-    const double w_inf = c / a;
-    th += w_inf * left + (w - w_inf) * decay / a;
-    w = w_inf + (w - w_inf) * keep;
-    if (w * dir < 0.0) {
-        w = 0.0; /* rounding at t0 ~ left: no sign flip */
-    }
-    pl->theta_rad = th;
-    pl->omega_rad_s = w;
-}
-
 /* The realistic plant's sub-steps (out of line: the ideal step stays short). */
 PLANT_COLD static void step_realistic(plant_t *pl, double u, double dt_s)
 {
@@ -365,30 +289,21 @@ PLANT_COLD static void step_substeps(plant_t *pl, double u, double dt_s)
 {
     const double h = dt_s / (double)pl->p.substeps;
     for (uint32_t i = 0; i < pl->p.substeps; ++i) {
-        advance_ideal(pl, u, h);
+        plant_advance_ideal(pl, u, h);
     }
 }
 
 void plant_step(plant_t *pl, double u_v, double dt_s)
 {
-    double u = u_v;
-    if (isnan(u)) {
-        u = 0.0;
-    }
-    if (u > pl->p.u_sat_v) {
-        u = pl->p.u_sat_v;
-    } else if (u < -pl->p.u_sat_v) {
-        u = -pl->p.u_sat_v;
-    }
     if (pl->realistic) {
-        step_realistic(pl, u, dt_s);
+        step_realistic(pl, plant_clamp_u(pl, u_v), dt_s);
         return;
     }
     if (pl->p.substeps == 1u) {
-        advance_ideal(pl, u, dt_s); /* dt_s / 1 is dt_s: the same step, no division */
-    } else {
-        step_substeps(pl, u, dt_s);
+        plant_step_ideal(pl, u_v, dt_s); /* dt_s / 1 is dt_s: the same step, no division */
+        return;
     }
+    step_substeps(pl, plant_clamp_u(pl, u_v), dt_s);
     pl->theta_motor_rad = pl->theta_rad;
     pl->omega_motor_rad_s = pl->omega_rad_s;
 }

@@ -40,6 +40,8 @@
 #ifndef RH8D_PLANT_H
 #define RH8D_PLANT_H
 
+#include <math.h>
+#include <stdbool.h>
 #include <stdint.h>
 
 typedef struct {
@@ -116,5 +118,123 @@ double plant_gear_torque_nm(const plant_params_t *p, double d_rad, double *slip_
 /* Friction magnitude (N m, motor side) while moving at w (output side):
  * xi + (xi_s - xi) exp(-(w/w_s)^2), or xi without the Stribeck term. */
 double plant_friction_nm(const plant_params_t *p, double w_rad_s);
+
+
+/* The ideal plant's step, inline (the simulator's plain loop runs it every
+ * tick: host_sim's cost, tools/bench_sim.sh); plant_step runs the same
+ * code, so the bits are the same either way. */
+#if defined(__GNUC__)
+#define PLANT_ALWAYS_INLINE __attribute__((always_inline))
+#else
+#define PLANT_ALWAYS_INLINE
+#endif
+
+/* The input plant_step applies: NaN as 0 V, then the amplifier's
+ * saturation at +/-u_sat. */
+static inline double plant_clamp_u(const plant_t *pl, double u_v)
+{
+    double u = u_v;
+    if (isnan(u)) {
+        u = 0.0;
+    }
+    if (u > pl->p.u_sat_v) {
+        u = pl->p.u_sat_v;
+    } else if (u < -pl->p.u_sat_v) {
+        u = -pl->p.u_sat_v;
+    }
+    return u;
+}
+
+/* 1 - e^{-ah} from pl's memo (the key is the exact pair (a, h), so the
+ * value is the one expm1 returns), and its complement. */
+static inline double plant_memo_decay_(plant_t *pl, double a, double h, double *keep)
+{
+    if (!(a == pl->memo_a && h == pl->memo_h)) {
+        pl->memo_a = a;
+        pl->memo_h = h;
+        pl->memo_decay = -expm1(-a * h);
+        pl->memo_keep = 1.0 - pl->memo_decay;
+    }
+    *keep = pl->memo_keep;
+    return pl->memo_decay;
+}
+
+/* advance_fr for the ideal plant (mu_move = mu_stick = xi/(J n)), written
+ * out for its one friction level with the state in registers: the same
+ * operations on the same values in the same order as advance_fr and
+ * linear_segment, so the same bits at a fraction of the instructions
+ * (host_sim's cost, tools/bench_sim.sh). */
+PLANT_ALWAYS_INLINE static inline void plant_advance_ideal(plant_t *pl, double u_v, double h)
+{
+    const double a = pl->a_1_s;
+    const double mu = pl->mu_rad_s2;
+    const double bu = pl->p.k_nm_per_v * u_v / pl->jn; /* drive acceleration */
+    double th = pl->theta_rad;
+    double w = pl->omega_rad_s;
+    double left = h;
+    double dir;
+    if (!(left > 0.0)) {
+        return; /* advance_fr does nothing either */
+    }
+    if (w > 0.0 || w < 0.0) {
+        dir = (w > 0.0) ? 1.0 : -1.0;
+    } else {
+        /* at rest (NaN too, as sgn makes it): stuck while the drive torque
+         * does not exceed xi, else a breakaway in the direction of u */
+        if (fabs(bu) <= mu) {
+            return;
+        }
+        dir = (bu > 0.0) ? 1.0 : -1.0;
+    }
+    double c = bu - mu * dir;
+    if (w != 0.0 && c * dir < 0.0) {
+        /* decelerating: advance_fr's zero-velocity time and log1p bound */
+        const double w_inf = c / a;
+        const double x = -w / w_inf; /* > 0 */
+        const bool stops_later = x / (1.0 + x) > a * left * (1.0 + 1.0e-6);
+        const double t0 = stops_later ? left : log1p(x) / a;
+        if (!stops_later && t0 <= left) {
+            /* linear_segment over t0 (no memo; the velocity is 0 after it) */
+            const double w_inf0 = c / a;
+            const double decay0 = -expm1(-a * t0);
+            th += w_inf0 * t0 + (w - w_inf0) * decay0 / a;
+            w = 0.0;
+            left -= t0;
+            if (!(left > 0.0) || fabs(bu) <= mu) {
+                pl->theta_rad = th; /* stopped, and stuck for the rest */
+                pl->omega_rad_s = w;
+                return;
+            }
+            dir = (bu > 0.0) ? 1.0 : -1.0; /* a breakaway cannot reverse within u */
+            c = bu - mu * dir;
+        }
+    }
+    double keep;
+    const double decay = plant_memo_decay_(pl, a, left, &keep);
+    const double w_inf = c / a;
+    th += w_inf * left + (w - w_inf) * decay / a;
+    w = w_inf + (w - w_inf) * keep;
+    if (w * dir < 0.0) {
+        w = 0.0; /* rounding at t0 ~ left: no sign flip */
+    }
+    pl->theta_rad = th;
+    pl->omega_rad_s = w;
+}
+
+/* plant_step for a plant that is neither realistic nor sub-stepped
+ * (plant_is_ideal_step): the same operations, inline. */
+PLANT_ALWAYS_INLINE static inline void plant_step_ideal(plant_t *pl, double u_v, double dt_s)
+{
+    plant_advance_ideal(pl, plant_clamp_u(pl, u_v), dt_s);
+    pl->theta_motor_rad = pl->theta_rad;
+    pl->omega_motor_rad_s = pl->omega_rad_s;
+}
+
+/* 1 if plant_step is plant_step_ideal for pl: no realistic term, one
+ * sub-step (fixed for a run: plant_set_inertia keeps both). */
+static inline int plant_is_ideal_step(const plant_t *pl)
+{
+    return !pl->realistic && pl->p.substeps == 1u;
+}
 
 #endif /* RH8D_PLANT_H */

@@ -29,6 +29,70 @@ static double fault_gauss(uint64_t *st)
     return sqrt(-2.0 * log(u[0])) * cos(2.0 * SIM_PI * u[1]);
 }
 
+#if defined(__GNUC__)
+#define SIM_ALWAYS_INLINE __attribute__((always_inline))
+#else
+#define SIM_ALWAYS_INLINE
+#endif
+
+/* The plain run's loop (no faults, lockstep, CSV, multi-segment command or
+ * output delay: what bench, sweep and montecarlo run), without the per-tick
+ * checks of those: the same steps in the same order as the general loop,
+ * so the same bits (host_sim's cost, tools/bench_sim.sh). Specialised on
+ * what is fixed for the run: an ideal one-sub-step plant (plant_step_ideal
+ * inline) and a noise-free encoder (encoder_read_quant). The harness's
+ * clamp to u_sat_v is the plant's own here (clamping twice is clamping
+ * once); the time base advances right after the tick, which nothing in
+ * between reads. *est_nan collects omega_est - omega_est over the ticks:
+ * +0 while every estimate is finite, NaN for good after one that is not. */
+SIM_ALWAYS_INLINE static inline void plain_loop(sim_drive_t *drive, sim_cmd_t *cmd,
+                                                metrics_t *met, plant_t *plant, encoder_t *enc,
+                                                uint32_t n, double *est_nan, bool ideal,
+                                                bool quant)
+{
+    const double rpc = enc->rad_per_count;
+    double nan_acc = 0.0;
+    for (uint32_t k = 0; k < n; ++k) {
+        const double theta = plant->theta_rad;
+        const int32_t counts = quant ? encoder_read_quant(enc, plant->theta_motor_rad)
+                                     : encoder_read(enc, plant->theta_motor_rad);
+        sim_drive_set_host_alive(drive, true);
+        const bool cmd_same = sim_cmd_same(cmd, drive);
+        uint16_t code;
+        const bool amp_on = hal_host_tick_io(counts, MC_TICK_US, &code);
+        sim_tel_t t;
+        sim_drive_tel_core(drive, &t);
+        const double ref = sim_cmd_follow(cmd, drive, cmd_same);
+        metrics_tick(met, ref, theta, (double)t.enc_counts * rpc, plant->omega_rad_s, t.u_v);
+        nan_acc += t.omega_est_rad_s - t.omega_est_rad_s;
+        const double u = amp_on ? (double)mc_out_dac_volts(code) : 0.0;
+        if (ideal) {
+            plant_step_ideal(plant, u, SIM_TICK_S);
+        } else {
+            plant_step(plant, u, SIM_TICK_S);
+        }
+    }
+    *est_nan = nan_acc;
+}
+
+static void plain_loop_ideal_quant(sim_drive_t *drive, sim_cmd_t *cmd, metrics_t *met,
+                                   plant_t *plant, encoder_t *enc, uint32_t n, double *est_nan)
+{
+    plain_loop(drive, cmd, met, plant, enc, n, est_nan, true, true);
+}
+
+static void plain_loop_ideal_noise(sim_drive_t *drive, sim_cmd_t *cmd, metrics_t *met,
+                                   plant_t *plant, encoder_t *enc, uint32_t n, double *est_nan)
+{
+    plain_loop(drive, cmd, met, plant, enc, n, est_nan, true, false);
+}
+
+static void plain_loop_general(sim_drive_t *drive, sim_cmd_t *cmd, metrics_t *met,
+                               plant_t *plant, encoder_t *enc, uint32_t n, double *est_nan)
+{
+    plain_loop(drive, cmd, met, plant, enc, n, est_nan, false, false);
+}
+
 /* The closed loop, optionally with a shadow pipeline in lockstep. */
 static int run_loop(const sim_opts_t *o, sim_result_t *r, sim_lockstep_t *ls, FILE *csv,
                     char *err, size_t errlen)
@@ -137,22 +201,18 @@ static int run_loop(const sim_opts_t *o, sim_result_t *r, sim_lockstep_t *ls, FI
      * tick, which nothing in between reads. */
     const bool plain = ls == NULL && csv == NULL && fl == NULL && delay == 0u &&
                        o->trajectory != SIM_TRAJ_MULTI;
-    const double rpc = enc.rad_per_count;
-    for (uint32_t k = 0; plain && k < n; ++k) {
-        const double theta = plant.theta_rad;
-        const int32_t counts = encoder_read(&enc, plant.theta_motor_rad);
-        sim_drive_set_host_alive(&drive, true);
-        const bool cmd_same = sim_cmd_same(&cmd, &drive);
-        uint16_t code;
-        const bool amp_on = hal_host_tick_io(counts, MC_TICK_US, &code);
-        sim_tel_t t;
-        sim_drive_tel_core(&drive, &t);
-        const double ref = sim_cmd_follow(&cmd, &drive, cmd_same);
-        metrics_tick(&met, ref, theta, (double)t.enc_counts * rpc, plant.omega_rad_s, t.u_v);
-        if (!isfinite(t.omega_est_rad_s)) {
-            est_nonfinite = true;
+    if (plain) {
+        const bool ideal = plant_is_ideal_step(&plant) != 0;
+        const bool quant = !(enc.noise_rms_counts > 0.0);
+        double est_nan = 0.0;
+        if (ideal && quant) {
+            plain_loop_ideal_quant(&drive, &cmd, &met, &plant, &enc, n, &est_nan);
+        } else if (ideal) {
+            plain_loop_ideal_noise(&drive, &cmd, &met, &plant, &enc, n, &est_nan);
+        } else {
+            plain_loop_general(&drive, &cmd, &met, &plant, &enc, n, &est_nan);
         }
-        plant_step(&plant, amp_on ? (double)mc_out_dac_volts(code) : 0.0, SIM_TICK_S);
+        est_nonfinite = !(est_nan == 0.0);
     }
 
     size_t next_seg = 0u;

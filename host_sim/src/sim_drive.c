@@ -52,6 +52,7 @@ mc_status_t sim_cmd_init(sim_cmd_t *c, const sim_drive_t *d, const mc_config_t *
     c->last_rad = 0.0;
     c->last_q16 = 0;
     c->synced = false;
+    c->lag = 0u;
     if (d->arith == SIM_ARITH_FIXED) {
         return mcq_traj_init(&c->q, qcfg, counts0);
     }
@@ -64,6 +65,7 @@ mc_status_t sim_cmd_init(sim_cmd_t *c, const sim_drive_t *d, const mc_config_t *
  * twin on the command side). */
 void sim_cmd_segment(sim_cmd_t *c, uint32_t k, double target_rad, double dur_s)
 {
+    sim_cmd_catch_up(c);
     c->synced = false; /* compared again before the next tick */
     if (c->arith == SIM_ARITH_FIXED) {
         const int64_t from = (k == 0u) ? 0 : c->last_q16;
@@ -76,3 +78,59 @@ void sim_cmd_segment(sim_cmd_t *c, uint32_t k, double target_rad, double dur_s)
     }
 }
 
+
+void sim_cmd_catch_up(sim_cmd_t *c)
+{
+    for (; c->lag > 0u; --c->lag) {
+        mc_traj_advance(&c->f);
+    }
+}
+
+double sim_cmd_follow_rest(sim_cmd_t *c, const sim_drive_t *d, bool same_before)
+{
+    if (same_before) {
+        const mc_kernel_t *k = MC_DRIVE_KERNEL(&d->d);
+        if (c->arith == SIM_ARITH_FIXED) {
+            mcq_traj_t next;
+            memcpy(&next, &c->q, sizeof next); /* padding too: compared below */
+            mcq_traj_advance(&next);
+            if (memcmp(&next, &k->q.traj, sizeof next) == 0) {
+                memcpy(&c->q, &next, sizeof next);
+                c->synced = true;
+                c->last_q16 = k->q.tel.theta_ref_q16;
+                c->last_rad = (double)c->last_q16 / 65536.0 * c->rad_per_count;
+                return c->last_rad;
+            }
+        } else {
+            /* The float law's state is its parameters, its clock and the
+             * sine's phase, all equal before the tick (same_before). The
+             * tick one on (tick + 1) means mc_traj_advance ran once on that
+             * state and nothing restarted it since: a restart sets tick 0
+             * and one tick advances once at most, so from tick >= 1 the
+             * tick alone proves it; from tick 0 a restart and one advance
+             * would also give 1, so there the parameters and the period
+             * are compared too. */
+            /* The generator's state is not copied each tick: f lags the
+             * drive's by c->lag advances (sim_cmd_catch_up replays them
+             * when it is needed), and its tick is f's plus the lag (the
+             * tick never saturated in between: vt != UINT32_MAX below).
+             * Neither the parameters nor the period move with an advance,
+             * so f's are the drive's. */
+            const mc_traj_t *t = &k->f.traj;
+            const uint32_t vt = c->f.clk.tick + c->lag;
+            if (vt != UINT32_MAX && t->clk.tick == vt + 1u &&
+                (vt != 0u || (t->clk.duration_ticks == c->f.clk.duration_ticks &&
+                              memcmp(&c->f, t, offsetof(mc_traj_t, clk)) == 0))) {
+                c->lag++;
+                c->synced = true;
+                c->last_rad = (double)k->f.tel.theta_ref_rad;
+                return c->last_rad;
+            }
+        }
+    }
+    if (c->lag != 0u) {
+        sim_cmd_catch_up(c);
+    }
+    c->synced = false;
+    return sim_cmd_step(c);
+}

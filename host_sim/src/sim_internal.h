@@ -152,7 +152,13 @@ typedef struct {
     double last_rad;
     bool synced;    /* the last sim_cmd_follow took the drive's value and no
                        segment was commanded since: still the drive's state */
+    uint32_t lag;   /* float, synced: f is the drive's state before the tick
+                       after this many mc_traj_advance (sim_cmd_catch_up) */
 } sim_cmd_t;
+
+/* Bring f up to the drive's state (the advances it lags by, on the very
+ * state the drive advanced, so the same bits as a copy). */
+void sim_cmd_catch_up(sim_cmd_t *c);
 
 mc_status_t sim_cmd_init(sim_cmd_t *c, const sim_drive_t *d, const mc_config_t *cfg,
                          const mcq_config_t *qcfg, int32_t counts0);
@@ -180,6 +186,7 @@ static inline bool sim_cmd_same(const sim_cmd_t *c, const sim_drive_t *d)
     if (c->synced) {
         return true;
     }
+    /* not synced: lag is 0 (sim_cmd_follow catches up before it clears synced) */
     const mc_kernel_t *k = MC_DRIVE_KERNEL(&d->d);
     return (c->arith == SIM_ARITH_FIXED) ? memcmp(&c->q, &k->q.traj, sizeof c->q) == 0
                                          : memcmp(&c->f, &k->f.traj, sizeof c->f) == 0;
@@ -193,44 +200,32 @@ static inline bool sim_cmd_same(const sim_cmd_t *c, const sim_drive_t *d)
  * advances its clock (the sine's sinf/cosf and the quintic not twice per
  * tick: host_sim's cost, tools/bench_sim.sh). Otherwise (a fault froze or
  * replaced the drive's trajectory) the generator evaluates its own. */
-static inline double sim_cmd_follow(sim_cmd_t *c, const sim_drive_t *d, bool same_before)
+/* sim_cmd_follow's general case (sim_drive.c): the fixed path, the tick
+ * from 0, a fault, a restart, the generator's own evaluation. */
+double sim_cmd_follow_rest(sim_cmd_t *c, const sim_drive_t *d, bool same_before);
+
+#if defined(__GNUC__)
+#define SIM_CMD_INLINE __attribute__((always_inline))
+#else
+#define SIM_CMD_INLINE
+#endif
+
+/* The float path's every tick inline (sim_cmd_follow_rest's first case
+ * from tick 1 on, the same test); the rest out of line. */
+SIM_CMD_INLINE static inline double sim_cmd_follow(sim_cmd_t *c, const sim_drive_t *d,
+                                                   bool same_before)
 {
-    if (same_before) {
+    if (same_before && c->arith != SIM_ARITH_FIXED) {
         const mc_kernel_t *k = MC_DRIVE_KERNEL(&d->d);
-        if (c->arith == SIM_ARITH_FIXED) {
-            mcq_traj_t next;
-            memcpy(&next, &c->q, sizeof next); /* padding too: compared below */
-            mcq_traj_advance(&next);
-            if (memcmp(&next, &k->q.traj, sizeof next) == 0) {
-                memcpy(&c->q, &next, sizeof next);
-                c->synced = true;
-                c->last_q16 = k->q.tel.theta_ref_q16;
-                c->last_rad = (double)c->last_q16 / 65536.0 * c->rad_per_count;
-                return c->last_rad;
-            }
-        } else {
-            /* The float law's state is its parameters, its clock and the
-             * sine's phase, all equal before the tick (same_before). The
-             * tick one on (tick + 1) means mc_traj_advance ran once on that
-             * state and nothing restarted it since: a restart sets tick 0
-             * and one tick advances once at most, so from tick >= 1 the
-             * tick alone proves it; from tick 0 a restart and one advance
-             * would also give 1, so there the parameters and the period
-             * are compared too. */
-            const mc_traj_t *t = &k->f.traj;
-            const mc_traj_clock_t *ck = &c->f.clk;
-            if (ck->tick != UINT32_MAX && t->clk.tick == ck->tick + 1u &&
-                (ck->tick != 0u || (t->clk.duration_ticks == ck->duration_ticks &&
-                                    memcmp(&c->f, t, offsetof(mc_traj_t, clk)) == 0))) {
-                memcpy(&c->f, t, sizeof c->f);
-                c->synced = true;
-                c->last_rad = (double)k->f.tel.theta_ref_rad;
-                return c->last_rad;
-            }
+        const uint32_t vt = c->f.clk.tick + c->lag;
+        if (vt - 1u < UINT32_MAX - 1u && k->f.traj.clk.tick == vt + 1u) { /* 1 <= vt < MAX */
+            c->lag++;
+            c->synced = true;
+            c->last_rad = (double)k->f.tel.theta_ref_rad;
+            return c->last_rad;
         }
     }
-    c->synced = false;
-    return sim_cmd_step(c);
+    return sim_cmd_follow_rest(c, d, same_before);
 }
 
 /* Double-precision evaluation of the same pipeline (mc_vel, mc_traj,
