@@ -40,7 +40,8 @@ static double fault_gauss(uint64_t *st)
  * checks of those: the same steps in the same order as the general loop,
  * so the same bits (host_sim's cost, tools/bench_sim.sh). Specialised on
  * what is fixed for the run: an ideal one-sub-step plant (plant_step_ideal
- * inline) and a noise-free encoder (encoder_read_quant). The harness's
+ * inline), a noise-free encoder (encoder_read_quant) and, with both, the
+ * float path (the arithmetic a constant). The harness's
  * clamp to u_sat_v is the plant's own here (clamping twice is clamping
  * once); the time base advances right after the tick, which nothing in
  * between reads. *est_nan collects omega_est - omega_est over the ticks:
@@ -48,7 +49,7 @@ static double fault_gauss(uint64_t *st)
 SIM_ALWAYS_INLINE static inline void plain_loop(sim_drive_t *drive, sim_cmd_t *cmd,
                                                 metrics_t *met, plant_t *plant, encoder_t *enc,
                                                 uint32_t n, double *est_nan, bool ideal,
-                                                bool quant)
+                                                bool quant, sim_arith_t arith)
 {
     const double rpc = enc->rad_per_count;
     double nan_acc = 0.0;
@@ -61,11 +62,11 @@ SIM_ALWAYS_INLINE static inline void plain_loop(sim_drive_t *drive, sim_cmd_t *c
         uint16_t code;
         const bool amp_on = hal_host_tick_io(counts, MC_TICK_US, &code);
         sim_tel_t t;
-        sim_drive_tel_core(drive, &t);
-        const double ref = sim_cmd_follow(cmd, drive, cmd_same);
+        sim_drive_tel_core_as(drive, &t, arith);
+        const double ref = sim_cmd_follow_as(cmd, drive, cmd_same, arith);
         metrics_tick(met, ref, theta, (double)t.enc_counts * rpc, plant->omega_rad_s, t.u_v);
         nan_acc += t.omega_est_rad_s - t.omega_est_rad_s;
-        const double u = amp_on ? (double)mc_out_dac_volts(code) : 0.0;
+        const double u = amp_on ? sim_dac_volts(code) : 0.0;
         if (ideal) {
             plant_step_ideal(plant, u, SIM_TICK_S);
         } else {
@@ -75,22 +76,29 @@ SIM_ALWAYS_INLINE static inline void plain_loop(sim_drive_t *drive, sim_cmd_t *c
     *est_nan = nan_acc;
 }
 
+static void plain_loop_float_ideal_quant(sim_drive_t *drive, sim_cmd_t *cmd, metrics_t *met,
+                                         plant_t *plant, encoder_t *enc, uint32_t n,
+                                         double *est_nan)
+{
+    plain_loop(drive, cmd, met, plant, enc, n, est_nan, true, true, SIM_ARITH_FLOAT);
+}
+
 static void plain_loop_ideal_quant(sim_drive_t *drive, sim_cmd_t *cmd, metrics_t *met,
                                    plant_t *plant, encoder_t *enc, uint32_t n, double *est_nan)
 {
-    plain_loop(drive, cmd, met, plant, enc, n, est_nan, true, true);
+    plain_loop(drive, cmd, met, plant, enc, n, est_nan, true, true, drive->arith);
 }
 
 static void plain_loop_ideal_noise(sim_drive_t *drive, sim_cmd_t *cmd, metrics_t *met,
                                    plant_t *plant, encoder_t *enc, uint32_t n, double *est_nan)
 {
-    plain_loop(drive, cmd, met, plant, enc, n, est_nan, true, false);
+    plain_loop(drive, cmd, met, plant, enc, n, est_nan, true, false, drive->arith);
 }
 
 static void plain_loop_general(sim_drive_t *drive, sim_cmd_t *cmd, metrics_t *met,
                                plant_t *plant, encoder_t *enc, uint32_t n, double *est_nan)
 {
-    plain_loop(drive, cmd, met, plant, enc, n, est_nan, false, false);
+    plain_loop(drive, cmd, met, plant, enc, n, est_nan, false, false, drive->arith);
 }
 
 /* The closed loop, optionally with a shadow pipeline in lockstep. */
@@ -205,7 +213,9 @@ static int run_loop(const sim_opts_t *o, sim_result_t *r, sim_lockstep_t *ls, FI
         const bool ideal = plant_is_ideal_step(&plant) != 0;
         const bool quant = !(enc.noise_rms_counts > 0.0);
         double est_nan = 0.0;
-        if (ideal && quant) {
+        if (ideal && quant && drive.arith == SIM_ARITH_FLOAT) {
+            plain_loop_float_ideal_quant(&drive, &cmd, &met, &plant, &enc, n, &est_nan);
+        } else if (ideal && quant) {
             plain_loop_ideal_quant(&drive, &cmd, &met, &plant, &enc, n, &est_nan);
         } else if (ideal) {
             plain_loop_ideal_noise(&drive, &cmd, &met, &plant, &enc, n, &est_nan);

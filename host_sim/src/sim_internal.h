@@ -88,10 +88,10 @@ static inline void *sim_drive_ctx(sim_drive_t *d)
 
 /* The part of sim_drive_tel a plain run scores (counts, u, omega): the
  * others are converted only where a CSV or the lockstep reads them. */
-static inline void sim_drive_tel_core(const sim_drive_t *d, sim_tel_t *t)
+static inline void sim_drive_tel_core_as(const sim_drive_t *d, sim_tel_t *t, sim_arith_t arith)
 {
     const mc_kernel_t *k = MC_DRIVE_KERNEL(&d->d);
-    if (d->arith == SIM_ARITH_FIXED) {
+    if (arith == SIM_ARITH_FIXED) {
         const mcq_pipe_tel_t *q = &k->q.tel;
         t->enc_counts = q->enc_counts;
         t->omega_est_rad_s = (double)q->omega_est_q8 / 256.0 * d->rad_per_count;
@@ -102,6 +102,21 @@ static inline void sim_drive_tel_core(const sim_drive_t *d, sim_tel_t *t)
         t->omega_est_rad_s = (double)f->omega_est_rad_s;
         t->u_v = (double)f->u_v;
     }
+}
+
+/* sim_drive_tel_core_as for d's own arithmetic (the plain loop passes the
+ * arithmetic as a constant where it is fixed for the run). */
+static inline void sim_drive_tel_core(const sim_drive_t *d, sim_tel_t *t)
+{
+    sim_drive_tel_core_as(d, t, d->arith);
+}
+
+/* The voltage DAC code `code` produces: mc_out_dac_volts (firmware/core
+ * /mc_out.c) to the bit, inline for the plain loop's every tick
+ * (test_sim_dac_volts checks all 65,536 codes against it). */
+static inline double sim_dac_volts(uint16_t code)
+{
+    return (double)(((float)code - 32768.0f) * (20.0f / 65536.0f));
 }
 
 /* Everything the tick did (sim_drive_tel_core and the rest). */
@@ -212,10 +227,10 @@ double sim_cmd_follow_rest(sim_cmd_t *c, const sim_drive_t *d, bool same_before)
 
 /* The float path's every tick inline (sim_cmd_follow_rest's first case
  * from tick 1 on, the same test); the rest out of line. */
-SIM_CMD_INLINE static inline double sim_cmd_follow(sim_cmd_t *c, const sim_drive_t *d,
-                                                   bool same_before)
+SIM_CMD_INLINE static inline double sim_cmd_follow_as(sim_cmd_t *c, const sim_drive_t *d,
+                                                      bool same_before, sim_arith_t arith)
 {
-    if (same_before && c->arith != SIM_ARITH_FIXED) {
+    if (same_before && arith != SIM_ARITH_FIXED) {
         const mc_kernel_t *k = MC_DRIVE_KERNEL(&d->d);
         const uint32_t vt = c->f.clk.tick + c->lag;
         if (vt - 1u < UINT32_MAX - 1u && k->f.traj.clk.tick == vt + 1u) { /* 1 <= vt < MAX */
@@ -226,6 +241,13 @@ SIM_CMD_INLINE static inline double sim_cmd_follow(sim_cmd_t *c, const sim_drive
         }
     }
     return sim_cmd_follow_rest(c, d, same_before);
+}
+
+/* sim_cmd_follow_as for the generator's own arithmetic. */
+SIM_CMD_INLINE static inline double sim_cmd_follow(sim_cmd_t *c, const sim_drive_t *d,
+                                                   bool same_before)
+{
+    return sim_cmd_follow_as(c, d, same_before, c->arith);
 }
 
 /* Double-precision evaluation of the same pipeline (mc_vel, mc_traj,

@@ -22,6 +22,17 @@ for ctl in ("paper", "robust", "pid"):
                                       "--amplitude", "-0.4"])):
             cases.append(["--controller", ctl, "--arith", arith, "--trajectory", traj,
                           "--duration", "3", "--unchecked"] + extra)
+# The drive faults mid-run (following error) and replaces its trajectory:
+# the command generator, which lags the drive by a count of advances in the
+# plain loop (sim_cmd_catch_up), must replay them to the very state.
+faulting = []
+for ctl in ("paper", "robust", "pid"):
+    for arith in ("float", "fixed"):
+        faulting.append(["--controller", ctl, "--arith", arith, "--trajectory", "sine",
+                         "--amplitude", "3", "--move-time", "0.3", "--duration", "2",
+                         "--unchecked"])
+cases += faulting
+faulted = 0
 bad = 0
 with tempfile.TemporaryDirectory() as d:
     csv = os.path.join(d, "t.csv")
@@ -30,10 +41,13 @@ with tempfile.TemporaryDirectory() as d:
                                check=True).stdout
         general = subprocess.run([sim, "run", "--json", "--csv", csv] + c,
                                  capture_output=True, text=True, check=True).stdout
+        if c in faulting and json.loads(plain).get("fault") is not None:
+            faulted += 1
         if json.loads(plain) != json.loads(general):
             bad += 1
             print("differs:", " ".join(c))
             print("  plain:  ", plain.strip())
             print("  general:", general.strip())
-print(f"test_plain_loop: {len(cases) - bad}/{len(cases)} cases agree")
-sys.exit(1 if bad else 0)
+print(f"test_plain_loop: {len(cases) - bad}/{len(cases)} cases agree, "
+      f"{faulted}/{len(faulting)} of the faulting ones fault")
+sys.exit(1 if bad or faulted == 0 else 0)
