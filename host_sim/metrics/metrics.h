@@ -92,8 +92,22 @@ void metrics_init(metrics_t *m, const metrics_cfg_t *c);
  * is the only tick at which the bound can newly be crossed; the chatter
  * ring holds the last 32 u (zeros at first, and x - 0.0 is x, so the
  * window sum needs no warm-up branch). */
-static inline void metrics_tick(metrics_t *m, double ref_rad, double theta_rad,
-                                double theta_meas_rad, double omega_rad_s, double u_v)
+#if defined(__GNUC__)
+#define METRICS_ALWAYS_INLINE __attribute__((always_inline))
+#else
+#define METRICS_ALWAYS_INLINE
+#endif
+
+/* metrics_tick with the tick's three conditions given: tail = the tick is
+ * in the final window (k + METRICS_FINAL_TICKS >= c.ticks), full = the
+ * chatter window is full (k + 1 >= METRICS_CHATTER_WIN), periodic =
+ * c.sine_period_ticks > 0. metrics_tick computes them; a caller that knows
+ * them for a stretch of ticks (host_sim's plain loop) passes constants, and
+ * the branches fold. They must be those values. */
+METRICS_ALWAYS_INLINE static inline void metrics_tick_as(metrics_t *m, double ref_rad,
+                                                         double theta_rad, double theta_meas_rad,
+                                                         double omega_rad_s, double u_v,
+                                                         bool tail, bool full, bool periodic)
 {
     const double e = fabs(ref_rad - theta_rad);
     const double at = fabs(theta_rad);
@@ -116,13 +130,13 @@ static inline void metrics_tick(metrics_t *m, double ref_rad, double theta_rad,
     }
     /* Counters instead of k mod N: the same ticks. */
     const uint32_t k = m->k;
-    if (k + METRICS_FINAL_TICKS >= m->c.ticks) { /* c.ticks may be set late (hil) */
+    if (tail) {
         m->final_acc_rad += fabs(ref_rad - theta_meas_rad);
         m->final_n++;
         /* NaN compares false: a non-finite tail is caught by bounded */
         m->final_max_true_rad = e > m->final_max_true_rad ? e : m->final_max_true_rad;
     }
-    if (m->c.sine_period_ticks > 0u) {
+    if (periodic) {
         m->per_cur_rad = e > m->per_cur_rad ? e : m->per_cur_rad;
         if (--m->per_left == 0u) {
             m->per_left = m->c.sine_period_ticks;
@@ -136,12 +150,21 @@ static inline void metrics_tick(metrics_t *m, double ref_rad, double theta_rad,
      * leaves the window (still 0 while k < 21), u_{k-10} is its centre. */
     m->win_sum += u_v - m->ring[(k - METRICS_CHATTER_WIN) & METRICS_RING_MASK];
     m->ring[k & METRICS_RING_MASK] = u_v;
-    if (k + 1u >= METRICS_CHATTER_WIN) {
+    if (full) {
         const double mid = m->ring[(k - METRICS_CHATTER_HALF) & METRICS_RING_MASK];
         const double d = mid - m->win_sum / (double)METRICS_CHATTER_WIN;
         m->chat_acc += d * d;
     }
     m->k = k + 1u;
+}
+
+static inline void metrics_tick(metrics_t *m, double ref_rad, double theta_rad,
+                                double theta_meas_rad, double omega_rad_s, double u_v)
+{
+    const uint32_t k = m->k;
+    metrics_tick_as(m, ref_rad, theta_rad, theta_meas_rad, omega_rad_s, u_v,
+                    k + METRICS_FINAL_TICKS >= m->c.ticks, /* c.ticks may be set late (hil) */
+                    k + 1u >= METRICS_CHATTER_WIN, m->c.sine_period_ticks > 0u);
 }
 
 /* Scores so far (normally after the last tick). */

@@ -46,59 +46,96 @@ static double fault_gauss(uint64_t *st)
  * once); the time base advances right after the tick, which nothing in
  * between reads. *est_nan collects omega_est - omega_est over the ticks:
  * +0 while every estimate is finite, NaN for good after one that is not. */
+/* What a plain tick needs beyond the drive, generator, scoring and plant. */
+typedef struct {
+    double rpc;        /* the encoder's rad per count */
+    double nan_acc;    /* omega_est - omega_est, summed */
+} plain_acc_t;
+
+SIM_ALWAYS_INLINE static inline void plain_tick(sim_drive_t *drive, sim_cmd_t *cmd,
+                                                metrics_t *met, plant_t *plant, encoder_t *enc,
+                                                plain_acc_t *acc, bool ideal, bool quant,
+                                                sim_arith_t arith, bool tail, bool full,
+                                                bool periodic)
+{
+    const double theta = plant->theta_rad;
+    const int32_t counts = quant ? encoder_read_quant(enc, plant->theta_motor_rad)
+                                 : encoder_read(enc, plant->theta_motor_rad);
+    sim_drive_set_host_alive(drive, true);
+    const bool cmd_same = sim_cmd_same(cmd, drive);
+    uint16_t code;
+    const bool amp_on = hal_host_tick_io(counts, MC_TICK_US, &code);
+    sim_tel_t t;
+    sim_drive_tel_core_as(drive, &t, arith);
+    const double ref = sim_cmd_follow_as(cmd, drive, cmd_same, arith);
+    metrics_tick_as(met, ref, theta, (double)t.enc_counts * acc->rpc, plant->omega_rad_s, t.u_v,
+                    tail, full, periodic);
+    acc->nan_acc += t.omega_est_rad_s - t.omega_est_rad_s;
+    const double u = amp_on ? sim_dac_volts(code) : 0.0;
+    if (ideal) {
+        plant_step_ideal(plant, u, SIM_TICK_S);
+    } else {
+        plant_step(plant, u, SIM_TICK_S);
+    }
+}
+
+/* The n ticks in four stretches by what metrics_tick would test each tick
+ * (metrics_tick_as): before the chatter window is full (k < 20) or not,
+ * in the final window (k >= n - 100; metrics' c.ticks is n) or not. */
 SIM_ALWAYS_INLINE static inline void plain_loop(sim_drive_t *drive, sim_cmd_t *cmd,
                                                 metrics_t *met, plant_t *plant, encoder_t *enc,
                                                 uint32_t n, double *est_nan, bool ideal,
-                                                bool quant, sim_arith_t arith)
+                                                bool quant, sim_arith_t arith, bool periodic)
 {
-    const double rpc = enc->rad_per_count;
-    double nan_acc = 0.0;
-    for (uint32_t k = 0; k < n; ++k) {
-        const double theta = plant->theta_rad;
-        const int32_t counts = quant ? encoder_read_quant(enc, plant->theta_motor_rad)
-                                     : encoder_read(enc, plant->theta_motor_rad);
-        sim_drive_set_host_alive(drive, true);
-        const bool cmd_same = sim_cmd_same(cmd, drive);
-        uint16_t code;
-        const bool amp_on = hal_host_tick_io(counts, MC_TICK_US, &code);
-        sim_tel_t t;
-        sim_drive_tel_core_as(drive, &t, arith);
-        const double ref = sim_cmd_follow_as(cmd, drive, cmd_same, arith);
-        metrics_tick(met, ref, theta, (double)t.enc_counts * rpc, plant->omega_rad_s, t.u_v);
-        nan_acc += t.omega_est_rad_s - t.omega_est_rad_s;
-        const double u = amp_on ? sim_dac_volts(code) : 0.0;
-        if (ideal) {
-            plant_step_ideal(plant, u, SIM_TICK_S);
-        } else {
-            plant_step(plant, u, SIM_TICK_S);
-        }
+    plain_acc_t acc = {enc->rad_per_count, 0.0};
+    const uint32_t w = n < METRICS_CHATTER_WIN - 1u ? n : METRICS_CHATTER_WIN - 1u;
+    const uint32_t t0 = n > METRICS_FINAL_TICKS ? n - METRICS_FINAL_TICKS : 0u;
+    uint32_t k = 0;
+    for (; k < (w < t0 ? w : t0); ++k) {
+        plain_tick(drive, cmd, met, plant, enc, &acc, ideal, quant, arith, false, false, periodic);
     }
-    *est_nan = nan_acc;
+    for (; k < w; ++k) {
+        plain_tick(drive, cmd, met, plant, enc, &acc, ideal, quant, arith, true, false, periodic);
+    }
+    for (; k < t0; ++k) {
+        plain_tick(drive, cmd, met, plant, enc, &acc, ideal, quant, arith, false, true, periodic);
+    }
+    for (; k < n; ++k) {
+        plain_tick(drive, cmd, met, plant, enc, &acc, ideal, quant, arith, true, true, periodic);
+    }
+    *est_nan = acc.nan_acc;
 }
 
 static void plain_loop_float_ideal_quant(sim_drive_t *drive, sim_cmd_t *cmd, metrics_t *met,
                                          plant_t *plant, encoder_t *enc, uint32_t n,
                                          double *est_nan)
 {
-    plain_loop(drive, cmd, met, plant, enc, n, est_nan, true, true, SIM_ARITH_FLOAT);
+    if (met->c.sine_period_ticks > 0u) {
+        plain_loop(drive, cmd, met, plant, enc, n, est_nan, true, true, SIM_ARITH_FLOAT, true);
+    } else {
+        plain_loop(drive, cmd, met, plant, enc, n, est_nan, true, true, SIM_ARITH_FLOAT, false);
+    }
 }
 
 static void plain_loop_ideal_quant(sim_drive_t *drive, sim_cmd_t *cmd, metrics_t *met,
                                    plant_t *plant, encoder_t *enc, uint32_t n, double *est_nan)
 {
-    plain_loop(drive, cmd, met, plant, enc, n, est_nan, true, true, drive->arith);
+    plain_loop(drive, cmd, met, plant, enc, n, est_nan, true, true, drive->arith,
+               met->c.sine_period_ticks > 0u);
 }
 
 static void plain_loop_ideal_noise(sim_drive_t *drive, sim_cmd_t *cmd, metrics_t *met,
                                    plant_t *plant, encoder_t *enc, uint32_t n, double *est_nan)
 {
-    plain_loop(drive, cmd, met, plant, enc, n, est_nan, true, false, drive->arith);
+    plain_loop(drive, cmd, met, plant, enc, n, est_nan, true, false, drive->arith,
+               met->c.sine_period_ticks > 0u);
 }
 
 static void plain_loop_general(sim_drive_t *drive, sim_cmd_t *cmd, metrics_t *met,
                                plant_t *plant, encoder_t *enc, uint32_t n, double *est_nan)
 {
-    plain_loop(drive, cmd, met, plant, enc, n, est_nan, false, false, drive->arith);
+    plain_loop(drive, cmd, met, plant, enc, n, est_nan, false, false, drive->arith,
+               met->c.sine_period_ticks > 0u);
 }
 
 /* The closed loop, optionally with a shadow pipeline in lockstep. */
