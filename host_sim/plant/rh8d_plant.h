@@ -129,6 +129,14 @@ double plant_friction_nm(const plant_params_t *p, double w_rad_s);
 #define PLANT_ALWAYS_INLINE
 #endif
 
+/* The inline step compares doubles exactly on purpose (the memo's key, a
+ * velocity of exactly 0): included by code built with -Wfloat-equal (the
+ * PIL image), it says so here once. */
+#if defined(__GNUC__)
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wfloat-equal"
+#endif
+
 /* The input plant_step applies: NaN as 0 V, then the amplifier's
  * saturation at +/-u_sat. */
 static inline double plant_clamp_u(const plant_t *pl, double u_v)
@@ -229,6 +237,10 @@ PLANT_ALWAYS_INLINE static inline void plant_step_ideal(plant_t *pl, double u_v,
     pl->theta_motor_rad = pl->theta_rad;
     pl->omega_motor_rad_s = pl->omega_rad_s;
 }
+
+#if defined(__GNUC__)
+#pragma GCC diagnostic pop
+#endif
 
 /* 1 if plant_step is plant_step_ideal for pl: no realistic term, one
  * sub-step (fixed for a run: plant_set_inertia keeps both). */
