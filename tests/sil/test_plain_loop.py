@@ -15,7 +15,10 @@ sim = sys.argv[1]
 cases = []
 for ctl in ("paper", "robust", "pid"):
     for arith in ("float", "fixed"):
-        for traj, extra in (("sine", []), ("move", ["--plant-model", "realistic"]),
+        # ("move", []) and ("sine", []) are the fastest loop (ideal plant,
+        # noise-free encoder, one sub-step); the rest take its other stretches.
+        for traj, extra in (("sine", []), ("move", []), ("move", ["--plant-model", "realistic"]),
+                            ("sine", ["--noise-counts", "1", "--noise-seed", "5"]),
                             ("move", ["--noise-counts", "1.3", "--noise-seed", "11",
                                       "--delta", "1/7", "--vary", "payload"]),
                             ("sine", ["--substeps", "4", "--plant-breakaway", "1.5",
@@ -23,8 +26,10 @@ for ctl in ("paper", "robust", "pid"):
             cases.append(["--controller", ctl, "--arith", arith, "--trajectory", traj,
                           "--duration", "3", "--unchecked"] + extra)
 # The drive faults mid-run (following error) and replaces its trajectory:
-# the command generator, which lags the drive by a count of advances in the
-# plain loop (sim_cmd_catch_up), must replay them to the very state.
+# both loops must agree after it. Both share the command generator's lag and
+# its replay (sim_cmd_catch_up), so these cases do not prove the replay
+# itself: test_sim_harness compares it with the drive's state byte for byte,
+# and sil.cmd_reference checks the commanded reference after a fault.
 faulting = []
 for ctl in ("paper", "robust", "pid"):
     for arith in ("float", "fixed"):
