@@ -118,9 +118,10 @@ double sim_cmd_follow_rest(sim_cmd_t *c, const sim_drive_t *d, bool same_before)
              * so f's are the drive's. */
             const mc_traj_t *t = &k->f.traj;
             const uint32_t vt = c->f.clk.tick + c->lag;
-            if (vt != UINT32_MAX && t->clk.tick == vt + 1u &&
-                (vt != 0u || (t->clk.duration_ticks == c->f.clk.duration_ticks &&
-                              memcmp(&c->f, t, offsetof(mc_traj_t, clk)) == 0))) {
+            if (sim_cmd_f_one_on(c, t) ||
+                ((vt == 0u) && (t->clk.tick == 1u) &&
+                 (t->clk.duration_ticks == c->f.clk.duration_ticks) &&
+                 (memcmp(&c->f, t, offsetof(mc_traj_t, clk)) == 0))) {
                 c->lag++;
                 c->synced = true;
                 c->last_rad = (double)k->f.tel.theta_ref_rad;

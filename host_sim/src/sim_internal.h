@@ -225,6 +225,16 @@ double sim_cmd_follow_rest(sim_cmd_t *c, const sim_drive_t *d, bool same_before)
 #define SIM_CMD_INLINE
 #endif
 
+/* Float, same state before the tick: the drive's trajectory stands one
+ * clock tick past the generator's (its tick is f's plus the lag), from
+ * tick 1 on, where the tick alone proves one advance and no restart
+ * (sim_cmd_follow_rest explains tick 0). The one test both paths use. */
+static inline bool sim_cmd_f_one_on(const sim_cmd_t *c, const mc_traj_t *t)
+{
+    const uint32_t vt = c->f.clk.tick + c->lag;
+    return (vt - 1u < UINT32_MAX - 1u) && (t->clk.tick == vt + 1u); /* 1 <= vt < MAX */
+}
+
 /* The float path's every tick inline (sim_cmd_follow_rest's first case
  * from tick 1 on, the same test); the rest out of line. */
 SIM_CMD_INLINE static inline double sim_cmd_follow_as(sim_cmd_t *c, const sim_drive_t *d,
@@ -232,8 +242,7 @@ SIM_CMD_INLINE static inline double sim_cmd_follow_as(sim_cmd_t *c, const sim_dr
 {
     if (same_before && arith != SIM_ARITH_FIXED) {
         const mc_kernel_t *k = MC_DRIVE_KERNEL(&d->d);
-        const uint32_t vt = c->f.clk.tick + c->lag;
-        if (vt - 1u < UINT32_MAX - 1u && k->f.traj.clk.tick == vt + 1u) { /* 1 <= vt < MAX */
+        if (sim_cmd_f_one_on(c, &k->f.traj)) {
             c->lag++;
             c->synced = true;
             c->last_rad = (double)k->f.tel.theta_ref_rad;
