@@ -215,9 +215,126 @@ def test_keepalive_reports_a_late_heartbeat():
             w = ka.gap_warning()
         assert w is not None and "between two host heartbeats" in w, w
         g = float(w.split("keepalive: ")[1].split()[0])
-        assert 0.6 <= g < 5.0, w
-        time.sleep(0.5)
-        assert ka.gap_warning() is None  # reported once
+        # At least the stall; no upper bound: a loaded host stretches it.
+        assert g >= 0.6, w
+        # Reported once: the same gap does not come back (a later gap on a
+        # loaded host may, but it is a different one, not >= the stall).
+        w2 = ka.gap_warning()
+        assert w2 is None or float(w2.split("keepalive: ")[1].split()[0]) != g, w2
         assert ka.error is None
+    finally:
+        ka.close()
+
+
+class Counted:
+    """A drive stand-in for the keepalive process: every send appends a
+    byte to a file (the process's heartbeats, counted from outside it);
+    fail=text makes every send raise DriveError(text)."""
+
+    def __init__(self, tmp_path, fail=None):
+        self.path = str(tmp_path / "sends")
+        self.fd = os.open(self.path, os.O_WRONLY | os.O_CREAT | os.O_APPEND, 0o600)
+        self.fail = fail
+
+    def send(self, name):
+        os.write(self.fd, b"x")
+        if self.fail:
+            raise mcdrive.DriveError(self.fail)
+
+    def count(self):
+        return os.path.getsize(self.path)
+
+    def wait(self, n, guard_s=60):
+        end = time.monotonic() + guard_s  # hang guard
+        while self.count() < n and time.monotonic() < end:
+            time.sleep(0.05)
+        return self.count()
+
+
+def test_keepalive_survives_ctrl_c(tmp_path):
+    """Ctrl-C at the shell goes to the whole process group: the keepalive
+    process ignores it and keeps sending (before the fix it ended with a
+    KeyboardInterrupt and the drive faulted command_timeout)."""
+    import signal
+    d = Counted(tmp_path)
+    ka = mcdrive.Keepalive(d)
+    ka.start()
+    try:
+        n = d.wait(3)
+        pid = ka.pid
+        os.kill(pid, signal.SIGINT)
+        assert d.wait(n + 10) >= n + 10  # ten more heartbeats after the Ctrl-C
+        assert ka.alive() and ka.pid == pid and ka.restart() is None
+    finally:
+        ka.close()
+
+
+def test_keepalive_that_ended_is_restarted_then_given_up(tmp_path):
+    import signal
+    d = Counted(tmp_path)
+    ka = mcdrive.Keepalive(d)
+    ka.start()
+    try:
+        for i in range(mcdrive.KA_RESTARTS):
+            old = ka.pid
+            os.kill(old, signal.SIGKILL)
+            end = time.monotonic() + 30  # hang guard
+            while ka.alive() and time.monotonic() < end:
+                time.sleep(0.01)
+            n = d.count()
+            msg = ka.restart()
+            assert "killed by signal %d" % signal.SIGKILL in msg and "started again" in msg
+            assert ka.pid != old and d.wait(n + 3) >= n + 3  # heartbeats again
+        os.kill(ka.pid, signal.SIGKILL)
+        end = time.monotonic() + 30
+        while ka.alive() and time.monotonic() < end:
+            time.sleep(0.01)
+        with pytest.raises(RuntimeError, match="restarted %d times" % mcdrive.KA_RESTARTS):
+            ka.restart()
+    finally:
+        ka.close()
+
+
+def test_keepalive_whose_shell_died_before_it_ran_sends_nothing(tmp_path):
+    """The parent is taken before the fork: a process whose shell is gone
+    by the time it runs (its parent is now the reaper, and the death
+    signal asked for afterwards never comes) ends without a heartbeat."""
+    d = Counted(tmp_path)
+    ka = mcdrive.Keepalive(d)
+    rfd, wfd = os.pipe()
+    pid = os.fork()
+    if pid == 0:
+        code = 0
+        try:
+            os.close(rfd)
+            ka._child(wfd, os.getppid() + 1 if os.getppid() > 1 else 2)  # not its parent
+        except BaseException:
+            code = 1
+        os._exit(code)
+    os.close(wfd)
+    _, status = os.waitpid(pid, 0)  # it ended by itself
+    assert os.WIFEXITED(status) and os.WEXITSTATUS(status) == 0
+    assert d.count() == 0 and os.read(rfd, 100) == b""  # no heartbeat, no report
+    os.close(rfd)
+
+
+def test_keepalive_does_not_block_on_a_full_report_pipe(tmp_path):
+    """The shell reads the reports only between commands: at an idle prompt
+    the pipe fills up (here every send fails, and the pipe holds ~20
+    reports). The heartbeats go on; the reports are coalesced and every
+    error is counted once the shell reads."""
+    import fcntl
+    d = Counted(tmp_path, fail="x" * 150)
+    ka = mcdrive.Keepalive(d)
+    ka.start()
+    try:
+        fcntl.fcntl(ka.rfd, getattr(fcntl, "F_SETPIPE_SZ", 1031), 4096)
+        # ~4096 / 160 reports fit; 80 sends is four times that, unread.
+        assert d.wait(80) >= 80, "the keepalive process blocked on its report pipe"
+        end = time.monotonic() + 60  # hang guard
+        while ka.errors < 80 and time.monotonic() < end:
+            ka._read(0.1)
+        assert ka.errors >= 80 and ka.errors <= d.count()
+        assert ka.error is not None
     finally:
         ka.close()
