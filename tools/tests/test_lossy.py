@@ -338,3 +338,29 @@ def test_keepalive_does_not_block_on_a_full_report_pipe(tmp_path):
         assert ka.error is not None
     finally:
         ka.close()
+
+
+def test_late_param_value_of_another_parameter_is_not_the_answer(drive):
+    c, d = drive()
+    d.set("tel_rate", 0.0)
+    lam = d.get("lambda")
+    assert d.get("tel_rate") == 0.0 and lam != 0.0
+    # The late reply: lambda's param_value, queued ahead of the drive's
+    # answer to the next read (of tel_rate).
+    late = d.proto.encode("param_value", param=d.proto.param_id("lambda"), value=lam)
+    bus = d.bus
+    real_send, real_recv = bus.send, bus.recv_raw
+    queued = []  # frames handed in ahead of the bus's
+
+    def send(msg, timeout=None):
+        real_send(msg, timeout)
+        if msg.arbitration_id >> mcdrive_can.NODE_BITS == d.proto.by_name["param_get"].code \
+                and bus.sent["param_get"] == 1:
+            queued.append((late.arbitration_id, bytes(late.data), time.time()))
+
+    def recv_raw(timeout):
+        return queued.pop(0) if queued else real_recv(timeout)
+    bus.send, bus.recv_raw = send, recv_raw
+    bus.sent.clear()
+    assert d.get("tel_rate") == 0.0  # before the fix: lambda's value
+    assert bus.sent == {"param_get": 1} and not queued  # the late frame was read, once
