@@ -364,3 +364,33 @@ def test_late_param_value_of_another_parameter_is_not_the_answer(drive):
     bus.sent.clear()
     assert d.get("tel_rate") == 0.0  # before the fix: lambda's value
     assert bus.sent == {"param_get": 1} and not queued  # the late frame was read, once
+
+
+def test_drive_not_scheduled_answers_late_in_wall_time_not_lost(drive):
+    """The drive's process is not run for longer than the reply timeout
+    just after a command went out (a loaded host): its reply comes late in
+    wall time but in its first tick. That is not a lost reply: the command
+    is not sent again and no reply is counted lost (before: re-sent after
+    the wall-time deadline)."""
+    import signal
+    import threading
+    c, d = drive()
+    d.get("tel_rate")  # the drive answers
+    real_send = d.bus.send
+
+    resume = threading.Timer(1.5 * REPLY_S, os.kill, (c.drive.pid, signal.SIGCONT))
+
+    def send(msg, timeout=None):
+        real_send(msg, timeout)
+        if msg.arbitration_id >> mcdrive_can.NODE_BITS == d.proto.by_name["param_get"].code \
+                and not resume.is_alive() and not resume.finished.is_set():
+            os.kill(c.drive.pid, signal.SIGSTOP)  # not run for 1.5 reply timeouts
+            resume.start()
+    d.bus.send = send
+    d.bus.sent.clear()
+    try:
+        v = d.get("tel_rate")
+    finally:
+        resume.join()
+        os.kill(c.drive.pid, signal.SIGCONT)
+    assert v >= 0.0 and d.bus.sent == {"param_get": 1} and d.lost_replies == 0
