@@ -186,6 +186,61 @@ static inline int64_t mcq_signed_sat(uint64_t m, bool neg)
     return neg ? -(int64_t)ms : (int64_t)ms;
 }
 
+/* a + b saturated to +/-(2^63 - 1): a sum beyond either bound, the
+ * exact sum -2^63 included, gives the bound, so -2^63 is returned only
+ * for a = -2^63 and b = 0 (a itself). Portable form, two comparisons: the
+ * reference of mcq_add_sat_s64. */
+static inline int64_t mcq_add_sat_s64_c(int64_t a, int64_t b)
+{
+    if ((b > 0) && (a > (INT64_MAX - b))) {
+        return INT64_MAX;
+    }
+    if ((b < 0) && (a < (-INT64_MAX - b))) {
+        return -INT64_MAX;
+    }
+    return a + b;
+}
+
+/* a + b saturated to +/-(2^63 - 1), the same integer as
+ * mcq_add_sat_s64_c. On ARMv7-M (Thumb-2, GCC) the sum is ADDS/ADCS and
+ * one branch on the overflow flag (the portable form's two 64-bit
+ * comparisons cost about 12 instructions, this 5 to 8): a wrapped sum
+ * becomes 2^63 - 1 or -2^63 by the sign of b (= a's), and -2^63 (wrapped,
+ * or the exact sum with b < 0) becomes -(2^63 - 1). Not on ARMv6-M: there the
+ * assembly's register constraints cost the robust tick more than the
+ * comparisons (7,279 -> 7,354 instructions at the maximum). Tested
+ * against the portable form and exact sums (test_mcq_math on the host,
+ * pil_m3_mul_check on the target). */
+static inline int64_t mcq_add_sat_s64(int64_t a, int64_t b)
+{
+#if defined(__GNUC__) && defined(__thumb2__)
+    uint32_t lo = (uint32_t)(uint64_t)a;
+    uint32_t hi = (uint32_t)((uint64_t)a >> 32);
+    uint32_t t = (uint32_t)((uint64_t)b >> 32);
+    __asm__(".syntax unified\n\t"
+            "adds %[lo], %[lo], %[bl]\n\t"
+            "adcs %[hi], %[hi], %[t]\n\t"
+            "bvc 1f\n\t"
+            "asrs %[t], %[t], #31\n\t"    /* 0 or -1: the sign of b */
+            "mvns %[lo], %[t]\n\t"        /* 2^32 - 1 or 0 */
+            "lsrs %[hi], %[lo], #1\n\t"
+            "lsls %[t], %[t], #31\n\t"
+            "eors %[hi], %[hi], %[t]\n\t" /* 0x7FFFFFFF or 0x80000000 */
+            "1:\n\t"
+            : [lo] "+&r"(lo), [hi] "+&r"(hi), [t] "+&r"(t)
+            : [bl] "r"((uint32_t)(uint64_t)b)
+            : "cc");
+    if ((hi == 0x80000000u) && (lo == 0u) && (b != 0)) {
+        lo = 1u; /* -2^63 -> -(2^63 - 1); a = -2^63 plus 0 stays a, as in the portable form */
+    }
+    /* below 2^63 as a magnitude or a two's-complement negative: GCC
+     * converts modulo 2^64 */
+    return (int64_t)(((uint64_t)hi << 32) | lo);
+#else
+    return mcq_add_sat_s64_c(a, b);
+#endif
+}
+
 /* round(x / 2^sh), half away from zero, 1 <= sh <= 62. Exact; saturates
  * only for x = INT64_MIN with sh = 1 (2^62 fits, so never in practice).
  * m <= 2^63, so m + 2^(sh-1) <= 2^63 + 2^61 cannot wrap. */

@@ -243,16 +243,11 @@ void mcq_rsmc_reset(mcq_rsmc_t *c)
     mcq_rsmc_derive_f(c);
 }
 
-/* a + b saturated to +/-(2^63 - 1). */
+/* a + b saturated to +/-(2^63 - 1) (mcq_math.h: ADDS/ADCS and a branch
+ * on the overflow flag on ARMv7-M, two comparisons elsewhere). */
 static int64_t add_sat(int64_t a, int64_t b)
 {
-    if ((b > 0) && (a > (INT64_MAX - b))) {
-        return INT64_MAX;
-    }
-    if ((b < 0) && (a < (-INT64_MAX - b))) {
-        return -INT64_MAX;
-    }
-    return a + b;
+    return mcq_add_sat_s64(a, b);
 }
 
 static int64_t clamp64(int64_t x, int64_t lo, int64_t hi)
@@ -634,8 +629,8 @@ mcq_ctrl_out_t mcq_rsmc_step(mcq_rsmc_t *c, const mcq_ctrl_in_t *in)
         }
         /* One estimate per tick, in turn, with three times the gain and
          * step limit (mc_rsmc.c): one normalisation per tick, which needs
-         * all three squares (q3^2 depends on fr only: derived). */
-        const int64_t sq1 = sq_v2(q1);
+         * the squares of the other two terms (q3^2 depends on fr only:
+         * derived). */
         const int64_t sq2 = sq_v2(q2);
         const int64_t sq3 = c->sq_f_q32;
         if (c->est_phase == 0u) {
@@ -660,10 +655,14 @@ mcq_ctrl_out_t mcq_rsmc_step(mcq_rsmc_t *c, const mcq_ctrl_in_t *in)
             c->jr_q40 = adapt_ratio(c, c->jr_q40, 3 * c->g_q40, rv, qj, sq_v2(qj), base_j,
                                     c->jr_min_q40, c->jr_max_q40);
         } else if (c->est_phase == 1u) {
+            /* q1^2 only where a normalisation reads it (phases 1 and 2;
+             * the inertia step's own term is qj). */
+            const int64_t sq1 = sq_v2(q1);
             c->cr_q40 = adapt_ratio(c, c->cr_q40, 3 * c->gf_q40, rv, q2, sq2,
                                     c->u02_q32 + sq1 + sq3, MCQ_RSMC_FR_MIN_Q40,
                                     MCQ_RSMC_FR_MAX_Q40);
         } else {
+            const int64_t sq1 = sq_v2(q1);
             c->fr_q40 = adapt_ratio(c, c->fr_q40, 3 * c->gf_q40, rv, q3, sq3,
                                     c->u02_q32 + sq1 + sq2, MCQ_RSMC_FR_MIN_Q40,
                                     MCQ_RSMC_FR_MAX_Q40);

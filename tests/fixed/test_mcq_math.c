@@ -66,6 +66,41 @@ static void test_sat_s32(void **state)
     assert_true(mcq_vel_step(&v, -(1 << 30)) < 0);
 }
 
+/* The saturating 64-bit sum (mcq_add_sat_s64; on the host its portable
+ * form, on ARMv7-M assembly checked by pil_m3_mul_check) against the
+ * exact 128-bit sum clamped to +/-(2^63 - 1): the edges, where it
+ * saturates, the exact sum -2^63 (gives the bound), and random pairs of
+ * random magnitudes. The one input that returns -2^63 is a = -2^63 plus
+ * b = 0 (a as it is, the contract of the step's former add_sat). */
+static void test_add_sat(void **state)
+{
+    (void)state;
+    static const int64_t edge[] = {0, 1, -1, 2, -2, INT64_MAX, -INT64_MAX, INT64_MIN,
+                                   INT64_MAX - 1, INT64_MIN + 2, (int64_t)1 << 62,
+                                   -((int64_t)1 << 62), INT32_MAX, INT32_MIN,
+                                   (int64_t)UINT32_MAX, -(int64_t)UINT32_MAX - 1};
+    const unsigned ne = (unsigned)(sizeof edge / sizeof edge[0]);
+    unsigned sat_hi = 0u;
+    unsigned sat_lo = 0u;
+    for (unsigned i = 0u; i < ne; ++i) {
+        for (unsigned j = 0u; j < ne; ++j) {
+            const int64_t want = (edge[j] == 0) ? edge[i] : sat64((i128)edge[i] + edge[j]);
+            assert_int_equal(mcq_add_sat_s64(edge[i], edge[j]), want);
+            assert_int_equal(mcq_add_sat_s64_c(edge[i], edge[j]), want);
+            sat_hi += (want == INT64_MAX) ? 1u : 0u;
+            sat_lo += (want == -INT64_MAX) ? 1u : 0u;
+        }
+    }
+    assert_int_equal(mcq_add_sat_s64(-INT64_MAX, -1), -INT64_MAX); /* exact -2^63 */
+    assert_int_equal(mcq_add_sat_s64(INT64_MIN + 1, -1), -INT64_MAX);
+    for (int i = 0; i < 400000; ++i) {
+        const int64_t a = (int64_t)rnd() >> (rnd() % 64u);
+        const int64_t b = (int64_t)rnd() >> (rnd() % 64u);
+        assert_int_equal(mcq_add_sat_s64(a, b), (b == 0) ? a : sat64((i128)a + b));
+    }
+    assert_true((sat_hi > 0u) && (sat_lo > 0u));
+}
+
 static void test_rshift_round(void **state)
 {
     (void)state;
@@ -327,7 +362,7 @@ static void test_dac_code(void **state)
 int main(void)
 {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_sat_s32), cmocka_unit_test(test_rshift_round), cmocka_unit_test(test_mul_s64_s32),
+        cmocka_unit_test(test_sat_s32), cmocka_unit_test(test_add_sat), cmocka_unit_test(test_rshift_round), cmocka_unit_test(test_mul_s64_s32),
         cmocka_unit_test(test_mul_u32_u16),  cmocka_unit_test(test_mul_s64_s64_skips),  cmocka_unit_test(test_div_q30),      cmocka_unit_test(test_sin_cos),
         cmocka_unit_test(test_muldiv),       cmocka_unit_test(test_dac_code),
         cmocka_unit_test(test_mul_u32_clz),

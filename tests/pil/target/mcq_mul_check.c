@@ -11,7 +11,9 @@
  * 64x32 and 64x64 products of mcq_math.h on 20,000 more against the same
  * runtime multiply where the result fits 64 bits; the 32x16 product and
  * mcq_div_q30 (exactly rounded below 2^32) on 20,000 more against the
- * runtime's multiply and divide. Prints one line and
+ * runtime's multiply and divide; the saturating sum mcq_add_sat_s64
+ * (assembly on ARMv7-M) against its portable form on 144 edge and 20,000
+ * random pairs. Prints one line and
  * exits 0 (all equal) or 1 on the semihosting console.
  */
 #include <stdint.h>
@@ -101,6 +103,31 @@ int main(void)
         const uint32_t num = (uint32_t)(rng() % den);
         const uint64_t want = ((((uint64_t)num << 31) / den) + 1u) >> 1;
         bad += (mcq_div_q30(num, den) != (uint32_t)want) ? 1u : 0u;
+        n++;
+    }
+    /* The saturating 64-bit sum (ARMv7-M: assembly; ARMv6-M: the portable
+     * form itself) against the portable form on the edges crossed with
+     * each other and 20,000 random pairs of random magnitudes; a check of
+     * the saturations themselves: INT64_MAX + 1, -(2^63 - 1) - 1, and the
+     * exact -2^63. */
+    static const int64_t sedge[12] = {0, 1, -1, INT64_MAX, -INT64_MAX, INT64_MIN + 1,
+                                      INT64_MAX - 1, (int64_t)1 << 62, -((int64_t)1 << 62),
+                                      INT32_MAX, INT32_MIN, -(int64_t)UINT32_MAX};
+    for (unsigned i = 0u; i < 12u; i++) {
+        for (unsigned j = 0u; j < 12u; j++) {
+            bad += (mcq_add_sat_s64(sedge[i], sedge[j]) != mcq_add_sat_s64_c(sedge[i], sedge[j]))
+                       ? 1u
+                       : 0u;
+            n++;
+        }
+    }
+    bad += (mcq_add_sat_s64(INT64_MAX, 1) != INT64_MAX) ? 1u : 0u;
+    bad += (mcq_add_sat_s64(-INT64_MAX, -2) != -INT64_MAX) ? 1u : 0u;
+    bad += (mcq_add_sat_s64(-INT64_MAX, -1) != -INT64_MAX) ? 1u : 0u;
+    for (uint32_t k = 0u; k < 20000u; k++) {
+        const int64_t a = (int64_t)rng() >> (rng() % 64u);
+        const int64_t b = (int64_t)rng() >> (rng() % 64u);
+        bad += (mcq_add_sat_s64(a, b) != mcq_add_sat_s64_c(a, b)) ? 1u : 0u;
         n++;
     }
     const bool ok = (bad == 0u) && ((seen >> 63) != 0u);
