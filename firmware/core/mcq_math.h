@@ -267,13 +267,28 @@ static inline int64_t mcq_mul_s32_s32_rshift(int32_t a, int32_t b, unsigned sh)
     return ((a < 0) != (b < 0)) ? -r : r;
 }
 
+/* 1 on an ARM core with UMULL (ARMv7-M) under GCC: there the 64-bit
+ * products below are forced inline at every call site (MCQ_INLINE_FAST).
+ * gcc kept out-of-line copies of some in the robust step; inlined, the
+ * Cortex-M3 robust tick's maximum fell 2,641 -> 2,551 instructions (with
+ * the step's sq_v2), its median rose 1,569 -> 1,615 (branch cost7). Not
+ * on ARMv6-M, whose 32 KiB image has no room for it (a forced inline
+ * 64x64 product would not fit), nor on the host. */
+#if defined(__GNUC__) && defined(__arm__) && (MCQ_MUL_U32_IS_SLOW == 0)
+#define MCQ_ARM_UMULL_INLINE 1
+#define MCQ_INLINE_FAST __attribute__((always_inline)) static inline
+#else
+#define MCQ_ARM_UMULL_INLINE 0
+#define MCQ_INLINE_FAST static inline
+#endif
+
 /* round(a * b / 2^sh), half up, for unsigned operands, 1 <= sh <= 63.
  * Scaling: the exact 96-bit product is formed from the two 32-bit halves
  * of a times b (two 32x32->64 products), so the result is exactly
  * rounded. Overflow: saturates to 2^63 - 1 when the rounded result does
  * not fit 63 bits (only possible for sh <= 32), so it always converts to
  * int64 as it is. */
-static inline uint64_t mcq_mul_u64_u32_rshift(uint64_t a, uint32_t b, unsigned sh)
+MCQ_INLINE_FAST uint64_t mcq_mul_u64_u32_rshift(uint64_t a, uint32_t b, unsigned sh)
 {
     const uint32_t ah = (uint32_t)(a >> 32);
     /* A zero high word has a zero product: skipped where a product is
@@ -307,7 +322,7 @@ static inline uint64_t mcq_mul_u64_u32_rshift(uint64_t a, uint32_t b, unsigned s
  * mcq_mul_u64_u32_rshift, so the result is exactly rounded. Overflow:
  * saturates to [-(2^63-1), 2^63-1] when the rounded result does not
  * fit. */
-static inline int64_t mcq_mul_s64_s32_rshift(int64_t a, int32_t b, unsigned sh)
+MCQ_INLINE_FAST int64_t mcq_mul_s64_s32_rshift(int64_t a, int32_t b, unsigned sh)
 {
     const uint32_t ub = (b < 0) ? (0u - (uint32_t)b) : (uint32_t)b;
     const int64_t m = (int64_t)mcq_mul_u64_u32_rshift(mcq_mag_s64(a), ub, sh);
@@ -326,7 +341,7 @@ static inline int64_t mcq_mul_s64_s32_rshift(int64_t a, int32_t b, unsigned sh)
  * ARMv6-M/ARMv7-M, also for a variable sh, where a 64-bit variable shift
  * is a dozen). Overflow: saturates to +/-(2^63 - 1) when the rounded
  * result does not fit. */
-static inline int64_t mcq_mul_s64_s64_rshift(int64_t a, int64_t b, unsigned sh)
+MCQ_INLINE_FAST int64_t mcq_mul_s64_s64_rshift(int64_t a, int64_t b, unsigned sh)
 {
     const bool neg = (a < 0) != (b < 0);
     const uint64_t ua = mcq_mag_s64(a);
@@ -391,7 +406,7 @@ static inline int64_t mcq_mul_s64_s64_rshift(int64_t a, int64_t b, unsigned sh)
  * for one test of b's high word. On ARMv6-M it is mcq_mul_s64_s64_rshift,
  * which skips a zero high word's products itself (the test there made
  * the robust tick dearer: 7,313 -> 7,873 instructions at the maximum). */
-static inline int64_t mcq_mul_s64_s64b_rshift(int64_t a, int64_t b, unsigned sh)
+MCQ_INLINE_FAST int64_t mcq_mul_s64_s64b_rshift(int64_t a, int64_t b, unsigned sh)
 {
     if ((MCQ_MUL_U32_IS_SLOW == 0) && (b >= -(int64_t)INT32_MAX) && (b <= (int64_t)INT32_MAX)) {
         return mcq_mul_s64_s32_rshift(a, (int32_t)b, sh);

@@ -292,7 +292,11 @@ __attribute__((always_inline)) static inline int64_t adapt_ratio(
 }
 
 /* q^2 in V^2 Q32 of a term clamped to +/-256 V (< 2^48). */
+#if MCQ_ARM_UMULL_INLINE
+__attribute__((always_inline)) static inline int64_t sq_v2(int64_t q)
+#else
 static int64_t sq_v2(int64_t q)
+#endif
 {
     const int64_t em = MCQ_RSMC_EST_MAX_Q32;
     const int64_t qc = clamp64(q, -em, em);
