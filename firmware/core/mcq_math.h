@@ -234,8 +234,9 @@ static inline int64_t mcq_add_sat_s64(int64_t a, int64_t b)
         lo = 1u; /* -2^63 -> -(2^63 - 1); a = -2^63 plus 0 stays a, as in the portable form */
     }
     /* below 2^63 as a magnitude or a two's-complement negative: GCC
-     * converts modulo 2^64 */
-    return (int64_t)(((uint64_t)hi << 32) | lo);
+     * converts modulo 2^64; through a named uint64_t (MISRA 10.8) */
+    const uint64_t r = ((uint64_t)hi << 32) | lo;
+    return (int64_t)r;
 #else
     return mcq_add_sat_s64_c(a, b);
 #endif
