@@ -186,6 +186,62 @@ static inline int64_t mcq_signed_sat(uint64_t m, bool neg)
     return neg ? -(int64_t)ms : (int64_t)ms;
 }
 
+/* a + b saturated to +/-(2^63 - 1): a sum beyond either bound, the
+ * exact sum -2^63 included, gives the bound, so -2^63 is returned only
+ * for a = -2^63 and b = 0 (a itself). Portable form, two comparisons: the
+ * reference of mcq_add_sat_s64. */
+static inline int64_t mcq_add_sat_s64_c(int64_t a, int64_t b)
+{
+    if ((b > 0) && (a > (INT64_MAX - b))) {
+        return INT64_MAX;
+    }
+    if ((b < 0) && (a < (-INT64_MAX - b))) {
+        return -INT64_MAX;
+    }
+    return a + b;
+}
+
+/* a + b saturated to +/-(2^63 - 1), the same integer as
+ * mcq_add_sat_s64_c. On ARMv7-M (Thumb-2, GCC) the sum is ADDS/ADCS and
+ * one branch on the overflow flag (the portable form's two 64-bit
+ * comparisons cost about 12 instructions, this 5 to 8): a wrapped sum
+ * becomes 2^63 - 1 or -2^63 by the sign of b (= a's), and -2^63 (wrapped,
+ * or the exact sum with b < 0) becomes -(2^63 - 1). Not on ARMv6-M: there the
+ * assembly's register constraints cost the robust tick more than the
+ * comparisons (7,279 -> 7,354 instructions at the maximum). Tested
+ * against the portable form and exact sums (test_mcq_math on the host,
+ * pil_m3_mul_check on the target). */
+static inline int64_t mcq_add_sat_s64(int64_t a, int64_t b)
+{
+#if defined(__GNUC__) && defined(__thumb2__)
+    uint32_t lo = (uint32_t)(uint64_t)a;
+    uint32_t hi = (uint32_t)((uint64_t)a >> 32);
+    uint32_t t = (uint32_t)((uint64_t)b >> 32);
+    __asm__(".syntax unified\n\t"
+            "adds %[lo], %[lo], %[bl]\n\t"
+            "adcs %[hi], %[hi], %[t]\n\t"
+            "bvc 1f\n\t"
+            "asrs %[t], %[t], #31\n\t"    /* 0 or -1: the sign of b */
+            "mvns %[lo], %[t]\n\t"        /* 2^32 - 1 or 0 */
+            "lsrs %[hi], %[lo], #1\n\t"
+            "lsls %[t], %[t], #31\n\t"
+            "eors %[hi], %[hi], %[t]\n\t" /* 0x7FFFFFFF or 0x80000000 */
+            "1:\n\t"
+            : [lo] "+&r"(lo), [hi] "+&r"(hi), [t] "+&r"(t)
+            : [bl] "r"((uint32_t)(uint64_t)b)
+            : "cc");
+    if ((hi == 0x80000000u) && (lo == 0u) && (b != 0)) {
+        lo = 1u; /* -2^63 -> -(2^63 - 1); a = -2^63 plus 0 stays a, as in the portable form */
+    }
+    /* below 2^63 as a magnitude or a two's-complement negative: GCC
+     * converts modulo 2^64; through a named uint64_t (MISRA 10.8) */
+    const uint64_t r = ((uint64_t)hi << 32) | lo;
+    return (int64_t)r;
+#else
+    return mcq_add_sat_s64_c(a, b);
+#endif
+}
+
 /* round(x / 2^sh), half away from zero, 1 <= sh <= 62. Exact; saturates
  * only for x = INT64_MIN with sh = 1 (2^62 fits, so never in practice).
  * m <= 2^63, so m + 2^(sh-1) <= 2^63 + 2^61 cannot wrap. */
@@ -212,13 +268,28 @@ static inline int64_t mcq_mul_s32_s32_rshift(int32_t a, int32_t b, unsigned sh)
     return ((a < 0) != (b < 0)) ? -r : r;
 }
 
+/* 1 on an ARM core with UMULL (ARMv7-M) under GCC: there the 64-bit
+ * products below are forced inline at every call site (MCQ_INLINE_FAST).
+ * gcc kept out-of-line copies of some in the robust step; inlined, the
+ * Cortex-M3 robust tick's maximum fell 2,641 -> 2,551 instructions (with
+ * the step's sq_v2), its median rose 1,569 -> 1,615 (branch cost7). Not
+ * on ARMv6-M, whose 32 KiB image has no room for it (a forced inline
+ * 64x64 product would not fit), nor on the host. */
+#if defined(__GNUC__) && defined(__arm__) && (MCQ_MUL_U32_IS_SLOW == 0)
+#define MCQ_ARM_UMULL_INLINE 1
+#define MCQ_INLINE_FAST __attribute__((always_inline)) static inline
+#else
+#define MCQ_ARM_UMULL_INLINE 0
+#define MCQ_INLINE_FAST static inline
+#endif
+
 /* round(a * b / 2^sh), half up, for unsigned operands, 1 <= sh <= 63.
  * Scaling: the exact 96-bit product is formed from the two 32-bit halves
  * of a times b (two 32x32->64 products), so the result is exactly
  * rounded. Overflow: saturates to 2^63 - 1 when the rounded result does
  * not fit 63 bits (only possible for sh <= 32), so it always converts to
  * int64 as it is. */
-static inline uint64_t mcq_mul_u64_u32_rshift(uint64_t a, uint32_t b, unsigned sh)
+MCQ_INLINE_FAST uint64_t mcq_mul_u64_u32_rshift(uint64_t a, uint32_t b, unsigned sh)
 {
     const uint32_t ah = (uint32_t)(a >> 32);
     /* A zero high word has a zero product: skipped where a product is
@@ -252,7 +323,7 @@ static inline uint64_t mcq_mul_u64_u32_rshift(uint64_t a, uint32_t b, unsigned s
  * mcq_mul_u64_u32_rshift, so the result is exactly rounded. Overflow:
  * saturates to [-(2^63-1), 2^63-1] when the rounded result does not
  * fit. */
-static inline int64_t mcq_mul_s64_s32_rshift(int64_t a, int32_t b, unsigned sh)
+MCQ_INLINE_FAST int64_t mcq_mul_s64_s32_rshift(int64_t a, int32_t b, unsigned sh)
 {
     const uint32_t ub = (b < 0) ? (0u - (uint32_t)b) : (uint32_t)b;
     const int64_t m = (int64_t)mcq_mul_u64_u32_rshift(mcq_mag_s64(a), ub, sh);
@@ -271,7 +342,7 @@ static inline int64_t mcq_mul_s64_s32_rshift(int64_t a, int32_t b, unsigned sh)
  * ARMv6-M/ARMv7-M, also for a variable sh, where a 64-bit variable shift
  * is a dozen). Overflow: saturates to +/-(2^63 - 1) when the rounded
  * result does not fit. */
-static inline int64_t mcq_mul_s64_s64_rshift(int64_t a, int64_t b, unsigned sh)
+MCQ_INLINE_FAST int64_t mcq_mul_s64_s64_rshift(int64_t a, int64_t b, unsigned sh)
 {
     const bool neg = (a < 0) != (b < 0);
     const uint64_t ua = mcq_mag_s64(a);
@@ -336,7 +407,7 @@ static inline int64_t mcq_mul_s64_s64_rshift(int64_t a, int64_t b, unsigned sh)
  * for one test of b's high word. On ARMv6-M it is mcq_mul_s64_s64_rshift,
  * which skips a zero high word's products itself (the test there made
  * the robust tick dearer: 7,313 -> 7,873 instructions at the maximum). */
-static inline int64_t mcq_mul_s64_s64b_rshift(int64_t a, int64_t b, unsigned sh)
+MCQ_INLINE_FAST int64_t mcq_mul_s64_s64b_rshift(int64_t a, int64_t b, unsigned sh)
 {
     if ((MCQ_MUL_U32_IS_SLOW == 0) && (b >= -(int64_t)INT32_MAX) && (b <= (int64_t)INT32_MAX)) {
         return mcq_mul_s64_s32_rshift(a, (int32_t)b, sh);
