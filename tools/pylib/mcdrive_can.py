@@ -259,7 +259,7 @@ def _rx_options(sock):
 
 
 class _RxStats:
-    """recvmsg with the ancillary data of _rx_options: (payload, kernel
+    """The two buses' common part. recvmsg with the ancillary data of _rx_options: (payload, kernel
     timestamp); keeps `dropped`, the kernel's count of frames this socket
     lost to a full queue since it was opened."""
 
@@ -280,8 +280,21 @@ class _RxStats:
         self.rx_time = ts if ts is not None else time.time()
         return data, self.rx_time
 
+    # python-can's side, one for both buses (each has recv_raw and sock);
+    # first in the bases so these override BusABC's.
+    def _recv_internal(self, timeout):
+        r = self.recv_raw(timeout)
+        if r is None:
+            return None, True
+        return can.Message(arbitration_id=r[0], data=r[1], is_extended_id=False,
+                           timestamp=r[2], channel=self.channel_info), True
 
-class UdpLoopBus((can or _NoCan).BusABC, _RxStats):
+    def shutdown(self):
+        self.sock.close()
+        super().shutdown()
+
+
+class UdpLoopBus(_RxStats, (can or _NoCan).BusABC):
     """python-can bus on the loopback "udp:PORT" bus of host_sim/can/mc_tp.c."""
 
     def __init__(self, channel, **kwargs):
@@ -349,12 +362,6 @@ class UdpLoopBus((can or _NoCan).BusABC, _RxStats):
                 continue
             return cid, data[:dlc], ts
 
-    def _recv_internal(self, timeout):
-        r = self.recv_raw(timeout)
-        if r is None:
-            return None, True
-        return can.Message(arbitration_id=r[0], data=r[1], is_extended_id=False,
-                           timestamp=r[2], channel=self.channel_info), True
 
     def drain(self):
         """Discard every datagram queued on the socket (no Message objects)."""
@@ -364,9 +371,6 @@ class UdpLoopBus((can or _NoCan).BusABC, _RxStats):
             except (BlockingIOError, ConnectionRefusedError):
                 return
 
-    def shutdown(self):
-        self.sock.close()
-        super().shutdown()
 
 
 _CAN_FRAME = struct.Struct("=IB3x8s")
@@ -374,7 +378,7 @@ _CAN_FILTER = struct.Struct("=II")
 _CAN_EFF_FLAG, _CAN_RTR_FLAG, _CAN_ERR_FLAG = 0x80000000, 0x40000000, 0x20000000
 
 
-class RawCanBus((can or _NoCan).BusABC, _RxStats):
+class RawCanBus(_RxStats, (can or _NoCan).BusABC):
     """SocketCAN (can0, vcan0) on a CAN_RAW socket of our own, not
     python-can's: kernel filters, the receive queue sized for the telemetry
     rate, the kernel's drop counter and receive timestamps (python-can's
@@ -437,12 +441,6 @@ class RawCanBus((can or _NoCan).BusABC, _RxStats):
                 continue
             return cid, data[:dlc], ts
 
-    def _recv_internal(self, timeout):
-        r = self.recv_raw(timeout)
-        if r is None:
-            return None, True
-        return can.Message(arbitration_id=r[0], data=r[1], is_extended_id=False,
-                           timestamp=r[2], channel=self.channel_info), True
 
     def drain(self):
         while True:
@@ -451,9 +449,6 @@ class RawCanBus((can or _NoCan).BusABC, _RxStats):
             except BlockingIOError:
                 return
 
-    def shutdown(self):
-        self.sock.close()
-        super().shutdown()
 
 
 def host_filters(node, dbc=DEFAULT_DBC, leave_out=("hil_dac",)):
