@@ -14,6 +14,7 @@ every process, and the tools get a 30 s reply timeout for the same reason
 """
 import os
 import pty
+import re
 import select
 import signal
 import subprocess
@@ -257,6 +258,53 @@ def test_shell_typed_on_a_terminal(chain, tmp_path):
     assert "enable" in h and "status" in h
 
 
+def proc_state(pid):
+    with open("/proc/%d/stat" % pid) as f:
+        return f.read().rsplit(")", 1)[1].split()[0]
+
+
+def test_shell_ctrl_z(chain, tmp_path):
+    """Ctrl-Z suspends only a shell whose drive is not enabled: suspended,
+    it sends no heartbeats, and an enabled drive would stop on its command
+    timeout with nobody told why."""
+    c = chain()
+    env = dict(os.environ, MCDRIVE_HISTORY=str(tmp_path / "h"), TERM="dumb")
+    sh = Pty([PY, TOOL] + c.tool_opts() + ["shell"], env)
+    try:
+        sh.expect("mcdrive[1]> ")
+        sh.type("set cmd_timeout 3000\r")
+        sh.expect("mcdrive[1]> ")
+        sh.type("enable\r")
+        sh.expect("enable: ok")
+        sh.expect("mcdrive[1]> ")
+        sh.type("\x1a")  # Ctrl-Z: the terminal sends SIGTSTP to the process group
+        sh.expect("not suspended: the drive is enabled")
+        sh.expect("mcdrive[1]> ")
+        assert proc_state(sh.pid) != "T"
+        c.wait_ticks(9000)  # 3 command timeouts: the keepalive was not stopped either
+        sh.type("status\r")
+        assert "node 1: enabled, faults: none" in sh.expect("mcdrive[1]> ")
+        sh.type("disable\r")
+        sh.expect("mcdrive[1]> ")
+        sh.type("\x1a")
+        sh.expect("shell: suspended ('fg' resumes; the drive stays disabled)")
+        end = time.monotonic() + HANG_S
+        while proc_state(sh.pid) != "T":
+            assert time.monotonic() < end, "the shell did not stop"
+            time.sleep(0.05)
+        os.kill(sh.pid, signal.SIGCONT)  # as 'fg' does
+        sh.expect("shell: resumed")
+        sh.expect("mcdrive[1]> ")  # the prompt again
+        sh.type("status\r")
+        assert "node 1: disabled, faults: none" in sh.expect("mcdrive[1]> ")
+        sh.type("\x04")
+        assert sh.wait() == 0
+    finally:
+        if sh.pid > 0:
+            sh.close()
+    assert "Traceback" not in sh.buf.decode(errors="replace")
+
+
 def test_shell_killed_stops_the_motor(chain, tmp_path):
     c = chain()
     env = dict(os.environ, MCDRIVE_HISTORY=str(tmp_path / "h"), TERM="dumb")
@@ -343,6 +391,10 @@ def test_set_node_id_follows_the_new_id(chain):
 def test_no_drive_on_the_bus():
     iface = "udp:%d" % free_udp_base()
     expect(run(["--can", iface, "--timeout", "0.3", "status"]), 1,
-           "no heartbeat from node 1 within 0.3 s")
-    expect(run(["--can", iface, "--timeout", "0.3", "enable"]), 1,
-           "no reply to enable from node 1 within 0.3 s")
+           "no heartbeat from node 1: waited ")
+    r = run(["--can", iface, "--timeout", "0.3", "enable"])
+    expect(r, 1, "no reply to enable from node 1: waited ")
+    # The message gives the time waited, not the timeout: a silent bus is
+    # given REPLY_SILENT (3) timeouts before the state is read (0.3 s more).
+    waited = float(re.search(r"waited ([0-9.]+) s \(reply timeout 0\.3 s", r.stderr).group(1))
+    assert waited >= 1.1, r.stderr
