@@ -11,18 +11,31 @@ cd "$(dirname "$0")/.."
 
 mc_need_pkgs "${MC_BASE_PKGS[@]}"
 
+# Each step's wall time, printed as it ends and in a table at the end, so a
+# slow run shows where its time went (figures only: nothing is judged on them).
+t_all=$SECONDS
+times=()
+timed() {  # timed NAME COMMAND...
+    local t0=$SECONDS name="$1"
+    shift
+    "$@"
+    times+=("$(printf '%-16s %5d s' "$name" $((SECONDS - t0)))")
+    echo "<-- $name: $((SECONDS - t0)) s"
+}
+
 echo "==> host build (preset host)"
 cmake --preset host >/dev/null
-cmake --build --preset host
+timed "host build" cmake --build --preset host
 echo "==> host tests"
 # The PIL cases run in check.d/30-pil.sh, after their QEMU images are
 # rebuilt from this tree (images left from an older tree would be stale);
 # the SocketCAN cases in check.d/45-socketcan.sh (packages, no skips).
-ctest --preset host -LE "pil|socketcan"
+timed "host tests" ctest --preset host -LE "pil|socketcan"
 
 for step in tools/check.d/*.sh; do
     [ -e "$step" ] || continue
     echo "==> $(basename "$step")"
-    bash "$step"
+    timed "$(basename "$step" .sh)" bash "$step"
 done
-echo "==> check.sh: all steps passed"
+echo "==> check.sh: all steps passed in $((SECONDS - t_all)) s"
+printf '    %s\n' "${times[@]}"
