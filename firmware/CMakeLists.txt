@@ -95,8 +95,8 @@ target_compile_options(mc_can PRIVATE ${MC_FW_WARNINGS})
 
 # Cold code on the MCU images: the configuration checks, the parameter
 # record and its store run at boot, on a PARAM_SET or a SAVE, never per
-# tick: -Os buys flash (stm32f4: 32 KiB budget, docs/mcu.md) at no cost
-# to the tick.
+# tick: -Os buys flash (stm32f4: these objects sit in sector 4, the cold
+# region, docs/mcu.md; cortex-m0: 32 KiB budget) at no cost to the tick.
 if(CMAKE_CROSSCOMPILING)
     set_source_files_properties(core/mc_config.c core/mcq_config.c can/mc_params.c
                                 PROPERTIES COMPILE_OPTIONS "-Os")

@@ -4,10 +4,14 @@
 
   fw_budget.py --elf IMG.elf --build-dir DIR --root ISR [--indirect ISR=FN ...]
                [--frame BYTES] [--flash-max B] [--ram-max B] [--stack-max B]
-               [--report]
+               [--region NAME=ORIGIN:MAX ...] [--report]
 
 Flash = text + data and RAM = data + bss from arm-none-eabi-size (bss holds
-the reserved main stack, see hal/cortex_m/cm_sections.ld).
+the reserved main stack, see hal/cortex_m/cm_sections.ld). --region adds a
+budget per flash region: the loaded bytes (objdump -h: CONTENTS + LOAD, by
+load address) of the sections that start in [ORIGIN, ORIGIN + MAX) must
+not exceed MAX, and every loaded section must start in one of the regions (an image in
+several non-adjacent regions, stm32f446re.ld: sectors 0-1 and sector 4).
 
 Tick stack: the call graph comes from the disassembly of the linked image
 (objdump -d: every bl/b to the start of another function, so library code
@@ -186,6 +190,39 @@ def worst_path(root, funcs, su, dynamic, indirect, errors):
     return total, detail
 
 
+def loaded_sections(elf, objdump):
+    """(name, load address, size) of every section with CONTENTS and LOAD."""
+    out = []
+    for line in run([objdump, "-h", "-w", elf]).splitlines():
+        p = line.split(None, 7)
+        if len(p) == 8 and p[0].isdigit() and "LOAD" in p[7] and "CONTENTS" in p[7]:
+            size, lma = int(p[2], 16), int(p[4], 16)
+            if size:
+                out.append((p[1], lma, size))
+    return out
+
+
+def check_regions(elf, objdump, specs, name):
+    regions = []
+    for spec in specs:
+        rname, rest = spec.split("=", 1)
+        org, mx = (int(v, 0) for v in rest.split(":"))
+        regions.append([rname, org, mx, 0])
+    fail = []
+    for sec, lma, size in loaded_sections(elf, objdump):
+        for r in regions:
+            if r[1] <= lma < r[1] + r[2]:  # by its start: an overflow counts here
+                r[3] += size
+                break
+        else:
+            fail.append(f"section {sec} ({size} B at 0x{lma:08x}) starts in no budgeted region")
+    for rname, org, mx, used in regions:
+        print(f"{name}: region {rname} at 0x{org:08x}: {used} B / {mx}")
+        if used > mx:
+            fail.append(f"region {rname} {used} B > {mx} B")
+    return fail
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--elf", required=True)
@@ -200,6 +237,9 @@ def main():
     ap.add_argument("--flash-max", type=int, default=32 * 1024)
     ap.add_argument("--ram-max", type=int, default=8 * 1024)
     ap.add_argument("--stack-max", type=int, default=512)
+    ap.add_argument("--region", action="append", default=[],
+                    help="NAME=ORIGIN:MAX: flash region budget (bytes loaded at "
+                         "load addresses in [ORIGIN, ORIGIN+MAX))")
     ap.add_argument("--prefix", default="arm-none-eabi-")
     a = ap.parse_args()
 
@@ -248,6 +288,8 @@ def main():
         print(f"    {b:5d} B  {fn}  [{src}]")
     if flash > a.flash_max:
         fail.append(f"flash {flash} B > {a.flash_max} B")
+    if a.region:
+        fail += check_regions(a.elf, a.prefix + "objdump", a.region, name)
     if ram > a.ram_max:
         fail.append(f"RAM {ram} B > {a.ram_max} B")
     if stack_total > a.stack_max:

@@ -12,8 +12,9 @@ add_library(hal_port STATIC ${STM32F4_PORT_SOURCES} vectors_stm32f446.c)
 # hal_stm32f4.c is mostly cold too (clock tree, pin and peripheral set-up,
 # the boot report's text: 2.3 KB of its 4.3 KB at -O2); its tick-path
 # functions are single register accesses and the TIM6 wrapper, where -Os
-# changes little. -Os there saves 1.2 KB of the 32 KiB image (the robust
-# mode's load-mode damping needs ~0.5 KB).
+# changes little. -Os there saves 1.2 KB (it was needed while the whole
+# image had to fit sectors 0-1; now the cold objects live in sector 4,
+# stm32f446re.ld, and -Os keeps them small there).
 set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/flash_store.c
                             ${CMAKE_CURRENT_SOURCE_DIR}/hal_stm32f4.c
                             PROPERTIES COMPILE_OPTIONS "-Os")
@@ -26,6 +27,7 @@ target_compile_definitions(hal_port PRIVATE ${MC_FW_VERSION_DEFS})
 
 mc_add_image(mc_stm32f4
     LINKER_SCRIPT ${CMAKE_CURRENT_SOURCE_DIR}/stm32f446re.ld
+    COLD_SECTION .text_cold
     SOURCES ${PROJECT_SOURCE_DIR}/firmware/app/mc_main.c
     LIBS mc_drive mc_app_can hal_port)
 # The vector table lives in hal_port; keep it even though nothing calls it.

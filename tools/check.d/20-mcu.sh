@@ -9,11 +9,26 @@
 #             reported, not budgeted: they carry the plant model; pil-m0
 #             must still fit the microbit's 16 KiB RAM, which its linker
 #             script enforces)
-# Budgets (tools/fw_budget.py): flash <= 32 KiB, RAM <= 8 KiB (incl. the
-# reserved main stack), tick stack <= 512 B incl. the exception frame
-# (stm32f4: <= 384 B, issue 10: nothing is built in the tick; cortex-m0:
-# <= 448 B, issue 10: 64 B of margin under the 512 B stack), and no heap
-# or stdio symbol linked.
+# Budgets (tools/fw_budget.py), and no heap or stdio symbol linked:
+#   flash  stm32f4: sectors 0-1 (FLASH, 32 KiB: vectors, start-up, tick
+#          path) and sector 4 (FLASH_COLD, 64 KiB: boot, parameter record
+#          and store, configuration checks; hal/stm32f4/stm32f446re.ld),
+#          each region budgeted on its own, as big as its sectors (RM0390
+#          flash module organization; sectors 2-3 hold the parameters);
+#          cortex-m0: <= 32 KiB.
+#   RAM    <= 8 KiB incl. the reserved main stack.
+#   stack  the main stack (_stack_size in the port's .ld) is shared by main
+#          and every interrupt, so each context that can be on it at once
+#          has a budget of its own (worst call path + its exception frame)
+#          and the budgets plus a 64 B margin must fit the reservation:
+#            stm32f4 (2 KiB): main 512 + CAN RX0 (priority 4) 192 + tick
+#              (TIM6, priority 0, preempts CAN RX) 512 + two fault entries
+#              (HardFault, NMI on top) 2 x 160 + 64 = 1,600 B;
+#            cortex-m0 (2.5 KiB, hal/template/template.ld): main 1,664 +
+#              tick 640 + two fault entries 2 x 64 + 64 = 2,496 B.
+#          (Before: a fixed tick limit, 384 B on stm32f4 and 448 B on the
+#          M0 "64 B under 512 B", which was never the reservation; main's
+#          own depth, 1,396 B on the M0, was not checked at all.)
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 . tools/lib/deps.sh
@@ -89,14 +104,73 @@ prune=(--prune __ieee754_rem_pio2f=__kernel_rem_pio2f)
 status=0
 # Exception entry: 8 words (+4 alignment) on M0/M3; M4F with the FPU
 # enabled reserves the FP context too: 26 words + 4 (ARMv7-M ARM B1.5.7).
-/usr/bin/python3 tools/fw_budget.py --elf build/stm32f4/bin/mc_stm32f4.elf \
-    --build-dir build/stm32f4 --root TIM6_DAC_IRQHandler \
-    --indirect TIM6_DAC_IRQHandler=mc_app_can_tick --frame 108 --stack-max 384 \
-    "${prune[@]}" || status=1
-/usr/bin/python3 tools/fw_budget.py --elf build/cortex-m0/bin/mc_template.elf \
-    --build-dir build/cortex-m0 --root hal_template_tick_irq_handler \
-    --indirect hal_template_tick_irq_handler=mc_app_can_tick --frame 36 --stack-max 448 \
-    "${prune[@]}" || status=1
+# Indirect calls on main's path: the parameter store's read/write
+# (hal_store_t) and, on the STM32F4, the flash driver's register accessors
+# (flash_store_hw_t, hal/stm32f4/flash_store_f446.c); the CAN receive
+# interrupt calls the application's urgency class (hal_can_set_urgent).
+f4=(--elf build/stm32f4/bin/mc_stm32f4.elf --build-dir build/stm32f4 "${prune[@]}"
+    --flash-max $((96 * 1024)) --region FLASH=0x08000000:$((32 * 1024))
+    --region FLASH_COLD=0x08010000:$((64 * 1024)))
+f4_main=(--indirect mc_params_load=fs_read --indirect mc_params_save=fs_write
+         --indirect "fs_write=f446_rd,f446_wr,f446_wait,f446_flush,f446_erase_guard"
+         --indirect "fs_program=f446_wr,f446_wait" --indirect fs_read=f446_rd
+         --indirect fs_valid=f446_rd --indirect fs_newest=f446_rd)
+m0=(--elf build/cortex-m0/bin/mc_template.elf --build-dir build/cortex-m0 "${prune[@]}")
+m0_main=(--indirect mc_params_load=tpl_store_read --indirect mc_params_save=tpl_store_write)
+# stack_fits NAME ELF MARGIN BUDGET...: the budgets and the margin fit the
+# image's reserved main stack (_stack_size).
+stack_fits() {
+    local name=$1 elf=$2 margin=$3 sum reserved b
+    shift 3
+    sum=$margin
+    for b in "$@"; do sum=$((sum + b)); done
+    reserved=$(arm-none-eabi-nm "$elf" | awk '$3 == "_stack_size" {print $1}')
+    reserved=$((16#${reserved:-0}))
+    if [ "$sum" -gt "$reserved" ]; then
+        echo "20-mcu: $name: stack budgets $* + $margin B margin = $sum B > main stack $reserved B" >&2
+        return 1
+    fi
+    echo "--> $name: stack budgets $* + $margin B margin = $sum B <= main stack $reserved B"
+}
+if stack_fits self-test build/stm32f4/bin/mc_stm32f4.elf 64 512 512 512 512 >/dev/null 2>&1; then
+    echo "20-mcu: stack_fits accepted 2,112 B of budgets in a 2 KiB stack" >&2
+    exit 1
+fi
+echo "--> stack budget sum rejects budgets over the reserved stack (self-test passed)"
+if /usr/bin/python3 tools/fw_budget.py --elf build/stm32f4/bin/mc_stm32f4.elf \
+        --build-dir build/stm32f4 --flash-max $((96 * 1024)) \
+        --region FLASH=0x08000000:16384 --region FLASH_COLD=0x08010000:$((64 * 1024)) \
+        --root main --stack-max 100000 "${f4_main[@]}" >"$tmp/region.txt" 2>&1 ||
+        ! grep -q "BUDGET FAIL: region FLASH .* > 16384 B" "$tmp/region.txt"; then
+    cat "$tmp/region.txt"
+    echo "20-mcu: fw_budget.py accepted the stm32f4 image in a 16 KiB region" >&2
+    exit 1
+fi
+echo "--> budget checker rejects a flash region over its limit (self-test passed)"
+echo "--> stm32f4 tick (TIM6, priority 0):"
+/usr/bin/python3 tools/fw_budget.py "${f4[@]}" --root TIM6_DAC_IRQHandler \
+    --indirect TIM6_DAC_IRQHandler=mc_app_can_tick --frame 108 --stack-max 512 || status=1
+echo "--> stm32f4 main (thread mode):"
+/usr/bin/python3 tools/fw_budget.py "${f4[@]}" --root Reset_Handler "${f4_main[@]}" \
+    --stack-max 512 | grep -vE ": (flash [0-9]|region [A-Z_]+ at )" || status=1
+echo "--> stm32f4 CAN RX0 interrupt (priority 4):"
+/usr/bin/python3 tools/fw_budget.py "${f4[@]}" --root CAN1_RX0_IRQHandler \
+    --indirect CAN1_RX0_IRQHandler=mc_can_id_is_urgent --frame 108 --stack-max 192 |
+    grep -vE ": (flash [0-9]|region [A-Z_]+ at )" || status=1
+echo "--> stm32f4 fault entry (every core handler is cm_default_handler):"
+/usr/bin/python3 tools/fw_budget.py "${f4[@]}" --root cm_default_handler --frame 108 \
+    --stack-max 160 | grep -vE ": (flash [0-9]|region [A-Z_]+ at )" || status=1
+stack_fits stm32f4 build/stm32f4/bin/mc_stm32f4.elf 64 512 512 192 160 160 || status=1
+echo "--> cortex-m0 tick:"
+/usr/bin/python3 tools/fw_budget.py "${m0[@]}" --root hal_template_tick_irq_handler \
+    --indirect hal_template_tick_irq_handler=mc_app_can_tick --frame 36 --stack-max 640 || status=1
+echo "--> cortex-m0 main (thread mode):"
+/usr/bin/python3 tools/fw_budget.py "${m0[@]}" --root Reset_Handler "${m0_main[@]}" \
+    --stack-max 1664 | grep -vE ": flash [0-9]" || status=1
+echo "--> cortex-m0 fault entry:"
+/usr/bin/python3 tools/fw_budget.py "${m0[@]}" --root cm_default_handler --frame 36 \
+    --stack-max 64 | grep -vE ": flash [0-9]" || status=1
+stack_fits cortex-m0 build/cortex-m0/bin/mc_template.elf 64 1664 640 64 64 || status=1
 # The Cortex-M0 image (fixed arithmetic, CAN service and parameter store
 # included) links no floating-point helper at all: the CAN values are
 # checked and converted from their IEEE-754 bits in integers.
