@@ -37,11 +37,21 @@ target_link_options(mc_stm32f4 PRIVATE -Wl,--undefined=stm32f446_irq_vectors)
 # ST-LINK with OpenOCD (Debian package openocd, board/st_nucleo_f4.cfg).
 find_program(MC_OPENOCD openocd)
 if(MC_OPENOCD)
+    # The two regions' raw files at their addresses (not the .elf): an
+    # OpenOCD before 0.11 merges an ELF's segments of one bank and erases
+    # the sectors between them, i.e. the parameters in sectors 2-3.
+    # `flash write_image erase` of a .bin erases only the sectors it covers.
+    set(MC_F4_PROGRAM
+        -c "init" -c "reset halt"
+        -c "flash write_image erase $<TARGET_FILE_DIR:mc_stm32f4>/mc_stm32f4.bin 0x08000000 bin"
+        -c "flash write_image erase $<TARGET_FILE_DIR:mc_stm32f4>/mc_stm32f4_cold.bin 0x08010000 bin"
+        -c "verify_image $<TARGET_FILE_DIR:mc_stm32f4>/mc_stm32f4.bin 0x08000000 bin"
+        -c "verify_image $<TARGET_FILE_DIR:mc_stm32f4>/mc_stm32f4_cold.bin 0x08010000 bin"
+        -c "reset run" -c "shutdown")
     add_custom_target(flash
-        COMMAND ${MC_OPENOCD} -f board/st_nucleo_f4.cfg
-                -c "program $<TARGET_FILE:mc_stm32f4> verify reset exit"
+        COMMAND ${MC_OPENOCD} -f board/st_nucleo_f4.cfg ${MC_F4_PROGRAM}
         DEPENDS mc_stm32f4
-        COMMENT "Flashing mc_stm32f4.elf through the NUCLEO's ST-LINK with OpenOCD"
+        COMMENT "Flashing mc_stm32f4.bin (sectors 0-1) and mc_stm32f4_cold.bin (sector 4) through the NUCLEO's ST-LINK with OpenOCD"
         VERBATIM)
 else()
     add_custom_target(flash
@@ -58,8 +68,9 @@ if(MC_OPENOCD)
     add_custom_target(flash-erase-params
         COMMAND ${MC_OPENOCD} -f board/st_nucleo_f4.cfg
                 -c "init" -c "reset halt" -c "flash erase_sector 0 2 3"
-                -c "program $<TARGET_FILE:mc_stm32f4> verify reset exit"
+                -c "shutdown"
+        COMMAND ${MC_OPENOCD} -f board/st_nucleo_f4.cfg ${MC_F4_PROGRAM}
         DEPENDS mc_stm32f4
-        COMMENT "Erasing the parameter sectors 2-3 and flashing mc_stm32f4.elf"
+        COMMENT "Erasing the parameter sectors 2-3 and flashing both regions"
         VERBATIM)
 endif()

@@ -270,10 +270,29 @@ static void tick_timer_start(uint32_t period_us)
     TIM_DIER(TIM6_BASE) = TIM_DIER_UIE;
 }
 
+/* The image id, one copy in each flash region (stm32f446re.ld): sectors
+ * 0-1 and sector 4 are programmed as two pieces (two .bin files, or a tool
+ * that writes one of them), and a sector 4 from another build, or erased,
+ * would run the new tick against old cold code (main, the parameter
+ * record) or fault somewhere later. tools/fw_image_id.py writes the same
+ * non-zero id (a CRC-32 of the whole image with both words zero) into both
+ * after the link; 0 is what the compiler leaves, so an image that skipped
+ * that step never runs either. volatile: read from flash, not folded. */
+static const volatile uint32_t f4_image_id_hot __attribute__((section(".rodata.f4_image_id"), used)) = 0u;
+static const volatile uint32_t f4_image_id_cold __attribute__((section(".cold_image_id"), used)) = 0u;
+
 /* MISRA-DEV-07: replaces the weak default of cm_startup.c (rule 8.6). */
 // cppcheck-suppress misra-c2012-8.6
 void cm_early_init(void)
 {
+    /* The two regions belong to one build, or nothing else runs: the
+     * default handler's safe state, then halt (a debugger shows the PC in
+     * cm_default_handler; docs/mcu.md "Raw binaries"). Before the clocks
+     * and pins are set up, so the amplifier enable is still an input. */
+    const uint32_t id = f4_image_id_hot;
+    if ((id == 0u) || (id != f4_image_id_cold)) {
+        cm_default_handler();
+    }
     /* FPU on (ARMv7-M ARM B3.2.20 CPACR) before any C code may use it. */
     SCB_CPACR |= SCB_CPACR_CP10_CP11_FULL;
     CM_DSB_ISB();

@@ -53,6 +53,11 @@ SECTIONS
      *                   are in [0, 2 pi)) */
     .text_cold : ALIGN(4)
     {
+        /* The image id's cold copy first (f4_image_id_cold, hal_stm32f4.c;
+         * tools/fw_image_id.py writes it after the link): the boot compares
+         * it with the hot copy, so a sector 4 left from another build (or
+         * erased) is caught before main, which lives here, runs. */
+        KEEP(*(.cold_image_id))
         *:mc_config.c.obj(.text .text.* .rodata .rodata.*)
         *:mc_params.c.obj(.text .text.* .rodata .rodata.*)
         *:flash_store.c.obj(.text .text.* .rodata .rodata.*)

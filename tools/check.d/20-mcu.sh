@@ -58,13 +58,40 @@ if /usr/bin/python3 tools/fw_budget.py --elf "$tmp/bad.elf" --build-dir "$tmp" -
 fi
 grep -q "heap/stdio symbols linked" "$tmp/bad.txt"
 echo "--> budget checker rejects heap/stdio (self-test passed)"
+# (flash limits generous, so only the stack can fail it, and it must say so)
 if /usr/bin/python3 tools/fw_budget.py --elf build/stm32f4/bin/mc_stm32f4.elf \
-        --build-dir build/stm32f4 --root TIM6_DAC_IRQHandler \
-        --indirect TIM6_DAC_IRQHandler=mc_app_can_tick --stack-max 64 >/dev/null; then
-    echo "20-mcu: fw_budget.py accepted a 64 B tick stack limit" >&2
+        --build-dir build/stm32f4 --root TIM6_DAC_IRQHandler --flash-max $((1024 * 1024)) \
+        --indirect TIM6_DAC_IRQHandler=mc_app_can_tick --stack-max 64 >"$tmp/stack.txt" 2>&1 ||
+        ! grep -q "BUDGET FAIL: tick stack [0-9]* B > 64 B" "$tmp/stack.txt" ||
+        grep "BUDGET FAIL" "$tmp/stack.txt" | grep -vq "tick stack"; then
+    cat "$tmp/stack.txt"
+    echo "20-mcu: fw_budget.py accepted a 64 B tick stack limit (or failed for another reason)" >&2
     exit 1
 fi
 echo "--> budget checker rejects a stack over its limit (self-test passed)"
+
+# The stm32f4 image runs only if its two flash regions hold the same image
+# id (hal_stm32f4.c cm_early_init; written by tools/fw_image_id.py after the
+# link): the built image must carry it, and the check must see a sector 4
+# from another build (the cold copy changed) and an unpatched image.
+f4elf=build/stm32f4/bin/mc_stm32f4.elf
+/usr/bin/python3 tools/fw_image_id.py --check "$f4elf"
+cp "$f4elf" "$tmp/other.elf"
+/usr/bin/python3 - "$tmp/other.elf" <<'PY'
+import sys
+sys.path.insert(0, "tools")
+import fw_image_id as f
+elf = f.Elf32(open(sys.argv[1], "rb").read())
+o = elf.symbol("f4_image_id_cold")
+d = bytearray(elf.data)
+d[o] ^= 1  # another build's id in sector 4
+open(sys.argv[1], "wb").write(d)
+PY
+if /usr/bin/python3 tools/fw_image_id.py --check "$tmp/other.elf" 2>/dev/null; then
+    echo "20-mcu: fw_image_id.py accepted mismatched region ids" >&2
+    exit 1
+fi
+echo "--> stm32f4 image id in both regions; a mismatched sector 4 is rejected (self-test passed)"
 
 # The start-up runs before .data/.bss exist: Reset_Handler must call only
 # the early hook, main and the halt handler, never memcpy/memset (gcc turns
