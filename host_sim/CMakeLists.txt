@@ -10,6 +10,13 @@ target_link_libraries(rsmc_ref PUBLIC mcq_core m)
 add_library(sim STATIC src/sim.c src/sim_opts.c src/sim_config.c src/sim_drive.c src/sim_dref.c src/sim_json.c src/plant_model.c src/outpath.c src/options.c src/sweep.c src/cli.c src/plant_csv.c src/equiv.c src/fault.c)
 target_include_directories(sim PUBLIC src)
 target_compile_options(sim PRIVATE ${MC_WARNINGS})
+# The plain loop's per-tick code (sim.c) without GCC's SLP vectoriser: it
+# packs the plant's and the scoring's scalar stores into pairs with more
+# instructions than it saves (tools/bench_sim.sh: 551 -> 548 instructions
+# per simulated ms); the same scalar operations either way, so the same bits.
+if(CMAKE_C_COMPILER_ID STREQUAL "GNU")
+    set_source_files_properties(src/sim.c PROPERTIES COMPILE_OPTIONS "-fno-tree-slp-vectorize")
+endif()
 target_compile_definitions(sim PUBLIC _POSIX_C_SOURCE=200809L)
 target_link_libraries(sim PUBLIC rsmc_ref mc_drive hal_port rh8d_plant sim_metrics mc_can)
 

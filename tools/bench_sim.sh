@@ -4,11 +4,13 @@
 # units: instructions per simulated millisecond (valgrind callgrind), for the
 # closed loop `host_sim bench` times (paper mode, float path, sine of period
 # 2 s, delta 1, supervisor in the tick), split into the firmware under test
-# (mc_drive_tick and what it calls), the plant (the code of rh8d_plant.c
+# (mc_drive_tick and what it calls, the host HAL's hal_enc_read_counts,
+# hal_amp_fault, hal_tick_overruns and hal_dac_write_code included: the
+# port's functions a firmware image links), the plant (the code of rh8d_plant.c
 # and .h, by source line: its step is inline in the harness's loop since
 # issue 14.3, and the libm expm1/log1p it calls; the encoder reading is
 # inline too and counts as harness) and the harness (everything else per
-# tick: the loop, the HAL, the command generator, metrics).
+# tick: the loop, the HAL's tick I/O, the command generator, metrics).
 #
 # Two runs of different length are measured and subtracted, so set-up and
 # output cost nothing: figure = (Ir(long) - Ir(short)) / (ticks(long) -

@@ -62,6 +62,29 @@ static inline bool hal_host_tick_io(int32_t counts, uint32_t dt_us, uint16_t *da
     return io->amp_on;
 }
 
+/* hal_host_tick_io in two halves for a caller that registered fn(ctx)
+ * as the tick itself and knows it still is the registered one (host_sim's
+ * plain loop: registered before the loop, which nothing in it stops or
+ * replaces): hal_host_tick_fire_fn does the encoder, the tick (fn called
+ * directly instead of through the pointer) and the time base;
+ * hal_host_tick_out returns what the tick left on the DAC and the
+ * amplifier enable, read where the caller needs them. */
+static inline void hal_host_tick_fire_fn(int32_t counts, uint32_t dt_us, hal_tick_fn_t fn,
+                                         void *ctx)
+{
+    hal_host_io_t *io = &hal_host_io_state;
+    io->enc_counts = counts;
+    fn(ctx);
+    io->now_us += dt_us;
+}
+
+static inline bool hal_host_tick_out(uint16_t *dac_code)
+{
+    const hal_host_io_t *io = &hal_host_io_state;
+    *dac_code = io->dac_code;
+    return io->amp_on;
+}
+
 /* Count a tick overrun, as a port's timer ISR would. */
 void hal_host_note_overrun(void);
 

@@ -103,8 +103,11 @@ void metrics_init(metrics_t *m, const metrics_cfg_t *c);
  * chatter window is full (k + 1 >= METRICS_CHATTER_WIN), periodic =
  * c.sine_period_ticks > 0. metrics_tick computes them; a caller that knows
  * them for a stretch of ticks (host_sim's plain loop) passes constants, and
- * the branches fold. They must be those values. */
-METRICS_ALWAYS_INLINE static inline void metrics_tick_as(metrics_t *m, double ref_rad,
+ * the branches fold. They must be those values. metrics_tick_at: the
+ * same with the tick's index k given (it must be m->k) and m->k not
+ * advanced: a caller that counts the ticks itself (host_sim's plain loop)
+ * sets m->k once at the end. */
+METRICS_ALWAYS_INLINE static inline void metrics_tick_at(metrics_t *m, uint32_t k, double ref_rad,
                                                          double theta_rad, double theta_meas_rad,
                                                          double omega_rad_s, double u_v,
                                                          bool tail, bool full, bool periodic)
@@ -129,7 +132,6 @@ METRICS_ALWAYS_INLINE static inline void metrics_tick_as(metrics_t *m, double re
         m->u_max_v = au;
     }
     /* Counters instead of k mod N: the same ticks. */
-    const uint32_t k = m->k;
     if (tail) {
         m->final_acc_rad += fabs(ref_rad - theta_meas_rad);
         m->final_n++;
@@ -155,6 +157,16 @@ METRICS_ALWAYS_INLINE static inline void metrics_tick_as(metrics_t *m, double re
         const double d = mid - m->win_sum / (double)METRICS_CHATTER_WIN;
         m->chat_acc += d * d;
     }
+}
+
+METRICS_ALWAYS_INLINE static inline void metrics_tick_as(metrics_t *m, double ref_rad,
+                                                         double theta_rad, double theta_meas_rad,
+                                                         double omega_rad_s, double u_v,
+                                                         bool tail, bool full, bool periodic)
+{
+    const uint32_t k = m->k;
+    metrics_tick_at(m, k, ref_rad, theta_rad, theta_meas_rad, omega_rad_s, u_v, tail, full,
+                    periodic);
     m->k = k + 1u;
 }
 

@@ -52,6 +52,19 @@ static inline int32_t encoder_read_quant(encoder_t *enc, double theta_rad)
     return encoder_read_any(enc, theta_rad);
 }
 
+/* encoder_read_quant with the encoder's rad_per_count given (it must be
+ * enc->rad_per_count: a loop that keeps it at hand saves the load). */
+static inline int32_t encoder_read_quant_rpc(encoder_t *enc, double rad_per_count,
+                                             double theta_rad)
+{
+    const double c = theta_rad / rad_per_count;
+    if (c > -2147483648.0 && c < 2147483648.0) { /* |c| < 2^31, two compares */
+        const int32_t t = (int32_t)c; /* towards zero, |t| < 2^31 */
+        return ((double)t > c) ? t - 1 : t;
+    }
+    return encoder_read_any(enc, theta_rad);
+}
+
 /* Standard normal deviate from the encoder's generator (exposed for tests
  * and for other seeded draws in the harness). */
 double encoder_gauss(uint64_t *state);

@@ -42,6 +42,7 @@
 
 #include <math.h>
 #include <stdbool.h>
+#include <stddef.h>
 #include <stdint.h>
 
 typedef struct {
@@ -167,39 +168,59 @@ static inline double plant_memo_decay_(plant_t *pl, double a, double h, double *
     return pl->memo_decay;
 }
 
-/* advance_fr for the ideal plant (mu_move = mu_stick = xi/(J n)), written
- * out for its one friction level with the state in registers: the same
- * operations on the same values in the same order as advance_fr and
- * linear_segment, so the same bits at a fraction of the instructions
- * (host_sim's cost, tools/bench_sim.sh). */
-PLANT_ALWAYS_INLINE static inline void plant_advance_ideal(plant_t *pl, double u_v, double h)
+/* What a caller stepping the ideal plant by one fixed h with a fixed
+ * inertia (host_sim's plain loop: SIM_TICK_S, and no payload step, so
+ * a_1_s does not move) can take once instead of every step: 1 - e^{-ah}
+ * and its complement (the memo's values for the key (a, h), so the same
+ * bits) and the stop test's bound a h (1 + 1e-6), the very expression the
+ * step evaluates. plant_ideal_tick_init fills it (and the memo). */
+typedef struct {
+    double h;
+    double decay;           /* 1 - e^{-a h} */
+    double keep;            /* 1 - decay */
+    double stop_bound;      /* a h (1 + 1e-6) */
+} plant_ideal_tick_t;
+
+/* The ideal step's last segment, over left from (th, w) with c = bu - mu
+ * dir, for the direction pos (dir = +1 if pos, else -1; a constant where
+ * it is inlined). whole: the segment spans pre's h (then its decay is
+ * pre's, the memo's value for the key (a, h)). */
+PLANT_ALWAYS_INLINE static inline void plant_ideal_last_(plant_t *pl, double a, double th,
+                                                        double w, double c, double left,
+                                                        const plant_ideal_tick_t *pre,
+                                                        bool whole, bool pos)
 {
-    const double a = pl->a_1_s;
-    const double mu = pl->mu_rad_s2;
-    const double bu = pl->p.k_nm_per_v * u_v / pl->jn; /* drive acceleration */
-    double th = pl->theta_rad;
-    double w = pl->omega_rad_s;
-    double left = h;
-    double dir;
-    if (!(left > 0.0)) {
-        return; /* advance_fr does nothing either */
-    }
-    if (w > 0.0 || w < 0.0) {
-        dir = (w > 0.0) ? 1.0 : -1.0;
+    double keep;
+    double decay;
+    if (pre != NULL && whole) {
+        keep = pre->keep;
+        decay = pre->decay;
     } else {
-        /* at rest (NaN too, as sgn makes it): stuck while the drive torque
-         * does not exceed xi, else a breakaway in the direction of u */
-        if (fabs(bu) <= mu) {
-            return;
-        }
-        dir = (bu > 0.0) ? 1.0 : -1.0;
+        decay = plant_memo_decay_(pl, a, left, &keep);
     }
-    double c = bu - mu * dir;
-    if (w != 0.0 && c * dir < 0.0) {
+    const double w_inf = c / a;
+    th += w_inf * left + (w - w_inf) * decay / a;
+    w = w_inf + (w - w_inf) * keep;
+    if (pos ? w < 0.0 : w > 0.0) { /* w dir < 0 */
+        w = 0.0; /* rounding at t0 ~ left: no sign flip */
+    }
+    pl->theta_rad = th;
+    pl->omega_rad_s = w;
+}
+
+/* The ideal step once the direction pos is known (see plant_advance_ideal_). */
+PLANT_ALWAYS_INLINE static inline void plant_ideal_dir_(plant_t *pl, double a, double mu,
+                                                       double bu, double th, double w,
+                                                       double left,
+                                                       const plant_ideal_tick_t *pre, bool pos)
+{
+    const double c = pos ? bu - mu : bu + mu; /* bu - mu dir */
+    if (w != 0.0 && (pos ? c < 0.0 : c > 0.0)) { /* c dir < 0 */
         /* decelerating: advance_fr's zero-velocity time and log1p bound */
         const double w_inf = c / a;
         const double x = -w / w_inf; /* > 0 */
-        const bool stops_later = x / (1.0 + x) > a * left * (1.0 + 1.0e-6);
+        const double bound = (pre != NULL) ? pre->stop_bound : a * left * (1.0 + 1.0e-6);
+        const bool stops_later = x / (1.0 + x) > bound;
         const double t0 = stops_later ? left : log1p(x) / a;
         if (!stops_later && t0 <= left) {
             /* linear_segment over t0 (no memo; the velocity is 0 after it) */
@@ -213,20 +234,61 @@ PLANT_ALWAYS_INLINE static inline void plant_advance_ideal(plant_t *pl, double u
                 pl->omega_rad_s = w;
                 return;
             }
-            dir = (bu > 0.0) ? 1.0 : -1.0; /* a breakaway cannot reverse within u */
-            c = bu - mu * dir;
+            /* a breakaway in the direction of u (it cannot reverse within u) */
+            if (bu > 0.0) {
+                plant_ideal_last_(pl, a, th, w, bu - mu, left, pre, false, true);
+            } else {
+                plant_ideal_last_(pl, a, th, w, bu + mu, left, pre, false, false);
+            }
+            return;
         }
     }
-    double keep;
-    const double decay = plant_memo_decay_(pl, a, left, &keep);
-    const double w_inf = c / a;
-    th += w_inf * left + (w - w_inf) * decay / a;
-    w = w_inf + (w - w_inf) * keep;
-    if (w * dir < 0.0) {
-        w = 0.0; /* rounding at t0 ~ left: no sign flip */
+    plant_ideal_last_(pl, a, th, w, c, left, pre, true, pos);
+}
+
+/* advance_fr for the ideal plant (mu_move = mu_stick = xi/(J n)), written
+ * out for its one friction level with the state in registers: the same
+ * operations on the same values in the same order as advance_fr and
+ * linear_segment, so the same bits at a fraction of the instructions
+ * (host_sim's cost, tools/bench_sim.sh). The direction dir = +/-1 is a
+ * constant of each branch (pos: dir > 0) and its products are written as
+ * what they are exactly: mu dir is +/-mu, so bu - mu dir is bu - mu or
+ * bu + mu (x - (-y) is x + y by IEEE 754's definition, signed zeros
+ * included); c dir < 0 is c < 0 or c > 0 (-c < 0 exactly when c > 0, NaN
+ * false both ways), and w dir < 0 likewise. pre: NULL, or the tick
+ * constants for this pl with h == pre->h (then the whole-step segment
+ * takes its decay from pre and the stop test its bound: the values the
+ * memo and the expression give). */
+PLANT_ALWAYS_INLINE static inline void plant_advance_ideal_(plant_t *pl, double u_v, double h,
+                                                           const plant_ideal_tick_t *pre)
+{
+    const double a = pl->a_1_s;
+    const double mu = pl->mu_rad_s2;
+    const double bu = pl->p.k_nm_per_v * u_v / pl->jn; /* drive acceleration */
+    const double th = pl->theta_rad;
+    const double w = pl->omega_rad_s;
+    if (!(h > 0.0)) {
+        return; /* advance_fr does nothing either */
     }
-    pl->theta_rad = th;
-    pl->omega_rad_s = w;
+    if (w > 0.0) {
+        plant_ideal_dir_(pl, a, mu, bu, th, w, h, pre, true);
+    } else if (w < 0.0) {
+        plant_ideal_dir_(pl, a, mu, bu, th, w, h, pre, false);
+    } else if (!(fabs(bu) <= mu)) {
+        /* at rest (NaN too, as sgn makes it) and the drive torque exceeds
+         * xi: a breakaway in the direction of u (else stuck) */
+        if (bu > 0.0) {
+            plant_ideal_dir_(pl, a, mu, bu, th, w, h, pre, true);
+        } else {
+            plant_ideal_dir_(pl, a, mu, bu, th, w, h, pre, false);
+        }
+    }
+}
+
+/* plant_advance_ideal_ without tick constants (plant_step's sub-steps). */
+PLANT_ALWAYS_INLINE static inline void plant_advance_ideal(plant_t *pl, double u_v, double h)
+{
+    plant_advance_ideal_(pl, u_v, h, NULL);
 }
 
 /* plant_step for a plant that is neither realistic nor sub-stepped
@@ -234,6 +296,39 @@ PLANT_ALWAYS_INLINE static inline void plant_advance_ideal(plant_t *pl, double u
 PLANT_ALWAYS_INLINE static inline void plant_step_ideal(plant_t *pl, double u_v, double dt_s)
 {
     plant_advance_ideal(pl, plant_clamp_u(pl, u_v), dt_s);
+    pl->theta_motor_rad = pl->theta_rad;
+    pl->omega_motor_rad_s = pl->omega_rad_s;
+}
+
+/* The tick constants of pl for steps of h (valid while its inertia, so
+ * a_1_s, stays: plant_set_inertia invalidates them). */
+static inline void plant_ideal_tick_init(plant_t *pl, double h, plant_ideal_tick_t *t)
+{
+    t->h = h;
+    t->decay = plant_memo_decay_(pl, pl->a_1_s, h, &t->keep);
+    t->stop_bound = pl->a_1_s * h * (1.0 + 1.0e-6);
+}
+
+/* plant_step_ideal(pl, u_v, pre->h) with pre's constants. clamp false: the
+ * caller knows u_v is neither NaN nor beyond +/-u_sat (a DAC's output
+ * within the saturation), where plant_clamp_u returns u_v itself. The
+ * motor side's copy of the state is left to the caller when motor is
+ * false (plant_sync_motor: the plain loop reads theta_rad while the gear
+ * is rigid and copies once at the end). */
+PLANT_ALWAYS_INLINE static inline void plant_step_ideal_tick(plant_t *pl, double u_v,
+                                                             const plant_ideal_tick_t *pre,
+                                                             bool clamp, bool motor)
+{
+    plant_advance_ideal_(pl, clamp ? plant_clamp_u(pl, u_v) : u_v, pre->h, pre);
+    if (motor) {
+        pl->theta_motor_rad = pl->theta_rad;
+        pl->omega_motor_rad_s = pl->omega_rad_s;
+    }
+}
+
+/* The ideal plant's motor side is its load side (rigid gear). */
+static inline void plant_sync_motor(plant_t *pl)
+{
     pl->theta_motor_rad = pl->theta_rad;
     pl->omega_motor_rad_s = pl->omega_rad_s;
 }

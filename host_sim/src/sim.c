@@ -39,41 +39,65 @@ static double fault_gauss(uint64_t *st)
  * output delay: what bench, sweep and montecarlo run), without the per-tick
  * checks of those: the same steps in the same order as the general loop,
  * so the same bits (host_sim's cost, tools/bench_sim.sh). Specialised on
- * what is fixed for the run: an ideal one-sub-step plant (plant_step_ideal
- * inline), a noise-free encoder (encoder_read_quant) and, with both, the
- * float path (the arithmetic a constant). The harness's
+ * what is fixed for the run: an ideal one-sub-step plant (plant_step_ideal_tick
+ * inline with its tick constants, and without its input clamp where the
+ * saturation is at least the DAC's full scale), a noise-free encoder
+ * (encoder_read_quant_rpc) and, with both, the float path (the arithmetic a
+ * constant; the generator's state in registers, sim_cmd_fast_t). The harness's
  * clamp to u_sat_v is the plant's own here (clamping twice is clamping
  * once); the time base advances right after the tick, which nothing in
  * between reads. *est_nan collects omega_est - omega_est over the ticks:
  * +0 while every estimate is finite, NaN for good after one that is not. */
 /* What a plain tick needs beyond the drive, generator, scoring and plant. */
 typedef struct {
-    double rpc;        /* the encoder's rad per count */
-    double nan_acc;    /* omega_est - omega_est, summed */
+    double rpc;             /* the encoder's rad per count */
+    double nan_acc;         /* omega_est - omega_est, summed */
+    float nan_acc_f;        /* the same for the float path's float estimate */
+    plant_ideal_tick_t pk;  /* ideal: the plant's tick constants */
 } plain_acc_t;
 
+/* k: the tick's index (metrics_tick_at). clamp: the plant's input clamp
+ * is needed (ideal only; false when u_sat is at least the DAC's full
+ * scale, where the DAC's volts are within it). */
 SIM_ALWAYS_INLINE static inline void plain_tick(sim_drive_t *drive, sim_cmd_t *cmd,
                                                 metrics_t *met, plant_t *plant, encoder_t *enc,
-                                                plain_acc_t *acc, bool ideal, bool quant,
-                                                sim_arith_t arith, bool tail, bool full,
-                                                bool periodic)
+                                                plain_acc_t *acc, const mc_kernel_t *kern,
+                                                sim_cmd_fast_t *cf, uint32_t k, bool ideal,
+                                                bool quant, bool clamp, sim_arith_t arith,
+                                                bool tail, bool full, bool periodic)
 {
-    const double theta = plant->theta_rad;
-    const int32_t counts = quant ? encoder_read_quant(enc, plant->theta_motor_rad)
-                                 : encoder_read(enc, plant->theta_motor_rad);
+    const bool fl = arith == SIM_ARITH_FLOAT;
+    /* ideal: the motor side is the load side (plant_step_ideal_tick leaves
+     * the copy to the end of the loop) */
+    const double theta_enc = ideal ? plant->theta_rad : plant->theta_motor_rad;
+    const int32_t counts = quant ? encoder_read_quant_rpc(enc, acc->rpc, theta_enc)
+                                 : encoder_read(enc, theta_enc);
     sim_drive_set_host_alive(drive, true);
-    const bool cmd_same = sim_cmd_same(cmd, drive);
-    uint16_t code;
-    const bool amp_on = hal_host_tick_io(counts, MC_TICK_US, &code);
+    const bool cmd_same = fl ? sim_cmd_fast_same(cmd, cf, drive) : sim_cmd_same(cmd, drive);
+    hal_host_tick_fire_fn(counts, MC_TICK_US, mc_drive_tick, &drive->d);
+    const double theta = plant->theta_rad; /* the tick does not move the plant */
     sim_tel_t t;
-    sim_drive_tel_core_as(drive, &t, arith);
-    const double ref = sim_cmd_follow_as(cmd, drive, cmd_same, arith);
-    metrics_tick_as(met, ref, theta, (double)t.enc_counts * acc->rpc, plant->omega_rad_s, t.u_v,
-                    tail, full, periodic);
-    acc->nan_acc += t.omega_est_rad_s - t.omega_est_rad_s;
-    const double u = amp_on ? sim_dac_volts(code) : 0.0;
+    double ref;
+    if (fl) {
+        sim_drive_tel_core_fk(kern, &t);
+        ref = sim_cmd_fast_follow(cmd, cf, kern, drive, cmd_same);
+    } else {
+        sim_drive_tel_core_as(drive, &t, arith);
+        ref = sim_cmd_follow_as(cmd, drive, cmd_same, arith);
+    }
+    metrics_tick_at(met, k, ref, theta, (double)t.enc_counts * acc->rpc, plant->omega_rad_s,
+                    t.u_v, tail, full, periodic);
+    if (fl) {
+        /* the float estimate's non-finite test in float (a float is
+         * finite exactly when its double is) */
+        acc->nan_acc_f += kern->f.tel.omega_est_rad_s - kern->f.tel.omega_est_rad_s;
+    } else {
+        acc->nan_acc += t.omega_est_rad_s - t.omega_est_rad_s;
+    }
+    uint16_t code;
+    const double u = hal_host_tick_out(&code) ? sim_dac_volts(code) : 0.0;
     if (ideal) {
-        plant_step_ideal(plant, u, SIM_TICK_S);
+        plant_step_ideal_tick(plant, u, &acc->pk, clamp, false);
     } else {
         plant_step(plant, u, SIM_TICK_S);
     }
@@ -81,60 +105,110 @@ SIM_ALWAYS_INLINE static inline void plain_tick(sim_drive_t *drive, sim_cmd_t *c
 
 /* The n ticks in four stretches by what metrics_tick would test each tick
  * (metrics_tick_as): before the chatter window is full (k < 20) or not,
- * in the final window (k >= n - 100; metrics' c.ticks is n) or not. */
+ * in the final window (k >= n - 100; metrics' c.ticks is n) or not.
+ * What it may take once for the run (plain_loop_ok): the tick registered
+ * is the drive's (hal_host_tick_io_fn), its kernel stays (no spare: see
+ * sim_drive_tel_core_fk), the scoring starts at tick 0, and, ideal, the
+ * plant's inertia stays (no payload step). */
 SIM_ALWAYS_INLINE static inline void plain_loop(sim_drive_t *drive, sim_cmd_t *cmd,
                                                 metrics_t *met, plant_t *plant, encoder_t *enc,
                                                 uint32_t n, double *est_nan, bool ideal,
-                                                bool quant, sim_arith_t arith, bool periodic)
+                                                bool quant, bool clamp, sim_arith_t arith,
+                                                bool periodic)
 {
-    plain_acc_t acc = {enc->rad_per_count, 0.0};
+    plain_acc_t acc;
+    memset(&acc, 0, sizeof acc);
+    acc.rpc = enc->rad_per_count;
+    acc.nan_acc = 0.0;
+    /* the drive's kernel (sim_drive_tel_core_fk) and, float, the
+     * generator's state (sim_cmd_fast_t), in registers */
+    const mc_kernel_t *kern = MC_DRIVE_KERNEL(&drive->d);
+    sim_cmd_fast_t cf;
+    sim_cmd_fast_load(cmd, &cf);
+    if (ideal) {
+        plant_ideal_tick_init(plant, SIM_TICK_S, &acc.pk);
+    }
     const uint32_t w = n < METRICS_CHATTER_WIN - 1u ? n : METRICS_CHATTER_WIN - 1u;
     const uint32_t t0 = n > METRICS_FINAL_TICKS ? n - METRICS_FINAL_TICKS : 0u;
     uint32_t k = 0;
     for (; k < (w < t0 ? w : t0); ++k) {
-        plain_tick(drive, cmd, met, plant, enc, &acc, ideal, quant, arith, false, false, periodic);
+        plain_tick(drive, cmd, met, plant, enc, &acc, kern, &cf, k, ideal, quant, clamp, arith, false,
+                   false, periodic);
     }
     for (; k < w; ++k) {
-        plain_tick(drive, cmd, met, plant, enc, &acc, ideal, quant, arith, true, false, periodic);
+        plain_tick(drive, cmd, met, plant, enc, &acc, kern, &cf, k, ideal, quant, clamp, arith, true, false,
+                   periodic);
     }
     for (; k < t0; ++k) {
-        plain_tick(drive, cmd, met, plant, enc, &acc, ideal, quant, arith, false, true, periodic);
+        plain_tick(drive, cmd, met, plant, enc, &acc, kern, &cf, k, ideal, quant, clamp, arith, false, true,
+                   periodic);
     }
     for (; k < n; ++k) {
-        plain_tick(drive, cmd, met, plant, enc, &acc, ideal, quant, arith, true, true, periodic);
+        plain_tick(drive, cmd, met, plant, enc, &acc, kern, &cf, k, ideal, quant, clamp, arith, true, true,
+                   periodic);
     }
-    *est_nan = acc.nan_acc;
+    met->k = n;
+    if (arith == SIM_ARITH_FLOAT) {
+        sim_cmd_fast_store(cmd, &cf);
+    }
+    if (ideal) {
+        plant_sync_motor(plant);
+    }
+    *est_nan = acc.nan_acc + (double)acc.nan_acc_f;
+}
+
+/* What plain_loop takes once for the run holds (see there). */
+static bool plain_loop_ok(const sim_drive_t *drive, const metrics_t *met)
+{
+    return hal_host_io_state.tick_fn == mc_drive_tick &&
+           hal_host_io_state.tick_ctx == (const void *)&drive->d &&
+           drive->d.spare == MC_DRIVE_SPARE_FREE && met->k == 0u;
+}
+
+/* Whether the ideal plant's input clamp can be left out: the DAC's volts
+ * are within [-10, 10) V (sim_dac_volts of codes 0 .. 65535; 0 V with the
+ * amplifier off) and never NaN, so a saturation of at least 10 V is
+ * plant_clamp_u's identity. */
+static bool plain_clamp_needed(const plant_t *plant)
+{
+    return !(plant->p.u_sat_v >= 10.0);
 }
 
 static void plain_loop_float_ideal_quant(sim_drive_t *drive, sim_cmd_t *cmd, metrics_t *met,
                                          plant_t *plant, encoder_t *enc, uint32_t n,
                                          double *est_nan)
 {
-    if (met->c.sine_period_ticks > 0u) {
-        plain_loop(drive, cmd, met, plant, enc, n, est_nan, true, true, SIM_ARITH_FLOAT, true);
+    const bool periodic = met->c.sine_period_ticks > 0u;
+    if (periodic && !plain_clamp_needed(plant)) {
+        plain_loop(drive, cmd, met, plant, enc, n, est_nan, true, true, false, SIM_ARITH_FLOAT,
+                   true);
+    } else if (!plain_clamp_needed(plant)) {
+        plain_loop(drive, cmd, met, plant, enc, n, est_nan, true, true, false, SIM_ARITH_FLOAT,
+                   false);
     } else {
-        plain_loop(drive, cmd, met, plant, enc, n, est_nan, true, true, SIM_ARITH_FLOAT, false);
+        plain_loop(drive, cmd, met, plant, enc, n, est_nan, true, true, true, SIM_ARITH_FLOAT,
+                   periodic);
     }
 }
 
 static void plain_loop_ideal_quant(sim_drive_t *drive, sim_cmd_t *cmd, metrics_t *met,
                                    plant_t *plant, encoder_t *enc, uint32_t n, double *est_nan)
 {
-    plain_loop(drive, cmd, met, plant, enc, n, est_nan, true, true, drive->arith,
-               met->c.sine_period_ticks > 0u);
+    plain_loop(drive, cmd, met, plant, enc, n, est_nan, true, true, plain_clamp_needed(plant),
+               drive->arith, met->c.sine_period_ticks > 0u);
 }
 
 static void plain_loop_ideal_noise(sim_drive_t *drive, sim_cmd_t *cmd, metrics_t *met,
                                    plant_t *plant, encoder_t *enc, uint32_t n, double *est_nan)
 {
-    plain_loop(drive, cmd, met, plant, enc, n, est_nan, true, false, drive->arith,
-               met->c.sine_period_ticks > 0u);
+    plain_loop(drive, cmd, met, plant, enc, n, est_nan, true, false, plain_clamp_needed(plant),
+               drive->arith, met->c.sine_period_ticks > 0u);
 }
 
 static void plain_loop_general(sim_drive_t *drive, sim_cmd_t *cmd, metrics_t *met,
                                plant_t *plant, encoder_t *enc, uint32_t n, double *est_nan)
 {
-    plain_loop(drive, cmd, met, plant, enc, n, est_nan, false, false, drive->arith,
+    plain_loop(drive, cmd, met, plant, enc, n, est_nan, false, false, true, drive->arith,
                met->c.sine_period_ticks > 0u);
 }
 
@@ -245,7 +319,7 @@ static int run_loop(const sim_opts_t *o, sim_result_t *r, sim_lockstep_t *ls, FI
      * twice is clamping once); the time base advances right after the
      * tick, which nothing in between reads. */
     const bool plain = ls == NULL && csv == NULL && fl == NULL && delay == 0u &&
-                       o->trajectory != SIM_TRAJ_MULTI;
+                       o->trajectory != SIM_TRAJ_MULTI && plain_loop_ok(&drive, &met);
     if (plain) {
         const bool ideal = plant_is_ideal_step(&plant) != 0;
         const bool quant = !(enc.noise_rms_counts > 0.0);

@@ -135,3 +135,12 @@ double sim_cmd_follow_rest(sim_cmd_t *c, const sim_drive_t *d, bool same_before)
     c->synced = false;
     return sim_cmd_step(c);
 }
+
+double sim_cmd_fast_rest(sim_cmd_t *c, sim_cmd_fast_t *s, const sim_drive_t *d,
+                         bool same_before)
+{
+    sim_cmd_fast_store(c, s);
+    const double r = sim_cmd_follow_rest(c, d, same_before);
+    sim_cmd_fast_load(c, s);
+    return r;
+}

@@ -104,6 +104,18 @@ static inline void sim_drive_tel_core_as(const sim_drive_t *d, sim_tel_t *t, sim
     }
 }
 
+/* sim_drive_tel_core_as on the float path with the kernel given: the
+ * drive's kbuf[active], which stays while no spare kernel is committed
+ * (host_sim's plain loop takes it once: the host prepares no spare during
+ * a plain run, and only a prepare, never the tick, makes one ready). */
+static inline void sim_drive_tel_core_fk(const mc_kernel_t *k, sim_tel_t *t)
+{
+    const mc_pipe_tel_t *f = &k->f.tel;
+    t->enc_counts = f->enc_counts;
+    t->omega_est_rad_s = (double)f->omega_est_rad_s;
+    t->u_v = (double)f->u_v;
+}
+
 /* sim_drive_tel_core_as for d's own arithmetic (the plain loop passes the
  * arithmetic as a constant where it is fixed for the run). */
 static inline void sim_drive_tel_core(const sim_drive_t *d, sim_tel_t *t)
@@ -113,10 +125,13 @@ static inline void sim_drive_tel_core(const sim_drive_t *d, sim_tel_t *t)
 
 /* The voltage DAC code `code` produces: mc_out_dac_volts (firmware/core
  * /mc_out.c) to the bit, inline for the plain loop's every tick
- * (test_sim_dac_volts checks all 65,536 codes against it). */
+ * (test_sim_dac_volts checks all 65,536 codes against it). Its float
+ * arithmetic is exact ((code - 32768) 5 has at most 18 bits and 20/65536
+ * is 5 2^-14), so the double product of the integer is the same value in
+ * one conversion fewer. */
 static inline double sim_dac_volts(uint16_t code)
 {
-    return (double)(((float)code - 32768.0f) * (20.0f / 65536.0f));
+    return (double)((int32_t)code - 32768) * (20.0 / 65536.0);
 }
 
 /* Everything the tick did (sim_drive_tel_core and the rest). */
@@ -250,6 +265,56 @@ SIM_CMD_INLINE static inline double sim_cmd_follow_as(sim_cmd_t *c, const sim_dr
         }
     }
     return sim_cmd_follow_rest(c, d, same_before);
+}
+
+/* The float generator's per-tick state where a loop can keep it in
+ * registers (host_sim's plain loop): vt = f.clk.tick + lag (f does not
+ * move while it lags) and synced. sim_cmd_fast_store puts it back before
+ * anything else reads c. */
+typedef struct {
+    uint32_t vt;
+    bool synced;
+} sim_cmd_fast_t;
+
+static inline void sim_cmd_fast_load(const sim_cmd_t *c, sim_cmd_fast_t *s)
+{
+    s->vt = c->f.clk.tick + c->lag;
+    s->synced = c->synced;
+}
+
+static inline void sim_cmd_fast_store(sim_cmd_t *c, const sim_cmd_fast_t *s)
+{
+    c->lag = s->vt - c->f.clk.tick;
+    c->synced = s->synced;
+}
+
+/* sim_cmd_fast_follow's rare case out of line (sim_drive.c): store s,
+ * sim_cmd_follow_rest, load s. */
+double sim_cmd_fast_rest(sim_cmd_t *c, sim_cmd_fast_t *s, const sim_drive_t *d,
+                         bool same_before);
+
+/* sim_cmd_same and sim_cmd_follow_as (float) on that state, with the
+ * drive's kernel k (sim_drive_tel_core_fk): the same tests in the same
+ * order, the same result; the rare cases store it, run the out-of-line
+ * code and load it again. */
+SIM_CMD_INLINE static inline bool sim_cmd_fast_same(sim_cmd_t *c, const sim_cmd_fast_t *s,
+                                                    const sim_drive_t *d)
+{
+    return s->synced || sim_cmd_same(c, d); /* not synced: c is stored (lag 0) */
+}
+
+SIM_CMD_INLINE static inline double sim_cmd_fast_follow(sim_cmd_t *c, sim_cmd_fast_t *s,
+                                                        const mc_kernel_t *k,
+                                                        const sim_drive_t *d, bool same_before)
+{
+    const uint32_t vt = s->vt;
+    if (same_before && (vt - 1u < UINT32_MAX - 1u) && (k->f.traj.clk.tick == vt + 1u)) {
+        s->vt = vt + 1u; /* sim_cmd_f_one_on: lag + 1 */
+        s->synced = true;
+        c->last_rad = (double)k->f.tel.theta_ref_rad;
+        return c->last_rad;
+    }
+    return sim_cmd_fast_rest(c, s, d, same_before);
 }
 
 /* sim_cmd_follow_as for the generator's own arithmetic. */
