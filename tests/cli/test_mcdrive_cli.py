@@ -305,6 +305,42 @@ def test_shell_ctrl_z(chain, tmp_path):
     assert "Traceback" not in sh.buf.decode(errors="replace")
 
 
+def load_tool():
+    """tools/mcdrive as a module (it is a script with no .py suffix)."""
+    import importlib.machinery
+    import importlib.util
+    loader = importlib.machinery.SourceFileLoader("mcdrive_tool", TOOL)
+    spec = importlib.util.spec_from_loader("mcdrive_tool", loader)
+    m = importlib.util.module_from_spec(spec)
+    loader.exec_module(m)
+    return m
+
+
+def test_shell_suspends_only_a_disabled_or_faulted_drive():
+    """The Ctrl-Z decision lists what allows a suspension, not what blocks
+    it: "ready", a state with no name and a state that cannot be read keep
+    the shell (and its heartbeats) running."""
+    m = load_tool()
+
+    class Drive:
+        def __init__(self, st):
+            self.st = st
+
+        def state(self):
+            if isinstance(self.st, Exception):
+                raise self.st
+            return self.st, {}
+
+    assert m.shell_may_suspend(Drive("disabled")) == (True, "disabled")
+    assert m.shell_may_suspend(Drive("fault")) == (True, "fault")
+    for st in ("enabled", "ramping", "ready", "9"):
+        ok, why = m.shell_may_suspend(Drive(st))
+        assert not ok and ("the drive is %s" % st) in why, why
+    for e in (m.DriveError("no heartbeat from node 1: waited 1.0 s"), m.BusError("gone")):
+        ok, why = m.shell_may_suspend(Drive(e))
+        assert not ok and "could not be read (%s)" % e in why, why
+
+
 def test_shell_killed_stops_the_motor(chain, tmp_path):
     c = chain()
     env = dict(os.environ, MCDRIVE_HISTORY=str(tmp_path / "h"), TERM="dumb")
