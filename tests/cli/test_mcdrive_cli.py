@@ -19,6 +19,7 @@ import select
 import signal
 import subprocess
 import sys
+import termios
 import time
 
 import pytest
@@ -263,10 +264,28 @@ def proc_state(pid):
         return f.read().rsplit(")", 1)[1].split()[0]
 
 
+def children(pid):
+    """The pids whose parent is pid (from /proc/*/stat: /proc/PID/task/*/children
+    is not in every kernel)."""
+    out = []
+    for name in os.listdir("/proc"):
+        if name.isdigit():
+            try:
+                with open("/proc/%s/stat" % name) as f:
+                    if int(f.read().rsplit(")", 1)[1].split()[1]) == pid:
+                        out.append(int(name))
+            except (OSError, IndexError, ValueError):
+                pass
+    return out
+
+
 def test_shell_ctrl_z(chain, tmp_path):
-    """Ctrl-Z suspends only a shell whose drive is not enabled: suspended,
-    it sends no heartbeats, and an enabled drive would stop on its command
-    timeout with nobody told why."""
+    """Ctrl-Z suspends only a shell whose drive is disabled (or in fault):
+    suspended, it sends no heartbeats, and an enabled drive would stop on
+    its command timeout with nobody told why. Resumed as bash's `fg` does
+    it (the terminal in bash's cooked modes, SIGCONT to the process group),
+    the line editor's modes are back, the text typed echoes once, and the
+    stop is not reported as a late heartbeat."""
     c = chain()
     env = dict(os.environ, MCDRIVE_HISTORY=str(tmp_path / "h"), TERM="dumb")
     sh = Pty([PY, TOOL] + c.tool_opts() + ["shell"], env)
@@ -286,17 +305,37 @@ def test_shell_ctrl_z(chain, tmp_path):
         assert "node 1: enabled, faults: none" in sh.expect("mcdrive[1]> ")
         sh.type("disable\r")
         sh.expect("mcdrive[1]> ")
+        # A pty master's termios calls act on the slave (Linux): the modes
+        # readline set at the prompt, no ICANON and no ECHO (it echoes).
+        raw = termios.tcgetattr(sh.fd)
+        lmodes = termios.ICANON | termios.ECHO
+        assert raw[3] & lmodes == 0, raw
+        kids = children(sh.pid)
+        assert len(kids) == 1, kids  # the keepalive process
         sh.type("\x1a")
         sh.expect("shell: suspended ('fg' resumes; the drive stays disabled)")
         end = time.monotonic() + HANG_S
         while proc_state(sh.pid) != "T":
             assert time.monotonic() < end, "the shell did not stop"
             time.sleep(0.05)
-        os.kill(sh.pid, signal.SIGCONT)  # as 'fg' does
+        assert proc_state(kids[0]) == "T"  # stopped before the shell stopped itself
+        cooked = list(raw)  # bash, at a job's stop, puts its own modes back
+        cooked[3] |= lmodes
+        termios.tcsetattr(sh.fd, termios.TCSANOW, cooked)
+        time.sleep(0.6)  # > KA_WARN_S stopped: a late-heartbeat report would show
+        os.killpg(os.getpgid(sh.pid), signal.SIGCONT)  # as 'fg' does: the whole group
         sh.expect("shell: resumed")
         sh.expect("mcdrive[1]> ")  # the prompt again
+        assert termios.tcgetattr(sh.fd)[3] & lmodes == 0  # readline's modes back
+        assert proc_state(kids[0]) != "T"
         sh.type("status\r")
-        assert "node 1: disabled, faults: none" in sh.expect("mcdrive[1]> ")
+        out = sh.expect("mcdrive[1]> ")
+        assert "node 1: disabled, faults: none" in out, out
+        assert out.count("status") == 1, out  # echoed once (readline), not by the terminal too
+        assert "keepalive" not in out, out  # the stop was no late heartbeat
+        sh.type("status\r")  # the report of the first heartbeat after it is read by now
+        out = sh.expect("mcdrive[1]> ")
+        assert "node 1: disabled" in out and "keepalive" not in out, out
         sh.type("\x04")
         assert sh.wait() == 0
     finally:
