@@ -320,6 +320,7 @@ def test_shell_ctrl_z(chain, tmp_path):
             time.sleep(0.05)
         assert proc_state(kids[0]) == "T"  # stopped before the shell stopped itself
         cooked = list(raw)  # bash, at a job's stop, puts its own modes back
+        cooked[0] = cooked[0] | termios.ICRNL  # Enter ends a line there
         cooked[3] |= lmodes
         termios.tcsetattr(sh.fd, termios.TCSANOW, cooked)
         time.sleep(0.6)  # > KA_WARN_S stopped: a late-heartbeat report would show
