@@ -51,7 +51,9 @@ class Elf32:
                 st_name, st_value, st_size, _, _, st_shndx = struct.unpack_from(
                     "<IIIBBH", self.data, sh[4] + k * sh[9])
                 end = self.data.index(b"\0", strtab[4] + st_name)
-                if self.data[strtab[4] + st_name:end].decode() == name:
+                sym = self.data[strtab[4] + st_name:end].decode()
+                # a block-scope static is NAME.N (gcc's local label)
+                if sym == name or (sym.startswith(name + ".") and sym[len(name) + 1:].isdigit()):
                     if st_size != 4 or not 0 < st_shndx < len(self.sections):
                         raise ValueError("%s is not a 4-byte object" % name)
                     sec = self.sections[st_shndx]

@@ -277,20 +277,28 @@ static void tick_timer_start(uint32_t period_us)
  * record) or fault somewhere later. tools/fw_image_id.py writes the same
  * non-zero id (a CRC-32 of the whole image with both words zero) into both
  * after the link; 0 is what the compiler leaves, so an image that skipped
- * that step never runs either. volatile: read from flash, not folded. */
-static const volatile uint32_t f4_image_id_hot __attribute__((section(".rodata.f4_image_id"), used)) = 0u;
-static const volatile uint32_t f4_image_id_cold __attribute__((section(".cold_image_id"), used)) = 0u;
+ * that step never runs either. */
 
 /* MISRA-DEV-07: replaces the weak default of cm_startup.c (rule 8.6). */
 // cppcheck-suppress misra-c2012-8.6
 void cm_early_init(void)
 {
+    /* Block scope (MISRA 8.9); gcc names them f4_image_id_hot.N in the
+     * symbol table, which fw_image_id.py accepts. Read through volatile
+     * lvalues (the objects are not volatile: a volatile one would make gcc
+     * mark the .rodata section writable). */
+    static const uint32_t f4_image_id_hot
+        __attribute__((section(".rodata.f4_image_id"), used)) = 0u;
+    static const uint32_t f4_image_id_cold
+        __attribute__((section(".cold_image_id"), used)) = 0u;
+    const volatile uint32_t *const hot = &f4_image_id_hot;
+    const volatile uint32_t *const cold = &f4_image_id_cold;
     /* The two regions belong to one build, or nothing else runs: the
      * default handler's safe state, then halt (a debugger shows the PC in
      * cm_default_handler; docs/mcu.md "Raw binaries"). Before the clocks
      * and pins are set up, so the amplifier enable is still an input. */
-    const uint32_t id = f4_image_id_hot;
-    if ((id == 0u) || (id != f4_image_id_cold)) {
+    const uint32_t id = *hot;
+    if ((id == 0u) || (id != *cold)) {
         cm_default_handler();
     }
     /* FPU on (ARMv7-M ARM B3.2.20 CPACR) before any C code may use it. */
