@@ -95,6 +95,17 @@
  * breakaway burst (J^ briefly above 2 J_ref, then halved) does not hold it
  * on; 0.8 lost a range-grid run at 16,384 counts/rev (docs §8). */
 #define MC_RSMC_DAMP_J_PEAK 0.7f
+/* Compliant-gear feed-forward (mc_rsmc_ff): the payload behind the gear is
+ * taken as MC_RSMC_DAMP_J_PEAK (0.7) of the move's peak J^ (damp_jpk) less
+ * FF_J_LO J_ref (J^ overshoots the real inertia on some moves: with the
+ * whole peak light plants that J^ overshot past 2 J_ref lagged, band 3's
+ * E% p99 1.18 -> 1.65, above PID's); the lead's low-pass weight per tick
+ * (0.1: a 105 rad/s pole, so a guard halving of J^ does not step the
+ * reference); its bound is the damping's, 0.1 rad. Measured
+ * (docs/robust_control.md §8): in the acceleration too (J^ not yet known
+ * there) 14-35 runs in 2,000 fewer settled than in the deceleration only. */
+#define MC_RSMC_FF_J_LO 2.0f
+#define MC_RSMC_FF_ALPHA 0.1f
 
 mc_status_t mc_rsmc_init(mc_rsmc_t *c, const mc_config_t *cfg)
 {
@@ -146,6 +157,11 @@ mc_status_t mc_rsmc_init(mc_rsmc_t *c, const mc_config_t *cfg)
      * payload (mc_rsmc.h 7.); rigid (0, the default): from 2 J_ref. */
     c->damp_j_lo =
         (cfg->rob_gear_k_nm_rad > 0.0f) ? MC_RSMC_DAMP_J_LO_COMPLIANT : MC_RSMC_DAMP_J_LO;
+    /* The spring's windup per volt of payload torque m_L theta*'' (m_L =
+     * J_L n/k): n^2 J_L theta*''/K = (n k/K) m_L theta*''. 0 (rigid): off. */
+    c->ff_rad_per_v = (cfg->rob_gear_k_nm_rad > 0.0f)
+                          ? ((cfg->gear_ratio * cfg->k_nm_per_v) / cfg->rob_gear_k_nm_rad)
+                          : 0.0f;
     mc_rsmc_reset(c);
     return MC_OK;
 }
@@ -173,6 +189,7 @@ void mc_rsmc_reset(mc_rsmc_t *c)
     c->damp_vel_rad_s = 0.0f;
     c->damp_wpk_rad_s = 0.0f;
     c->damp_jpk = 0.0f;
+    c->ff_pos_rad = 0.0f;
     c->primed = 0;
 }
 
@@ -237,6 +254,27 @@ static void mc_rsmc_damp(mc_rsmc_t *c, float num_v, float m_hat, float acc_rad_s
     }
 }
 
+/* Compliant-gear feed-forward (a configured gear stiffness only). The
+ * payload J_L behind the spring K lags a motor that follows theta*: it
+ * follows theta* if the motor leads it by the windup n^2 J_L theta*''/K
+ * (the two-mass model's flat output is the load). J_L^ is 0.7 of the
+ * move's peak J^ (damp_jpk, of the last step) less 2 J_ref, and the lead is
+ * taken only while the reference decelerates: every move starts from the
+ * configured J_a, so J^ is least known early in it (docs §8). Low-passed
+ * (MC_RSMC_FF_ALPHA), at most the damping's bound, and 0 at rest, where
+ * it decays by the same low-pass. Only the position is shifted (with its
+ * rate and acceleration too: no better, docs §8). */
+static void mc_rsmc_ff(mc_rsmc_t *c, const mc_ctrl_in_t *in, bool rest)
+{
+    const float jl = (MC_RSMC_DAMP_J_PEAK * c->damp_jpk) - MC_RSMC_FF_J_LO;
+    const bool dec = (in->alpha_ref_rad_s2 * in->omega_ref_rad_s) < 0.0f;
+    const float m_l = (jl > 0.0f) ? (jl * c->m_m_v_s2_rad) : 0.0f;
+    const float lead =
+        (rest || !dec) ? 0.0f : (c->ff_rad_per_v * (m_l * in->alpha_ref_rad_s2));
+    const float target = clampf(lead, -MC_RSMC_DAMP_MAX_RAD, MC_RSMC_DAMP_MAX_RAD);
+    c->ff_pos_rad += MC_RSMC_FF_ALPHA * (target - c->ff_pos_rad);
+}
+
 mc_ctrl_out_t mc_rsmc_step(mc_rsmc_t *c, const mc_ctrl_in_t *in)
 {
     const float t_s = MC_TICK_S;
@@ -274,7 +312,10 @@ mc_ctrl_out_t mc_rsmc_step(mc_rsmc_t *c, const mc_ctrl_in_t *in)
     c->d_hat_rad_s2 += t_s * (slow ? c->l3r_1_s3 : c->l3_1_s3) * ez;
     /* The motor's reference: the commanded one moved by the load-mode
      * damping's offset (mc_rsmc_damp). */
-    const float theta_ref = in->theta_ref_rad + c->damp_pos_rad;
+    if (c->ff_rad_per_v > 0.0f) {
+        mc_rsmc_ff(c, in, rest);
+    }
+    const float theta_ref = (in->theta_ref_rad + c->damp_pos_rad) + c->ff_pos_rad;
     const float omega_ref = in->omega_ref_rad_s + c->damp_vel_rad_s;
     const float e_raw = (in->theta_meas_rad - theta_ref) + res;
     const bool inside = fabsf(e_raw) <= c->count_rad;

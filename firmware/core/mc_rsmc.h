@@ -69,6 +69,13 @@
  *    catalogue stiffness) the J^ ramp starts at 0 instead of 2 J_ref:
  *    every payload then sits behind the spring, and J^ of a ringing load
  *    is too unreliable to gate on (docs/robust_control.md §8).
+ * 8. Compliant-gear feed-forward (only with rob_gear_k_nm_rad > 0): while
+ *    the reference decelerates the motor's reference leads theta* by the
+ *    spring's windup, (n^2 J_L^/K) theta*'' (a flatness shift of the
+ *    two-mass model: the load then follows theta* through the spring),
+ *    J_L^ = 0.7 of the move's peak J^ less 2 J_ref, low-passed, bounded.
+ *    Deceleration only: J^ starts each move at the configured J_a and is
+ *    best by mid-move; in the acceleration it lifted the ring (§8).
  * Everything is a fixed number of operations per tick.
  */
 #ifndef MC_RSMC_H
@@ -128,6 +135,10 @@ typedef struct {
     float damp_jpk;         /* the peak J^/J_ref of this move */
     float damp_pos_rad;     /* the motor reference's offset delta */
     float damp_vel_rad_s;   /* its rate */
+    /* Compliant-gear feed-forward (mc_rsmc.c, mc_rsmc_ff): fixed after init ... */
+    float ff_rad_per_v;     /* the gear's windup n k/K, rad per V of payload torque; 0: rigid, off */
+    /* ... and state. */
+    float ff_pos_rad;       /* the motor reference's lead over theta* */
     int primed;
 } mc_rsmc_t;
 

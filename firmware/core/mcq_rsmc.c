@@ -41,6 +41,10 @@
 #define MCQ_RSMC_DAMP_LEAK_1_S 3
 #define MCQ_RSMC_DAMP_LEAK_REST_1_S 30
 #define MCQ_RSMC_DAMP_J_PEAK_Q30 751619277 /* round(0.7 2^30): the share of the move's peak J^ */
+/* Compliant-gear feed-forward (mc_rsmc.c): the payload is 0.7 of the
+ * move's peak J^ less 2 J_ref (Q40), the lead low-passed at the damping's
+ * 0.1 per tick and bounded by its 0.1 rad. */
+#define MCQ_RSMC_FF_J_LO_Q40 2199023255552LL /* 2 2^40 */
 
 /* X n / k per count, Q48, for X = J_a (1e-9 kg m^2) or v (1e-9 N m s):
  * X_n n_m 2 pi 2^48 / (k_u cpr 1e6), in two exactly rounded steps (the
@@ -156,6 +160,18 @@ mc_status_t mcq_rsmc_init(mcq_rsmc_t *c, const mcq_config_t *cfg)
     if (!ok) {
         return MC_ERR_RANGE;
     }
+    /* Compliant-gear feed-forward: n k c/K counts per V, Q16, as
+     * n k cpr 2^16/K (gear_ratio_milli k_unm <= 1e14 and 1e6 K_mnm <= 1e14
+     * fit; the quotient is below 3.5e18 for every schema value) over
+     * 2 pi; 0 on a rigid gear (K = 0). */
+    uint64_t ffn = 0u;
+    uint64_t ffg = 0u;
+    if ((cfg->rob_gear_k_mnm_rad > 0u) &&
+        !(mcq_muldiv_u64((uint64_t)cfg->gear_ratio_milli * cfg->k_unm_per_v, cpr << 16,
+                         1000000ULL * cfg->rob_gear_k_mnm_rad, 1ULL << 62, &ffn) &&
+          mcq_muldiv_u64(ffn, 1ULL << 40, MCQ_TWO_PI_Q40, 1ULL << 62, &ffg))) {
+        return MC_ERR_RANGE;
+    }
     g.lambda_q20 = milli_to_q20(cfg->rob_lambda_mrad_s);
     g.k_q20 = milli_to_q20(cfg->rob_k_mrad_s);
     g.l1t_q30 = (int32_t)l1;
@@ -198,6 +214,7 @@ mc_status_t mcq_rsmc_init(mcq_rsmc_t *c, const mcq_config_t *cfg)
     g.damp_winv_q56 = (int64_t)dwi;
     /* A compliant gear configured (mc_rsmc.c): the ramp from J^ = 0. */
     g.damp_jlo_q40 = (cfg->rob_gear_k_mnm_rad > 0u) ? 0 : MCQ_RSMC_DAMP_J_LO_Q40;
+    g.ff_g_q16 = (int64_t)ffg;
     *c = g;
     mcq_rsmc_reset(c);
     return MC_OK;
@@ -234,6 +251,7 @@ void mcq_rsmc_reset(mcq_rsmc_t *c)
     c->damp_wref_q8 = 0;
     c->damp_aref_q4 = 0;
     c->damp_due = false;
+    c->ff_pos_q32 = 0;
     c->primed = false;
     /* No ratio is 0: the first step derives the gains of jr and cr; those
      * the step derives at its end (1/jr, fr's) are formed here. */
@@ -467,6 +485,42 @@ __attribute__((always_inline)) static inline void mcq_rsmc_damp(mcq_rsmc_t *c)
     }
 }
 
+/* Compliant-gear feed-forward, mc_rsmc.c's mc_rsmc_ff in counts (only
+ * with a configured gear stiffness, ff_g > 0): while the reference
+ * decelerates (theta*'' and theta*' of opposite signs, neither 0) and is
+ * not at rest (the step's test, formed here from in), the lead is
+ * ff_g m_L theta*'' with m_L = (0.7 peak J^/J_ref - 2) m_m. Formats: the
+ * payload ratio Q40 (0.7 Q30 times the peak, as mcq_rsmc_damp's, minus
+ * 2 Q40); m_L = that kjm (Q40 Q48 >> 40 = V per count/s^2 Q48);
+ * m_L theta*'' (Q48 Q4 >> 20 = V Q32); the lead ff_g (Q16) times it
+ * >> 16 = counts Q32. Overflow: the products are exactly rounded and
+ * saturate at 2^63, and the lead is then clamped to the damping's bound
+ * (0.1 rad < 2^43 counts Q32), so pos += 0.1 (target - pos) (Q30 weight)
+ * stays within it. It runs at the top of the step, after mcq_rsmc_damp
+ * has moved the peak J^ with the last step's (as mc_rsmc.c's, which
+ * reads the peak its damping kept at the end of the last step). */
+__attribute__((always_inline)) static inline void mcq_rsmc_ff(mcq_rsmc_t *c,
+                                                              const mcq_ctrl_in_t *in)
+{
+    const bool rest = (in->omega_ref_q8 >= -256) && (in->omega_ref_q8 <= 256) &&
+                      (in->alpha_ref_q4 >= -16) && (in->alpha_ref_q4 <= 16);
+    const bool dec = (in->alpha_ref_q4 != 0) && (in->omega_ref_q8 != 0) &&
+                     ((in->alpha_ref_q4 < 0) != (in->omega_ref_q8 < 0));
+    int64_t target = 0;
+    if (!rest && dec) {
+        const int64_t jl_q40 =
+            mcq_mul_s64_s32_rshift(c->damp_jpk_q40, MCQ_RSMC_DAMP_J_PEAK_Q30, 30) -
+            MCQ_RSMC_FF_J_LO_Q40;
+        if (jl_q40 > 0) {
+            const int64_t ml_q48 = mcq_mul_s64_s64_rshift(jl_q40, c->kjm_q48, 40);
+            const int64_t mla_q32 = mcq_mul_s64_s32_rshift(ml_q48, in->alpha_ref_q4, 20);
+            target = clamp64(mcq_mul_s64_s64_rshift(c->ff_g_q16, mla_q32, 16),
+                             -c->damp_max_q32, c->damp_max_q32);
+        }
+    }
+    c->ff_pos_q32 += mcq_mul_s64_s32_rshift(target - c->ff_pos_q32, MCQ_RSMC_DAMP_ALPHA_Q30, 30);
+}
+
 mcq_ctrl_out_t mcq_rsmc_step(mcq_rsmc_t *c, const mcq_ctrl_in_t *in)
 {
     if (!c->primed) {
@@ -478,6 +532,9 @@ mcq_ctrl_out_t mcq_rsmc_step(mcq_rsmc_t *c, const mcq_ctrl_in_t *in)
      * J^ gains are re-derived. */
     if (c->damp_due) {
         mcq_rsmc_damp(c);
+    }
+    if (c->ff_g_q16 != 0) {
+        mcq_rsmc_ff(c, in);
     }
     /* The law's gains of the ratios the last step changed (the guard's
      * halving of J^ included), before anything reads them (1/jr and fr's
@@ -524,7 +581,8 @@ mcq_ctrl_out_t mcq_rsmc_step(mcq_rsmc_t *c, const mcq_ctrl_in_t *in)
                                 -MCQ_RSMC_E_MAX_Q16, MCQ_RSMC_E_MAX_Q16);
     /* Against the motor's reference: the commanded one moved by the
      * load-mode damping's offset (mcq_rsmc_damp). */
-    const int64_t e_raw = add_sat(add_sat(e16 * 65536, res), -c->damp_pos_q32); /* counts Q32 */
+    const int64_t e_raw = add_sat(add_sat(add_sat(e16 * 65536, res), -c->damp_pos_q32),
+                                  -c->ff_pos_q32); /* counts Q32; minus the feed-forward's lead */
     /* At rest within one count the loop holds, e taken as 0 (mc_rsmc.c). */
     const bool rest = c->rest_ticks > 0u;
     const bool inside = mag64(e_raw) <= (uint64_t)MCQ_RSMC_COUNT_Q32;

@@ -171,6 +171,11 @@ typedef struct {
     int64_t fr_done_q40;    /* formed at the end of the step that changed fr */
     int64_t kxf_q24;        /* fr kx, V Q24 */
     int64_t sq_f_q32;       /* (fr kx)^2 clamped, V^2 Q32: the estimator's q3^2 */
+    /* Compliant-gear feed-forward (mcq_rsmc.c, mcq_rsmc_ff; mc_rsmc.c's
+     * mc_rsmc_ff): fixed after init ... */
+    int64_t ff_g_q16;       /* the gear's windup n k c/K, counts per V, Q16; 0: rigid, off */
+    /* ... and state. */
+    int64_t ff_pos_q32;     /* the motor reference's lead over theta*, counts Q32 */
 } mcq_rsmc_t;
 
 /* Derive the gains in integers (mcq_muldiv_u64, configuration time only).

@@ -44,6 +44,7 @@ void rsmc_ref_init(rsmc_ref_t *m, const mcq_config_t *q)
     m->count = 2.0 * 3.14159265358979 / q->enc_counts_per_rev;
     m->mm = q->rob_j_ref_nkgm2 * 1e-9 * n / k;
     m->djlo = q->rob_gear_k_mnm_rad > 0u ? 0.0 : 2.0; /* compliant gear: damp from any payload */
+    m->ffg = q->rob_gear_k_mnm_rad > 0u ? n * k / (q->rob_gear_k_mnm_rad * 1e-3) : 0.0;
 }
 
 static double clampd(double x, double lo, double hi)
@@ -74,7 +75,12 @@ double rsmc_ref_step(rsmc_ref_t *m, double theta, double th_ref, double w_ref, d
     res += t * (slow ? m->l1r : m->l1) * ez;
     m->om += t * (slow ? m->l2r : m->l2) * ez;
     m->d += t * (slow ? m->l3r : m->l3) * ez;
-    const double e_raw = (theta - (th_ref + m->dpos)) + res; /* reference moved by the damping */
+    if (m->ffg > 0.0) { /* compliant-gear feed-forward, as mc_rsmc.c's mc_rsmc_ff */
+        const double ml = fmax(0.7 * m->djpk - 2.0, 0.0) * m->mm;
+        const double lead = (rest || !(a_ref * w_ref < 0.0)) ? 0.0 : m->ffg * ml * a_ref;
+        m->ffpos += 0.1 * (clampd(lead, -0.1, 0.1) - m->ffpos);
+    }
+    const double e_raw = (theta - (th_ref + m->dpos + m->ffpos)) + res; /* moved by damping, lead */
     const int inside = fabs(e_raw) <= m->count;
     const double e = (rest && inside) ? 0.0 : e_raw; /* at rest within a count: hold */
     const double de = m->om - (w_ref + m->dvel);

@@ -16,6 +16,7 @@ typedef struct {
     double mm;                  /* the actuator's own inertia J_ref n/k (load-mode damping) */
     double djlo;                /* J^/J_ref where the damping's ramp starts (2; 0 compliant gear) */
     double dtau, dpos, dvel, dwpk, djpk; /* load-mode damping: torque, offset, its rate, peak |w*| */
+    double ffg, ffpos;          /* compliant-gear feed-forward: windup n k/K (rad/V; 0 rigid), lead */
     int primed;
     int phase;          /* which estimate steps this tick */
     unsigned trips;     /* gain-guard trips */

@@ -3,7 +3,8 @@
 """Robust mode on the realistic plant (issue 11), on Monte Carlo runs of a fixed seed:
   100 % of runs bounded; E% p50, p90, p99 over feasible runs at or below the PID baseline's;
   at least MIN_SETTLED of the feasible runs settled (the issue's goal is 99 %, not met: this
-  is the regression floor, docs/robust_control.md §8); and the gear stiffness the host
+  is the regression floor, docs/robust_control.md §8: 91.5 %, main 912d577 gave 91.1 % (911 of
+  999), the compliant-gear feed-forward 91.8 % (917)); and the gear stiffness the host
   configures for a compliant gear (host_sim's default, the size-8 catalogue value) settles
   more runs than the same drive configured rigid (--gear-stiffness 0), which is what the
   configuration is for.
@@ -19,7 +20,7 @@ RUNS = int(sys.argv[2]) if len(sys.argv) > 2 else 1000
 SEED = int(sys.argv[3]) if len(sys.argv) > 3 else 20261216
 # Measured on seed 20261216, 1,000 runs: 91.1 % (configured rigid 88.9 %, PID 63.5 %); 2,000 runs of
 # seeds 5 / 31337 / 77 / 2024: 90.0-91.5 %.
-MIN_SETTLED = 0.88
+MIN_SETTLED = 0.915
 fails = []
 
 
