@@ -166,6 +166,14 @@ mc_status_t mc_rsmc_init(mc_rsmc_t *c, const mc_config_t *cfg)
     return MC_OK;
 }
 
+/* Where the feed-forward's payload ratio starts for a move that starts
+ * at J^/J_ref = j (mc_rsmc_ff). */
+static float ff_lo(float j)
+{
+    const float h = MC_RSMC_DAMP_J_PEAK * j;
+    return (h > MC_RSMC_FF_J_LO) ? h : MC_RSMC_FF_J_LO;
+}
+
 void mc_rsmc_reset(mc_rsmc_t *c)
 {
     c->res_rad = 0.0f;
@@ -190,6 +198,7 @@ void mc_rsmc_reset(mc_rsmc_t *c)
     c->damp_wpk_rad_s = 0.0f;
     c->damp_jpk = 0.0f;
     c->ff_pos_rad = 0.0f;
+    c->ff_j_lo = ff_lo(c->j0_ratio * c->ja_over_jref);
     c->primed = 0;
 }
 
@@ -258,7 +267,10 @@ static void mc_rsmc_damp(mc_rsmc_t *c, float num_v, float m_hat, float acc_rad_s
  * payload J_L behind the spring K lags a motor that follows theta*: it
  * follows theta* if the motor leads it by the windup n^2 J_L theta*''/K
  * (the two-mass model's flat output is the load). J_L^ is 0.7 of the
- * move's peak J^ (damp_jpk, of the last step) less 2 J_ref, and the lead is
+ * move's peak J^ (damp_jpk, of the last step) less 2 J_ref, or less 0.7
+ * of J^ at the move's start if that is more (a J_a configured high seeds
+ * J^ high: --vary design, realistic, delta = 10-20 lagged 1.2-2.75 % with
+ * the seed counted as payload, 0.20-0.29 % without the lead), and the lead is
  * taken only while the reference decelerates: every move starts from the
  * configured J_a, so J^ is least known early in it (docs §8). Low-passed
  * (MC_RSMC_FF_ALPHA), at most the damping's bound, and 0 at rest, where
@@ -266,7 +278,10 @@ static void mc_rsmc_damp(mc_rsmc_t *c, float num_v, float m_hat, float acc_rad_s
  * rate and acceleration too: no better, docs §8). */
 static void mc_rsmc_ff(mc_rsmc_t *c, const mc_ctrl_in_t *in, bool rest)
 {
-    const float jl = (MC_RSMC_DAMP_J_PEAK * c->damp_jpk) - MC_RSMC_FF_J_LO;
+    if (rest) {
+        c->ff_j_lo = ff_lo(c->jr * c->ja_over_jref); /* where the next move starts */
+    }
+    const float jl = (MC_RSMC_DAMP_J_PEAK * c->damp_jpk) - c->ff_j_lo;
     const bool dec = (in->alpha_ref_rad_s2 * in->omega_ref_rad_s) < 0.0f;
     const float m_l = (jl > 0.0f) ? (jl * c->m_m_v_s2_rad) : 0.0f;
     const float lead =

@@ -73,7 +73,9 @@
  *    the reference decelerates the motor's reference leads theta* by the
  *    spring's windup, (n^2 J_L^/K) theta*'' (a flatness shift of the
  *    two-mass model: the load then follows theta* through the spring),
- *    J_L^ = 0.7 of the move's peak J^ less 2 J_ref, low-passed, bounded.
+ *    J_L^ = 0.7 of the move's peak J^ less 2 J_ref (less 0.7 of J^ at the
+ *    move's start if that is more: a J^ seeded high is not a payload the
+ *    move has shown), low-passed, bounded.
  *    Deceleration only: J^ starts each move at the configured J_a and is
  *    best by mid-move; in the acceleration it lifted the ring (§8).
  * Everything is a fixed number of operations per tick.
@@ -139,6 +141,7 @@ typedef struct {
     float ff_rad_per_v;     /* the gear's windup n k/K, rad per V of payload torque; 0: rigid, off */
     /* ... and state. */
     float ff_pos_rad;       /* the motor reference's lead over theta* */
+    float ff_j_lo;          /* J^/J_ref the lead's payload is counted from: max(2, 0.7 J^ at the move's start) */
     int primed;
 } mc_rsmc_t;
 

@@ -223,6 +223,14 @@ mc_status_t mcq_rsmc_init(mcq_rsmc_t *c, const mcq_config_t *cfg)
 static inline void mcq_rsmc_derive_inv(mcq_rsmc_t *c);
 static inline void mcq_rsmc_derive_f(mcq_rsmc_t *c);
 
+/* The feed-forward's payload origin for a move starting at J^/J_ref = j
+ * (Q40): max(2, 0.7 j), the 0.7 Q30 product exactly rounded, saturating. */
+static int64_t ff_lo(int64_t j_q40)
+{
+    const int64_t h = mcq_mul_s64_s32_rshift(j_q40, MCQ_RSMC_DAMP_J_PEAK_Q30, 30);
+    return (h > MCQ_RSMC_FF_J_LO_Q40) ? h : MCQ_RSMC_FF_J_LO_Q40;
+}
+
 void mcq_rsmc_reset(mcq_rsmc_t *c)
 {
     c->res_q32 = 0;
@@ -252,6 +260,7 @@ void mcq_rsmc_reset(mcq_rsmc_t *c)
     c->damp_aref_q4 = 0;
     c->damp_due = false;
     c->ff_pos_q32 = 0;
+    c->ff_lo_q40 = ff_lo(mcq_mul_s64_s64_rshift(c->jr0_q40, c->ja_over_jref_q32, 32));
     c->primed = false;
     /* No ratio is 0: the first step derives the gains of jr and cr; those
      * the step derives at its end (1/jr, fr's) are formed here. */
@@ -496,9 +505,11 @@ __attribute__((always_inline)) static inline void mcq_rsmc_damp(mcq_rsmc_t *c)
  * >> 16 = counts Q32. Overflow: the products are exactly rounded and
  * saturate at 2^63, and the lead is then clamped to the damping's bound
  * (0.1 rad < 2^43 counts Q32), so pos += 0.1 (target - pos) (Q30 weight)
- * stays within it. It runs at the top of the step, after mcq_rsmc_damp
- * has moved the peak J^ with the last step's (as mc_rsmc.c's, which
- * reads the peak its damping kept at the end of the last step). */
+ * stays within it. The payload ratio's origin ff_lo = max(2, 0.7 J^/J_ref)
+ * is taken at rest (jn_q40). It runs at the top of the step, after
+ * mcq_rsmc_damp has moved the peak J^ with the last step's and derive_j
+ * has formed jn (as mc_rsmc.c's, which reads the peak its damping kept at
+ * the end of the last step and J^ as that step left it). */
 __attribute__((always_inline)) static inline void mcq_rsmc_ff(mcq_rsmc_t *c,
                                                               const mcq_ctrl_in_t *in)
 {
@@ -507,10 +518,13 @@ __attribute__((always_inline)) static inline void mcq_rsmc_ff(mcq_rsmc_t *c,
     const bool dec = (in->alpha_ref_q4 != 0) && (in->omega_ref_q8 != 0) &&
                      ((in->alpha_ref_q4 < 0) != (in->omega_ref_q8 < 0));
     int64_t target = 0;
+    if (rest) {
+        c->ff_lo_q40 = ff_lo(c->jn_q40); /* where the next move starts */
+    }
     if (!rest && dec) {
         const int64_t jl_q40 =
             mcq_mul_s64_s32_rshift(c->damp_jpk_q40, MCQ_RSMC_DAMP_J_PEAK_Q30, 30) -
-            MCQ_RSMC_FF_J_LO_Q40;
+            c->ff_lo_q40;
         if (jl_q40 > 0) {
             const int64_t ml_q48 = mcq_mul_s64_s64_rshift(jl_q40, c->kjm_q48, 40);
             const int64_t mla_q32 = mcq_mul_s64_s32_rshift(ml_q48, in->alpha_ref_q4, 20);
@@ -533,9 +547,6 @@ mcq_ctrl_out_t mcq_rsmc_step(mcq_rsmc_t *c, const mcq_ctrl_in_t *in)
     if (c->damp_due) {
         mcq_rsmc_damp(c);
     }
-    if (c->ff_g_q16 != 0) {
-        mcq_rsmc_ff(c, in);
-    }
     /* The law's gains of the ratios the last step changed (the guard's
      * halving of J^ included), before anything reads them (1/jr and fr's
      * gains were formed at the end of that step). */
@@ -544,6 +555,10 @@ mcq_ctrl_out_t mcq_rsmc_step(mcq_rsmc_t *c, const mcq_ctrl_in_t *in)
     }
     if (c->cr_q40 != c->cr_done_q40) {
         mcq_rsmc_derive_c(c);
+    }
+    /* The compliant-gear feed-forward (after derive_j: it reads J^/J_ref). */
+    if (c->ff_g_q16 != 0) {
+        mcq_rsmc_ff(c, in);
     }
 
     /* Observer correction (residual form: res = theta^ - theta_meas). */

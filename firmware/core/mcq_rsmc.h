@@ -176,6 +176,7 @@ typedef struct {
     int64_t ff_g_q16;       /* the gear's windup n k c/K, counts per V, Q16; 0: rigid, off */
     /* ... and state. */
     int64_t ff_pos_q32;     /* the motor reference's lead over theta*, counts Q32 */
+    int64_t ff_lo_q40;      /* the payload ratio's origin max(2, 0.7 J^/J_ref at the move's start), Q40 */
 } mcq_rsmc_t;
 
 /* Derive the gains in integers (mcq_muldiv_u64, configuration time only).

@@ -45,6 +45,7 @@ void rsmc_ref_init(rsmc_ref_t *m, const mcq_config_t *q)
     m->mm = q->rob_j_ref_nkgm2 * 1e-9 * n / k;
     m->djlo = q->rob_gear_k_mnm_rad > 0u ? 0.0 : 2.0; /* compliant gear: damp from any payload */
     m->ffg = q->rob_gear_k_mnm_rad > 0u ? n * k / (q->rob_gear_k_mnm_rad * 1e-3) : 0.0;
+    m->fflo = fmax(0.7 * (m->jr / m->jref), 2.0);
 }
 
 static double clampd(double x, double lo, double hi)
@@ -76,7 +77,10 @@ double rsmc_ref_step(rsmc_ref_t *m, double theta, double th_ref, double w_ref, d
     m->om += t * (slow ? m->l2r : m->l2) * ez;
     m->d += t * (slow ? m->l3r : m->l3) * ez;
     if (m->ffg > 0.0) { /* compliant-gear feed-forward, as mc_rsmc.c's mc_rsmc_ff */
-        const double ml = fmax(0.7 * m->djpk - 2.0, 0.0) * m->mm;
+        if (rest) {
+            m->fflo = fmax(0.7 * (m->jr / m->jref), 2.0);
+        }
+        const double ml = fmax(0.7 * m->djpk - m->fflo, 0.0) * m->mm;
         const double lead = (rest || !(a_ref * w_ref < 0.0)) ? 0.0 : m->ffg * ml * a_ref;
         m->ffpos += 0.1 * (clampd(lead, -0.1, 0.1) - m->ffpos);
     }

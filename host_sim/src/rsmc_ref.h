@@ -16,7 +16,8 @@ typedef struct {
     double mm;                  /* the actuator's own inertia J_ref n/k (load-mode damping) */
     double djlo;                /* J^/J_ref where the damping's ramp starts (2; 0 compliant gear) */
     double dtau, dpos, dvel, dwpk, djpk; /* load-mode damping: torque, offset, its rate, peak |w*| */
-    double ffg, ffpos;          /* compliant-gear feed-forward: windup n k/K (rad/V; 0 rigid), lead */
+    double ffg, ffpos, fflo;    /* compliant-gear feed-forward: windup n k/K (rad/V; 0 rigid), lead,
+                                   the payload ratio's origin max(2, 0.7 J^/J_ref at the move's start) */
     int primed;
     int phase;          /* which estimate steps this tick */
     unsigned trips;     /* gain-guard trips */
