@@ -3,8 +3,8 @@
 """Robust mode on the realistic plant (issue 11), on Monte Carlo runs of a fixed seed:
   100 % of runs bounded; E% p50, p90, p99 over feasible runs at or below the PID baseline's;
   at least MIN_SETTLED of the feasible runs settled (the issue's goal is 99 %, not met: this
-  is the regression floor, docs/robust_control.md §8: 91.5 %, main 912d577 gave 91.1 % (911 of
-  999), the compliant-gear feed-forward 91.8 % (917)); and the gear stiffness the host
+  is the regression floor, docs/robust_control.md §8: 91.5 %, main 912d577 gives 91.0 % (fails
+  it), the compliant-gear feed-forward 91.8 % (917 of 999)); and the gear stiffness the host
   configures for a compliant gear (host_sim's default, the size-8 catalogue value) settles
   more runs than the same drive configured rigid (--gear-stiffness 0), which is what the
   configuration is for.
@@ -53,7 +53,7 @@ for p in ("p50", "p90", "p99"):
     if not e[p] <= q[p]:
         fails.append(f"E% {p} robust {e[p]:.3f} > PID {q[p]:.3f}")
 if not share >= MIN_SETTLED:
-    fails.append(f"{100 * share:.1f} % of feasible runs settled (floor {100 * MIN_SETTLED:.0f} %)")
+    fails.append(f"{100 * share:.1f} % of feasible runs settled (floor {100 * MIN_SETTLED:.1f} %)")
 if not rob["feasible_settled"] > rigid["feasible_settled"]:
     fails.append(f"configured stiffness settles {rob['feasible_settled']}, not more than "
                  f"configured rigid ({rigid['feasible_settled']})")
