@@ -293,10 +293,10 @@ void cm_early_init(void)
         __attribute__((section(".cold_image_id"), used)) = 0u;
     const volatile uint32_t *const hot = &f4_image_id_hot;
     const volatile uint32_t *const cold = &f4_image_id_cold;
-    /* The two regions belong to one build, or nothing else runs: the
-     * default handler's safe state, then halt (a debugger shows the PC in
-     * cm_default_handler; docs/mcu.md "Raw binaries"). Before the clocks
-     * and pins are set up, so the amplifier enable is still an input. */
+    /* The two regions belong to one build, or nothing else runs: halt in
+     * the default handler (a debugger shows the PC there; docs/mcu.md
+     * "Image id"). Before the clocks and pins are set up, so the
+     * amplifier enable is still an input and the DAC has had no frame. */
     const uint32_t id = *hot;
     if ((id == 0u) || (id != *cold)) {
         cm_default_handler();

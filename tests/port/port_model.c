@@ -17,12 +17,22 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include "cm_startup.h"
 #include "hal_stm32f4.h"
 #include "stm32f446_regs.h"
 
 pm_state_t *pm;
 jmp_buf pm_reset_env;
 uint8_t *pm_flash;
+
+/* The start-up's fault handler (hal/cortex_m/cm_startup.c is not built
+ * here): on the target the safe state and a halt; here counted, and it
+ * returns, so a scenario can check what led to it. */
+void cm_default_handler(void)
+{
+    pm->default_handler_calls++;
+    cm_safe_state();
+}
 
 /* Register memory: APB/AHB1 peripherals and the Cortex-M private bus. */
 #define PERIPH_BASE 0x40000000u

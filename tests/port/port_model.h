@@ -104,6 +104,8 @@ typedef struct {
     uint64_t tim6_irqs;
     bool reset_happened;
     uint32_t reset_cause_flags;
+    /* calls of cm_default_handler (the start-up's halt, modelled here) */
+    uint32_t default_handler_calls;
     /* scenario results copied out of the child (shared with the parent) */
     uint8_t user[4096];
 } pm_state_t;

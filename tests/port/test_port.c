@@ -21,6 +21,7 @@
 #include <cmocka.h>
 
 #include "ad5761r.h"
+#include "cm_startup.h"
 #include "hal.h"
 #include "hal_bringup.h"
 #include "hal_store.h"
@@ -612,6 +613,35 @@ static void test_reset_cause_decoding(void **state)
     assert_int_equal(f4_uart_brr(45000000u, 115200u), 0x187u);
 }
 
+/* ---- the image id check at boot (hal_stm32f4.c cm_early_init) ---------- */
+static void sc_unpatched_image(void *arg)
+{
+    (void)arg;
+    /* Built for the host, the two image id words keep the compiler's 0:
+     * an image that skipped tools/fw_image_id.py, which the boot must
+     * refuse before anything else runs (then, on the target, halt). */
+    cm_early_init();
+    pm_sync();
+    PM_CHECK(pm->default_handler_calls == 1u, "default handler called %u times",
+             (unsigned)pm->default_handler_calls);
+    /* Nothing driven: the GPIO clocks are still off (the safe state's
+     * writes do not reach the pins, as on the chip), so the amplifier
+     * enable PB5 stays an input (MODER reset value, held low by its
+     * external pull-down) and no DAC frame went out. */
+    PM_CHECK(((pm_peek(GPIOB_BASE + 0x00u) >> 10) & 3u) == 0u, "%s", "PB5 not an input");
+    PM_CHECK(pm->n_dac_frames == 0u, "%u DAC frames", (unsigned)pm->n_dac_frames);
+    res()->done = true;
+}
+
+static void test_unpatched_image_halts_at_boot(void **state)
+{
+    (void)state;
+    pm_config_t cfg;
+    pm_config_default(&cfg);
+    assert_int_equal(pm_run(&cfg, sc_unpatched_image, NULL), 0);
+    assert_true(res()->done);
+}
+
 /* ---- bring-up DAC test -------------------------------------------------- */
 static void zero_tick(void *ctx)
 {
@@ -932,6 +962,7 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_reset_cause_decoding),
+        cmocka_unit_test(test_unpatched_image_halts_at_boot),
         cmocka_unit_test(test_clock_tree_and_overdrive),
         cmocka_unit_test(test_hsi_fallback_without_hse),
         cmocka_unit_test(test_pll_failure_reports_on_hsi),
