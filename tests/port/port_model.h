@@ -107,7 +107,7 @@ typedef struct {
     /* calls of cm_default_handler (the start-up's halt, modelled here) */
     uint32_t default_handler_calls;
     /* scenario results copied out of the child (shared with the parent) */
-    uint8_t user[4096];
+    _Alignas(8) uint8_t user[4096]; /* res() views it as a struct: keep it 8-aligned */
 } pm_state_t;
 
 extern pm_state_t *pm;
