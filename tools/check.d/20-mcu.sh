@@ -174,30 +174,39 @@ if /usr/bin/python3 tools/fw_budget.py --elf build/stm32f4/bin/mc_stm32f4.elf \
     exit 1
 fi
 echo "--> budget checker rejects a flash region over its limit (self-test passed)"
+# Each context's stack budget, written once: used for its own check and
+# for the sum against the reserved stack (stack_fits).
+F4_TICK=512 F4_MAIN=512 F4_CAN=192 F4_FAULT=160
+M0_TICK=640 M0_MAIN=1664 M0_FAULT=64
+# ctx LABEL ARGS...: one context's report. Its first run (the tick)
+# prints the image-wide flash and region lines; the others leave those
+# out, but never a BUDGET FAIL line (anchored on the image name).
+ctx() {
+    local label=$1
+    shift
+    echo "--> $label:"
+    /usr/bin/python3 tools/fw_budget.py "$@" | grep -vE "^[^ ]+: (flash [0-9]|region [A-Z_]+ at )"
+}
 echo "--> stm32f4 tick (TIM6, priority 0):"
 /usr/bin/python3 tools/fw_budget.py "${f4[@]}" --root TIM6_DAC_IRQHandler \
-    --indirect TIM6_DAC_IRQHandler=mc_app_can_tick --frame 108 --stack-max 512 || status=1
-echo "--> stm32f4 main (thread mode):"
-/usr/bin/python3 tools/fw_budget.py "${f4[@]}" --root Reset_Handler "${f4_main[@]}" \
-    --stack-max 512 | grep -vE ": (flash [0-9]|region [A-Z_]+ at )" || status=1
-echo "--> stm32f4 CAN RX0 interrupt (priority 4):"
-/usr/bin/python3 tools/fw_budget.py "${f4[@]}" --root CAN1_RX0_IRQHandler \
-    --indirect CAN1_RX0_IRQHandler=mc_can_id_is_urgent --frame 108 --stack-max 192 |
-    grep -vE ": (flash [0-9]|region [A-Z_]+ at )" || status=1
-echo "--> stm32f4 fault entry (every core handler is cm_default_handler):"
-/usr/bin/python3 tools/fw_budget.py "${f4[@]}" --root cm_default_handler --frame 108 \
-    --stack-max 160 | grep -vE ": (flash [0-9]|region [A-Z_]+ at )" || status=1
-stack_fits stm32f4 build/stm32f4/bin/mc_stm32f4.elf 64 512 512 192 160 160 || status=1
+    --indirect TIM6_DAC_IRQHandler=mc_app_can_tick --frame 108 --stack-max $F4_TICK || status=1
+ctx "stm32f4 main (thread mode)" "${f4[@]}" --root Reset_Handler "${f4_main[@]}" \
+    --stack-max $F4_MAIN || status=1
+ctx "stm32f4 CAN RX0 interrupt (priority 4)" "${f4[@]}" --root CAN1_RX0_IRQHandler \
+    --indirect CAN1_RX0_IRQHandler=mc_can_id_is_urgent --frame 108 --stack-max $F4_CAN || status=1
+ctx "stm32f4 fault entry (every core handler is cm_default_handler)" "${f4[@]}" \
+    --root cm_default_handler --frame 108 --stack-max $F4_FAULT || status=1
+stack_fits stm32f4 build/stm32f4/bin/mc_stm32f4.elf 64 $F4_MAIN $F4_TICK $F4_CAN $F4_FAULT $F4_FAULT ||
+    status=1
 echo "--> cortex-m0 tick:"
 /usr/bin/python3 tools/fw_budget.py "${m0[@]}" --root hal_template_tick_irq_handler \
-    --indirect hal_template_tick_irq_handler=mc_app_can_tick --frame 36 --stack-max 640 || status=1
-echo "--> cortex-m0 main (thread mode):"
-/usr/bin/python3 tools/fw_budget.py "${m0[@]}" --root Reset_Handler "${m0_main[@]}" \
-    --stack-max 1664 | grep -vE ": flash [0-9]" || status=1
-echo "--> cortex-m0 fault entry:"
-/usr/bin/python3 tools/fw_budget.py "${m0[@]}" --root cm_default_handler --frame 36 \
-    --stack-max 64 | grep -vE ": flash [0-9]" || status=1
-stack_fits cortex-m0 build/cortex-m0/bin/mc_template.elf 64 1664 640 64 64 || status=1
+    --indirect hal_template_tick_irq_handler=mc_app_can_tick --frame 36 --stack-max $M0_TICK || status=1
+ctx "cortex-m0 main (thread mode)" "${m0[@]}" --root Reset_Handler "${m0_main[@]}" \
+    --stack-max $M0_MAIN || status=1
+ctx "cortex-m0 fault entry" "${m0[@]}" --root cm_default_handler --frame 36 \
+    --stack-max $M0_FAULT || status=1
+stack_fits cortex-m0 build/cortex-m0/bin/mc_template.elf 64 $M0_MAIN $M0_TICK $M0_FAULT $M0_FAULT ||
+    status=1
 # The Cortex-M0 image (fixed arithmetic, CAN service and parameter store
 # included) links no floating-point helper at all: the CAN values are
 # checked and converted from their IEEE-754 bits in integers.
