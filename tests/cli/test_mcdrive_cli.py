@@ -26,7 +26,7 @@ import pytest
 
 ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
 sys.path.insert(0, os.path.join(ROOT, "tests", "hil"))
-from canbus_util import HANG_S, PLANT_S, Chain, free_udp_base  # noqa: E402
+from canbus_util import HANG_S, PLANT_S, Chain, free_udp_base, load_tool  # noqa: E402
 
 BIN = os.environ.get("MC_BIN", os.path.join(ROOT, "build", "host", "bin"))
 TOOL = os.path.join(ROOT, "tools", "mcdrive")
@@ -149,6 +149,12 @@ def test_streaming_host_that_dies_stops_the_motor(chain):
     expect(c.tool("status", check=False), 0, "node 1: enabled, faults: none")
 
 
+def shell_on_pty(c, tmp_path, hist="h"):
+    """`mcdrive shell` for chain c on a pseudo-terminal, its history in tmp_path."""
+    env = dict(os.environ, MCDRIVE_HISTORY=str(tmp_path / hist), TERM="dumb")
+    return Pty([PY, TOOL] + c.tool_opts() + ["shell"], env)
+
+
 class Pty:
     """A program on a pseudo-terminal; type() and expect() as a person would."""
 
@@ -211,8 +217,7 @@ class Pty:
 def test_shell_typed_on_a_terminal(chain, tmp_path):
     c = chain()
     hist = str(tmp_path / "history")
-    env = dict(os.environ, MCDRIVE_HISTORY=hist, TERM="dumb")
-    sh = Pty([PY, TOOL] + c.tool_opts() + ["shell"], env)
+    sh = shell_on_pty(c, tmp_path, "history")
     try:
         banner = sh.expect("mcdrive[1]> ")
         # The keepalive is a real-time duty of this host (a heartbeat every
@@ -287,8 +292,7 @@ def test_shell_ctrl_z(chain, tmp_path):
     the line editor's modes are back, the text typed echoes once, and the
     stop is not reported as a late heartbeat."""
     c = chain()
-    env = dict(os.environ, MCDRIVE_HISTORY=str(tmp_path / "h"), TERM="dumb")
-    sh = Pty([PY, TOOL] + c.tool_opts() + ["shell"], env)
+    sh = shell_on_pty(c, tmp_path)
     try:
         sh.expect("mcdrive[1]> ")
         sh.type("set cmd_timeout 3000\r")
@@ -345,22 +349,11 @@ def test_shell_ctrl_z(chain, tmp_path):
     assert "Traceback" not in sh.buf.decode(errors="replace")
 
 
-def load_tool():
-    """tools/mcdrive as a module (it is a script with no .py suffix)."""
-    import importlib.machinery
-    import importlib.util
-    loader = importlib.machinery.SourceFileLoader("mcdrive_tool", TOOL)
-    spec = importlib.util.spec_from_loader("mcdrive_tool", loader)
-    m = importlib.util.module_from_spec(spec)
-    loader.exec_module(m)
-    return m
-
-
 def test_shell_suspends_only_a_disabled_or_faulted_drive():
     """The Ctrl-Z decision lists what allows a suspension, not what blocks
     it: "ready", a state with no name and a state that cannot be read keep
     the shell (and its heartbeats) running."""
-    m = load_tool()
+    m = load_tool(TOOL)
 
     class Drive:
         def __init__(self, st):
@@ -383,8 +376,7 @@ def test_shell_suspends_only_a_disabled_or_faulted_drive():
 
 def test_shell_killed_stops_the_motor(chain, tmp_path):
     c = chain()
-    env = dict(os.environ, MCDRIVE_HISTORY=str(tmp_path / "h"), TERM="dumb")
-    sh = Pty([PY, TOOL] + c.tool_opts() + ["shell"], env)
+    sh = shell_on_pty(c, tmp_path)
     try:
         sh.expect("mcdrive[1]> ")
         sh.type("enable\r")

@@ -30,6 +30,18 @@ HANG_S = 300.0  # wall-clock hang guard of a wait judged by the drive
 PLANT_S = 1800.0
 
 
+def load_tool(path):
+    """tools/mcdrive as a module (a script with no .py suffix): for tests
+    that call its functions, or its main() in this interpreter."""
+    import importlib.machinery
+    import importlib.util
+    loader = importlib.machinery.SourceFileLoader("mcdrive_tool", path)
+    spec = importlib.util.spec_from_loader("mcdrive_tool", loader)
+    mod = importlib.util.module_from_spec(spec)
+    loader.exec_module(mod)
+    return mod
+
+
 def free_udp_base(tries=50):
     """A base port whose 8 loopback UDP ports are all free right now."""
     # OS entropy: two tests started in the same millisecond must not pick
@@ -165,14 +177,9 @@ class Chain:
         emulation (tests/socketcan) a python start with python-can costs
         seconds; the tool's behaviour is the same, its exit status too."""
         import contextlib
-        import importlib.machinery
-        import importlib.util
         import io
         if Chain._mod is None:
-            loader = importlib.machinery.SourceFileLoader("mcdrive_tool", self.tool_path)
-            spec = importlib.util.spec_from_loader("mcdrive_tool", loader)
-            Chain._mod = importlib.util.module_from_spec(spec)
-            loader.exec_module(Chain._mod)
+            Chain._mod = load_tool(self.tool_path)
         out, err = io.StringIO(), io.StringIO()
         argv = self.tool_opts() + args
         with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):

@@ -6,8 +6,6 @@ reply must not be fatal, a command must not take effect twice, the kernel's
 drop count must reach the user, and a late keepalive must be reported.
 What is judged is the drive's state, its reference in the telemetry and the
 frames counted on the wire; the reply timeout is a hang guard."""
-import importlib.machinery
-import importlib.util
 import os
 import socket
 import sys
@@ -18,7 +16,7 @@ import pytest
 ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
 sys.path.insert(0, os.path.join(ROOT, "tests", "hil"))
 sys.path.insert(0, os.path.join(ROOT, "tools", "pylib"))
-from canbus_util import PLANT_S, Chain  # noqa: E402
+from canbus_util import PLANT_S, Chain, load_tool  # noqa: E402
 import mcdrive_can  # noqa: E402
 
 BIN = os.environ.get("MC_BIN", os.path.join(ROOT, "build", "host", "bin"))
@@ -26,15 +24,7 @@ TOOL = os.path.join(ROOT, "tools", "mcdrive")
 REPLY_S = 2.0  # the tool's reply timeout here: a lost reply costs one
 
 
-def load_tool():
-    loader = importlib.machinery.SourceFileLoader("mcdrive_tool", TOOL)
-    spec = importlib.util.spec_from_loader("mcdrive_tool", loader)
-    mod = importlib.util.module_from_spec(spec)
-    loader.exec_module(mod)
-    return mod
-
-
-mcdrive = load_tool()
+mcdrive = load_tool(TOOL)
 
 
 class LossyBus:
